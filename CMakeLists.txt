@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.25)
+project(ehmsph VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(EHM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(EHM_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+add_library(ehm
+    src/config/units.cpp
+    src/config/schema.cpp
+    src/config/schema_keys.cpp
+    src/config/document.cpp
+    src/config/scenario.cpp
+    src/geom/lattice.cpp
+    src/geom/flaw.cpp
+    src/links/cell_list.cpp
+    src/links/link_list.cpp
+    src/boundary/ghosts.cpp
+    src/seepage/seepage_model.cpp
+    src/seepage/stable_step.cpp
+    src/seepage/implicit_solver.cpp
+    src/io/atomic_file.cpp
+    src/io/vtu_writer.cpp
+    src/io/png_writer.cpp
+    src/io/bitmap_font.cpp
+    src/sim/line_sampler.cpp
+    src/sim/model_setup.cpp
+    src/sim/seepage_run.cpp
+    src/sim/output_writer.cpp
+    src/sim/progress.cpp
+    src/sim/driver.cpp
+)
+target_include_directories(ehm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(ehm PUBLIC EHM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(ehm PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt
+                                 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+                      PRIVATE PNG::PNG)
+target_compile_options(ehm PRIVATE -Wall -Wextra -Wpedantic)
+
+add_executable(ehmsph app/main.cpp)
+target_link_libraries(ehmsph PRIVATE ehm CLI11::CLI11)
+target_compile_options(ehmsph PRIVATE -Wall -Wextra)
+
+if(EHM_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()
+if(EHM_BUILD_BENCH)
+    find_package(benchmark REQUIRED)
+    add_subdirectory(bench)
+endif()

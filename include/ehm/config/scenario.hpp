@@ -1,0 +1,106 @@
+#pragma once
+// A validated scenario in SI units. Independent of the dimension: points carry three
+// coordinates, of which the first `dimension` are used.
+#include "ehm/core/error.hpp"
+
+#include <array>
+#include <optional>
+#include <string>
+#include <toml++/toml.h>
+#include <vector>
+
+namespace ehm {
+
+using Point3 = std::array<double, 3>;
+
+enum class Edge { Left, Right, Bottom, Top, Front, Back };
+// Axis and side of an edge: left/right = x, bottom/top = y in 2D; in 3D front/back = y and
+// bottom/top = z, so that "top" is always the loading direction.
+int edge_axis(Edge e, int dimension);
+bool edge_is_high(Edge e);
+
+struct PressureBoundary {
+    bool is_edge = false;
+    Edge edge = Edge::Left;
+    Point3 box_lo{}, box_hi{};
+    double pressure = 0.0;
+    SourcePlace place;
+};
+
+struct FlawSpec {
+    Point3 center{};
+    double length = 0.0;
+    double width = 0.0;
+    double angle = 0.0;
+    std::optional<double> depth;          // 3D: extent along y
+    std::optional<double> water_pressure; // a reservoir slot when set
+    SourcePlace place;
+};
+
+struct LineSpec {
+    std::string name;
+    Point3 from{}, to{};
+    int points = 101;
+};
+
+enum class SeepageScheme { Paper, Brookshaw };
+enum class Integration { Explicit, Implicit, Steady };
+
+struct Scenario {
+    std::string source;      // file the scenario came from
+    std::string name;
+    int dimension = 2;
+    unsigned long seed = 1;
+
+    Point3 box_lo{}, box_hi{};
+    double spacing = 0.0;
+    double horizon = 3.015; // in spacings
+
+    struct Hydraulics {
+        double permeability = 0.0;     // kappa_s, m/s
+        double specific_storage = 0.0; // S, 1/m (resolved from "auto")
+        double rock_compressibility = 0.0, water_compressibility = 0.0, porosity = 0.0;
+        double initial_pressure = 0.0;
+        double aperture = 0.0, viscosity = 0.0;
+        double c1 = 0.0, c2 = 0.5;
+        std::vector<PressureBoundary> boundaries;
+    } hydraulics;
+
+    std::vector<FlawSpec> flaws;
+
+    struct Seepage {
+        SeepageScheme scheme = SeepageScheme::Paper;
+        Integration integration = Integration::Explicit;
+        std::optional<double> dt;
+        SourcePlace dt_place;
+        double dt_growth = 1.0;
+        std::optional<double> dt_max;
+        double tolerance = 1e-10;
+    } seepage;
+
+    std::optional<double> end_time;
+    std::optional<long> steps;
+
+    struct Output {
+        std::vector<double> times;
+        std::optional<long> every_steps;
+        std::optional<double> every_time;
+        std::vector<std::string> fields;
+        bool images = true;
+        std::vector<LineSpec> lines;
+    } output;
+
+    toml::table resolved; // every value after defaults and overrides, in SI
+};
+
+// Validates the document against the schema and the cross-key rules (regions inside the
+// sample, thresholds ordered, ...). Throws InputError with the place of the offending key.
+Scenario read_scenario(const toml::table& doc, const std::string& source);
+
+// Loads FILE, applies the overrides, and reads it.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides);
+
+// Damaged-domain permeability kappa_d = rho_w g b0^2 / (12 eta) (Eq 5, guide: eta dynamic).
+double damaged_permeability(const Scenario::Hydraulics& h);
+
+} // namespace ehm

@@ -1,0 +1,27 @@
+#pragma once
+// A flaw is a slot: an oriented box of length x width (x depth in 3D). Width 0 gives a cut
+// line (a cut plane in 3D) that has no interior and only cuts the links crossing it.
+#include "ehm/config/scenario.hpp"
+#include "ehm/core/types.hpp"
+
+namespace ehm {
+
+template <int Dim> struct Slot {
+    Vec<Dim> center;
+    Mat<Dim> axes;        // columns: along the flaw, normal to it (in-plane), and y in 3D
+    Vec<Dim> half;        // half-length, half-width (, half-depth)
+    bool has_water = false;
+    double head = 0.0;    // reservoir head when has_water
+
+    // Interior test in local coordinates, |s_k| <= half_k (strict on the width so that a
+    // zero-width slot has no interior).
+    [[nodiscard]] bool contains(const Vec<Dim>& x) const;
+    // Does the segment a-b pass through the slot (its interior, or its line when width = 0)?
+    [[nodiscard]] bool crosses(const Vec<Dim>& a, const Vec<Dim>& b) const;
+    // The slot mirrored across the plane x_axis = wall.
+    [[nodiscard]] Slot mirrored(int axis, double wall) const;
+};
+
+template <int Dim> Slot<Dim> make_slot(const FlawSpec& f, const Box<Dim>& sample);
+
+} // namespace ehm

@@ -1,0 +1,69 @@
+#pragma once
+// The SPH seepage model (paper section 2, Eqs 1-9 with the guide's corrections).
+//
+// State is the head H (m) on owned and ghost particles; p = rho_w g H. Two discretisations:
+//  - "paper" (Eq 4/9), two passes through the links:
+//        v_i     = sum_j kappa_ij V_j (H_i - H_j) grad_ij            (Darcy velocity, -kappa grad H)
+//        dH_i/dt = (1/S_i) sum_j V_j (v_i - v_j) . grad_ij             (-(1/S) div v)
+//    with kappa_ij = (kappa_i + kappa_j)/2 inside the sum (guide) and corrected gradients;
+//  - "brookshaw", one pass:
+//        dH_i/dt = (1/S_i) sum_j 2 kappa_ij V_j (H_i - H_j) W'_ij / r_ij.
+// Fixed-head particles (reservoirs) have dH/dt = 0. The seepage sums run over every link,
+// broken or not (guide): f_ij enters only through the damage, and so the permeability.
+#include "ehm/config/scenario.hpp"
+#include "ehm/geom/particles.hpp"
+#include "ehm/links/link_list.hpp"
+
+#include <span>
+#include <vector>
+
+namespace ehm {
+
+// Eqs 6-7: kappa_t = psi_d kappa_d + (1 - psi_d) kappa_s, psi_d = clamp((D - c1)/(c2 - c1)).
+struct PermeabilityLaw {
+    double intact = 0.0;  // kappa_s
+    double damaged = 0.0; // kappa_d
+    double c1 = 0.0, c2 = 0.5;
+
+    [[nodiscard]] double operator()(double damage) const;
+};
+
+template <int Dim> class SeepageModel {
+public:
+    SeepageModel(const Particles<Dim>& particles, const LinkList<Dim>& links, SeepageScheme scheme);
+
+    // Per-particle inputs (owned entries; ghosts are filled from their sources).
+    void set_permeability(std::span<const double> owned_permeability);
+    void set_storage(std::span<const double> owned_storage);
+    void hold(Index i, double head); // make i a fixed-head reservoir
+
+    // rate = dH/dt for the owned particles. head must be sized size(); its ghost entries and
+    // `darcy` (size()) are overwritten. homogeneous = true drops the ghost offsets (the
+    // linear part of the operator, for the stability estimate).
+    void head_rate(std::span<double> head, std::span<Vec<Dim>> darcy, std::span<double> rate,
+                   bool homogeneous = false) const;
+    // Darcy velocity alone (ghost heads refreshed first).
+    void darcy_velocity(std::span<double> head, std::span<Vec<Dim>> darcy) const;
+
+    [[nodiscard]] const std::vector<double>& permeability() const { return permeability_; }
+    [[nodiscard]] const std::vector<double>& storage() const { return storage_; }
+    [[nodiscard]] const std::vector<unsigned char>& fixed() const { return fixed_; }
+    [[nodiscard]] const std::vector<double>& fixed_head() const { return fixed_head_; }
+    [[nodiscard]] SeepageScheme scheme() const { return scheme_; }
+    [[nodiscard]] const Particles<Dim>& particles() const { return particles_; }
+    [[nodiscard]] const LinkList<Dim>& links() const { return links_; }
+
+private:
+    void refresh_ghost_heads(std::span<double> head, bool homogeneous) const;
+    void darcy_pass(std::span<const double> head, std::span<Vec<Dim>> darcy) const;
+
+    const Particles<Dim>& particles_;
+    const LinkList<Dim>& links_;
+    SeepageScheme scheme_;
+    std::vector<double> permeability_; // size(): owned and ghosts
+    std::vector<double> storage_;      // owned
+    std::vector<unsigned char> fixed_; // owned
+    std::vector<double> fixed_head_;   // owned
+};
+
+} // namespace ehm

@@ -1,0 +1,36 @@
+#pragma once
+// From a scenario to the discrete model: lattice, slots, ghosts, links, damage, permeability,
+// reservoirs and the initial head.
+#include "ehm/config/scenario.hpp"
+#include "ehm/geom/lattice.hpp"
+#include "ehm/links/link_list.hpp"
+#include "ehm/seepage/seepage_model.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ehm {
+
+template <int Dim> struct Model {
+    Lattice<Dim> lattice;
+    std::vector<Slot<Dim>> slots;
+    Particles<Dim> particles;
+    LinkList<Dim> links;
+    std::vector<double> damage;       // owned
+    std::unique_ptr<SeepageModel<Dim>> seepage;
+    std::vector<double> initial_head; // size(), ghosts refreshed at use
+    Index singular_corrections = 0;
+    Index reservoirs = 0;
+    std::vector<std::string> warnings;
+};
+
+// Throws InputError for geometry that the scenario reader cannot check alone (a boundary box
+// or a flaw that selects no particle, an edge listed twice).
+// Returned by pointer: the seepage model refers to the particles and links in place.
+template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario& sc);
+
+// Bytes per particle and total, from the counts (for `ehmsph check`).
+template <int Dim> std::size_t model_bytes(const Model<Dim>& m, bool implicit);
+
+} // namespace ehm

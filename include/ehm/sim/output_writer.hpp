@@ -1,0 +1,46 @@
+#pragma once
+// Everything a run writes to its output folder: scenario.resolved.toml, history.csv,
+// lines/<name>.csv, fields.pvd + fields/*.vtu, images/<field>_<step>.png and summary.json.
+// Every file is written whole and atomically (tmp + rename); CSVs are rewritten at each
+// output from rows kept in memory, so a killed run leaves complete files.
+#include "ehm/sim/line_sampler.hpp"
+#include "ehm/sim/seepage_run.hpp"
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace ehm {
+
+template <int Dim> class OutputWriter {
+public:
+    OutputWriter(const Scenario& sc, const Model<Dim>& model, std::filesystem::path folder);
+
+    void start();                           // creates folders, writes scenario.resolved.toml
+    void frame(SeepageRun<Dim>& run);       // one output time
+    void finish(const nlohmann::json& summary);
+
+    [[nodiscard]] const std::filesystem::path& folder() const { return folder_; }
+    [[nodiscard]] int frames() const { return static_cast<int>(pvd_.size()); }
+
+private:
+    void write_vtu(SeepageRun<Dim>& run, const std::string& file);
+    void write_images(SeepageRun<Dim>& run);
+    void write_lines(SeepageRun<Dim>& run);
+    void write_history(SeepageRun<Dim>& run);
+
+    const Scenario& sc_;
+    const Model<Dim>& model_;
+    std::filesystem::path folder_;
+    std::vector<LineSampler<Dim>> samplers_;
+    std::vector<std::string> line_rows_;
+    std::string history_;
+    struct Frame { double time; std::string file; };
+    std::vector<Frame> pvd_;
+};
+
+// Short human time: "0.1 d", "12 ms", "3.5 h".
+std::string human_time(double seconds);
+
+} // namespace ehm

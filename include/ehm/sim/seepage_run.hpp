@@ -1,0 +1,53 @@
+#pragma once
+// The seepage time stepper: explicit (forward Euler at a checked stable step), implicit
+// (backward Euler, optionally growing steps) or steady (one solve). Steps are shortened to
+// land exactly on requested times.
+#include "ehm/seepage/implicit_solver.hpp"
+#include "ehm/seepage/stable_step.hpp"
+#include "ehm/sim/model_setup.hpp"
+
+#include <memory>
+#include <optional>
+
+namespace ehm {
+
+template <int Dim> class SeepageRun {
+public:
+    // Validates the step against the stability limit (InputError at seepage.dt if above).
+    SeepageRun(const Scenario& sc, Model<Dim>& model);
+
+    // Advances by one step, not past `limit`. Returns the step taken.
+    double step(double limit);
+    // Solves the steady state (integration = "steady").
+    void solve_steady();
+
+    [[nodiscard]] double time() const { return time_; }
+    [[nodiscard]] long steps() const { return steps_; }
+    [[nodiscard]] std::span<double> head() { return head_; }
+    [[nodiscard]] std::span<const double> head() const { return head_; }
+    // Darcy velocity of the current head (computed on demand, ghosts included).
+    [[nodiscard]] std::span<const Vec<Dim>> darcy();
+    [[nodiscard]] double stable_dt() const { return stable_.dt; }
+    [[nodiscard]] double planned_dt() const { return dt_; }
+    [[nodiscard]] double smallest_dt() const { return dt_min_used_; }
+    [[nodiscard]] double largest_dt() const { return dt_max_used_; }
+    [[nodiscard]] long linear_iterations() const { return linear_iterations_; }
+    // Water stored relative to t = 0, sum S_i V_i (H_i - H_i(0)) over owned particles (m^3).
+    [[nodiscard]] double stored_water() const;
+
+private:
+    const Scenario& sc_;
+    Model<Dim>& model_;
+    StableStep stable_;
+    double dt_ = 0.0;
+    double time_ = 0.0;
+    long steps_ = 0;
+    double dt_min_used_ = 0.0, dt_max_used_ = 0.0;
+    long linear_iterations_ = 0;
+    std::vector<double> head_, rate_;
+    std::vector<Vec<Dim>> darcy_;
+    bool darcy_fresh_ = false;
+    std::unique_ptr<ImplicitSeepage<Dim>> implicit_;
+};
+
+} // namespace ehm

@@ -1,0 +1,323 @@
+#include "ehm/config/scenario.hpp"
+
+#include "ehm/config/document.hpp"
+#include "ehm/config/schema.hpp"
+#include "ehm/config/units.hpp"
+#include "ehm/core/types.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+namespace ehm {
+namespace {
+
+SourcePlace place_of(const toml::node& n) {
+    const auto& src = n.source();
+    return {src.path ? *src.path : std::string(), static_cast<int>(src.begin.line),
+            static_cast<int>(src.begin.column)};
+}
+
+// After validate_document() every value has the right type and unit, so these only convert.
+double si(const toml::node& n) {
+    if (auto i = n.as_integer()) return static_cast<double>(i->get());
+    if (auto f = n.as_floating_point()) return f->get();
+    return parse_quantity(n.as_string()->get())->si;
+}
+
+Point3 point(const toml::node& n) {
+    Point3 p{};
+    const auto& a = *n.as_array();
+    for (std::size_t k = 0; k < a.size() && k < 3; ++k) p[k] = si(*a.get(k));
+    return p;
+}
+
+const toml::node* at(const toml::table& t, std::string_view key) { return t.get(key); }
+
+double get_or(const toml::table& t, std::string_view key, double fallback) {
+    const auto* n = at(t, key);
+    return n ? si(*n) : fallback;
+}
+
+const toml::table& sub(const toml::table& t, std::string_view key) {
+    static const toml::table empty;
+    const auto* n = t.get(key);
+    return n && n->is_table() ? *n->as_table() : empty;
+}
+
+Edge parse_edge(std::string_view s) {
+    if (s == "left") return Edge::Left;
+    if (s == "right") return Edge::Right;
+    if (s == "bottom") return Edge::Bottom;
+    if (s == "top") return Edge::Top;
+    if (s == "front") return Edge::Front;
+    return Edge::Back;
+}
+
+void check_box_inside(const Scenario& sc, const Point3& lo, const Point3& hi, const toml::node& node,
+                      const std::string& key) {
+    const double tol = 1e-9 * sc.spacing;
+    for (int d = 0; d < sc.dimension; ++d) {
+        if (lo[d] >= hi[d])
+            throw InputError(place_of(node), fmt::format("key '{}': lower corner must be below the upper corner on axis {}", key, d));
+        if (lo[d] < sc.box_lo[d] - tol || hi[d] > sc.box_hi[d] + tol)
+            throw InputError(place_of(node), fmt::format("key '{}': the region [{}, {}] m on axis {} lies outside the sample [{}, {}] m",
+                                                         key, lo[d], hi[d], d, sc.box_lo[d], sc.box_hi[d]));
+    }
+}
+
+void check_point_inside(const Scenario& sc, const Point3& p, const toml::node& node, const std::string& key) {
+    const double tol = 1e-9 * sc.spacing;
+    for (int d = 0; d < sc.dimension; ++d)
+        if (p[d] < sc.box_lo[d] - tol || p[d] > sc.box_hi[d] + tol)
+            throw InputError(place_of(node), fmt::format("key '{}': the point lies outside the sample on axis {} ({} m not in [{}, {}] m)",
+                                                         key, d, p[d], sc.box_lo[d], sc.box_hi[d]));
+}
+
+void read_domain(Scenario& sc, const toml::table& doc) {
+    const auto& dom = sub(doc, "domain");
+    const auto& box = *dom.get("box")->as_array();
+    sc.box_lo = point(*box.get(0));
+    sc.box_hi = point(*box.get(1));
+    sc.spacing = si(*dom.get("spacing"));
+    sc.horizon = get_or(dom, "horizon", 3.015);
+    for (int d = 0; d < sc.dimension; ++d)
+        if (sc.box_hi[d] - sc.box_lo[d] < sc.spacing)
+            throw InputError(place_of(*dom.get("box")),
+                             fmt::format("key 'domain.box': the sample is thinner than one spacing on axis {} (empty domain)", d));
+    if (sc.horizon <= 1.0)
+        throw InputError(place_of(*dom.get("horizon")),
+                         fmt::format("key 'domain.horizon': must exceed 1 spacing (got {}); 3.015 is the paper's value", sc.horizon));
+    if (sc.horizon > 10.0)
+        throw InputError(place_of(*dom.get("horizon")),
+                         fmt::format("key 'domain.horizon': {} spacings is more than the supported 10", sc.horizon));
+}
+
+void read_hydraulics(Scenario& sc, const toml::table& doc) {
+    const auto& hy = sub(doc, "hydraulics");
+    auto& h = sc.hydraulics;
+    h.rock_compressibility = get_or(hy, "rock_compressibility", 2.1e-10);
+    h.water_compressibility = get_or(hy, "water_compressibility", 4.76e-10);
+    h.porosity = get_or(hy, "porosity", 0.05);
+    h.initial_pressure = get_or(hy, "initial_pressure", 0.0);
+    h.aperture = get_or(hy, "aperture", 2.5e-5);
+    h.viscosity = get_or(hy, "viscosity", 1e-3);
+
+    const auto* storage = hy.get("specific_storage");
+    if (storage && !(storage->is_string() && storage->as_string()->get() == "auto")) {
+        h.specific_storage = si(*storage);
+    } else {
+        h.specific_storage = water_unit_weight * (h.rock_compressibility + h.porosity * h.water_compressibility);
+        if (h.specific_storage <= 0)
+            throw InputError(place_of(storage ? *storage : static_cast<const toml::node&>(hy)),
+                             "key 'hydraulics.specific_storage': \"auto\" gives S = 0; give compressibilities or a value");
+    }
+    const auto* perm = hy.get("permeability");
+    if (perm->is_string() && perm->as_string()->get() == "auto") {
+        // Eq 5: kappa_s = gamma_w lambda b0^3 / (24 eta)
+        const double lambda = get_or(hy, "flaw_density", 0.0);
+        h.permeability = water_unit_weight * lambda * std::pow(h.aperture, 3) / (24.0 * h.viscosity);
+        if (h.permeability <= 0)
+            throw InputError(place_of(*perm), "key 'hydraulics.permeability': \"auto\" needs flaw_density > 0 and aperture > 0");
+    } else {
+        h.permeability = si(*perm);
+    }
+    if (const auto* th = hy.get("damage_thresholds")) {
+        const auto& a = *th->as_array();
+        if (a.size() != 2 || si(*a.get(0)) < 0 || si(*a.get(1)) <= si(*a.get(0)) || si(*a.get(1)) > 1)
+            throw InputError(place_of(*th), "key 'hydraulics.damage_thresholds': expected [c1, c2] with 0 <= c1 < c2 <= 1");
+        h.c1 = si(*a.get(0));
+        h.c2 = si(*a.get(1));
+    }
+    if (const auto* bs = hy.get("boundaries")) {
+        const auto& arr = *bs->as_array();
+        for (std::size_t k = 0; k < arr.size(); ++k) {
+            const auto& b = *arr.get(k)->as_table();
+            const auto& where = *b.get("where")->as_table();
+            const std::string key = fmt::format("hydraulics.boundaries.{}.where", k);
+            PressureBoundary pb;
+            pb.place = place_of(b);
+            pb.pressure = si(*b.get("pressure"));
+            const bool has_box = where.contains("box"), has_edge = where.contains("edge");
+            if (has_box == has_edge)
+                throw InputError(place_of(where), fmt::format("key '{}': give exactly one of 'box' or 'edge'", key));
+            if (has_edge) {
+                pb.is_edge = true;
+                const auto name = where.get("edge")->as_string()->get();
+                pb.edge = parse_edge(name);
+                if (sc.dimension == 2 && (pb.edge == Edge::Front || pb.edge == Edge::Back))
+                    throw InputError(place_of(*where.get("edge")), fmt::format("key '{}.edge': '{}' exists only in 3D", key, name));
+            } else {
+                const auto& box = *where.get("box")->as_array();
+                pb.box_lo = point(*box.get(0));
+                pb.box_hi = point(*box.get(1));
+                check_box_inside(sc, pb.box_lo, pb.box_hi, *where.get("box"), key + ".box");
+            }
+            h.boundaries.push_back(pb);
+        }
+    }
+}
+
+void read_flaws(Scenario& sc, const toml::table& doc) {
+    const auto* fs = doc.get("flaws");
+    if (!fs) return;
+    const auto& arr = *fs->as_array();
+    for (std::size_t k = 0; k < arr.size(); ++k) {
+        const auto& f = *arr.get(k)->as_table();
+        FlawSpec flaw;
+        flaw.place = place_of(f);
+        flaw.center = point(*f.get("center"));
+        flaw.length = si(*f.get("length"));
+        flaw.width = get_or(f, "width", 0.0);
+        flaw.angle = get_or(f, "angle", 0.0);
+        if (const auto* d = f.get("depth")) {
+            if (sc.dimension == 2)
+                throw InputError(place_of(*d), fmt::format("key 'flaws.{}.depth': only for dimension = 3", k));
+            flaw.depth = si(*d);
+        }
+        if (const auto* wp = f.get("water_pressure")) flaw.water_pressure = si(*wp);
+        check_point_inside(sc, flaw.center, *f.get("center"), fmt::format("flaws.{}.center", k));
+        sc.flaws.push_back(flaw);
+    }
+}
+
+void read_seepage_and_time(Scenario& sc, const toml::table& doc) {
+    const auto& sp = sub(doc, "seepage");
+    if (const auto* s = sp.get("scheme"))
+        sc.seepage.scheme = s->as_string()->get() == "brookshaw" ? SeepageScheme::Brookshaw : SeepageScheme::Paper;
+    if (const auto* s = sp.get("integration")) {
+        const auto& v = s->as_string()->get();
+        sc.seepage.integration = v == "implicit" ? Integration::Implicit
+                                 : v == "steady" ? Integration::Steady : Integration::Explicit;
+    }
+    if (const auto* dt = sp.get("dt")) {
+        sc.seepage.dt = si(*dt);
+        sc.seepage.dt_place = place_of(*dt);
+    }
+    sc.seepage.dt_growth = get_or(sp, "dt_growth", 1.0);
+    if (sc.seepage.dt_growth < 1.0)
+        throw InputError(place_of(*sp.get("dt_growth")), "key 'seepage.dt_growth': must be >= 1");
+    if (const auto* m = sp.get("dt_max")) sc.seepage.dt_max = si(*m);
+    sc.seepage.tolerance = get_or(sp, "tolerance", 1e-10);
+    if (sc.seepage.integration == Integration::Implicit && !sc.seepage.dt)
+        throw InputError(place_of(sp.empty() ? static_cast<const toml::node&>(doc) : sp),
+                         "key 'seepage.dt': required with integration = \"implicit\"");
+
+    const auto& tm = sub(doc, "time");
+    if (const auto* e = tm.get("end_time")) sc.end_time = si(*e);
+    if (const auto* s = tm.get("steps")) sc.steps = s->as_integer()->get();
+    if (sc.end_time && sc.steps)
+        throw InputError(place_of(tm), "table 'time': give end_time or steps, not both");
+    if (!sc.end_time && !sc.steps && sc.seepage.integration != Integration::Steady)
+        throw InputError(place_of(tm.empty() ? static_cast<const toml::node&>(doc) : tm),
+                         "missing key 'time.end_time' or 'time.steps'");
+}
+
+void read_output(Scenario& sc, const toml::table& doc) {
+    const auto& out = sub(doc, "output");
+    if (const auto* t = out.get("times")) {
+        for (auto& e : *t->as_array()) {
+            const double v = si(e);
+            if (v <= 0) throw InputError(place_of(e), "key 'output.times': times must be > 0");
+            if (sc.end_time && v > *sc.end_time * (1 + 1e-12))
+                throw InputError(place_of(e), fmt::format("key 'output.times': {} s is after time.end_time = {} s", v, *sc.end_time));
+            if (!sc.output.times.empty() && v <= sc.output.times.back())
+                throw InputError(place_of(e), "key 'output.times': times must increase");
+            sc.output.times.push_back(v);
+        }
+    }
+    if (const auto* e = out.get("every")) {
+        if (e->is_integer()) sc.output.every_steps = e->as_integer()->get();
+        else sc.output.every_time = si(*e);
+    }
+    sc.output.fields = {"pressure", "darcy_velocity", "damage"};
+    if (const auto* f = out.get("fields")) {
+        sc.output.fields.clear();
+        for (auto& e : *f->as_array()) sc.output.fields.push_back(e.as_string()->get());
+    }
+    if (const auto* im = out.get("images")) sc.output.images = im->as_boolean()->get();
+    if (const auto* ls = out.get("lines")) {
+        const auto& arr = *ls->as_array();
+        for (std::size_t k = 0; k < arr.size(); ++k) {
+            const auto& l = *arr.get(k)->as_table();
+            LineSpec line;
+            line.name = l.get("name")->as_string()->get();
+            if (line.name.empty() || line.name.find_first_of("/\\. ") != std::string::npos)
+                throw InputError(place_of(*l.get("name")), fmt::format("key 'output.lines.{}.name': use letters, digits, '-' or '_'", k));
+            line.from = point(*l.get("from"));
+            line.to = point(*l.get("to"));
+            check_point_inside(sc, line.from, *l.get("from"), fmt::format("output.lines.{}.from", k));
+            check_point_inside(sc, line.to, *l.get("to"), fmt::format("output.lines.{}.to", k));
+            if (const auto* p = l.get("points")) {
+                line.points = static_cast<int>(p->as_integer()->get());
+                if (line.points < 2) throw InputError(place_of(*p), fmt::format("key 'output.lines.{}.points': need at least 2", k));
+            }
+            sc.output.lines.push_back(line);
+        }
+    }
+}
+
+} // namespace
+
+int edge_axis(Edge e, int dimension) {
+    switch (e) {
+    case Edge::Left: case Edge::Right: return 0;
+    case Edge::Front: case Edge::Back: return 1;
+    case Edge::Bottom: case Edge::Top: return dimension == 3 ? 2 : 1;
+    }
+    return 0;
+}
+bool edge_is_high(Edge e) { return e == Edge::Right || e == Edge::Top || e == Edge::Back; }
+
+double damaged_permeability(const Scenario::Hydraulics& h) {
+    return water_unit_weight * h.aperture * h.aperture / (12.0 * h.viscosity);
+}
+
+Scenario read_scenario(const toml::table& doc, const std::string& source) {
+    Scenario sc;
+    sc.source = source;
+    int dimension = 2;
+    if (const auto* d = doc.get("dimension")) {
+        if (!d->is_integer() || (d->as_integer()->get() != 2 && d->as_integer()->get() != 3))
+            throw InputError(place_of(*d), "key 'dimension': must be 2 or 3");
+        dimension = static_cast<int>(d->as_integer()->get());
+    }
+    validate_document(doc, dimension);
+    sc.dimension = dimension;
+    sc.name = doc.get("name")->as_string()->get();
+    if (sc.name.empty() || sc.name.find_first_of("/\\") != std::string::npos || sc.name == "." || sc.name == "..")
+        throw InputError(place_of(*doc.get("name")), "key 'name': must be a non-empty name without '/' (it names the output folder)");
+    if (const auto* s = doc.get("seed")) sc.seed = static_cast<unsigned long>(s->as_integer()->get());
+    read_domain(sc, doc);
+    read_hydraulics(sc, doc);
+    read_flaws(sc, doc);
+    read_seepage_and_time(sc, doc);
+    read_output(sc, doc);
+
+    sc.resolved = resolved_document(doc);
+    if (auto* hy = sc.resolved.get("hydraulics")->as_table()) {
+        hy->insert_or_assign("specific_storage", sc.hydraulics.specific_storage);
+        hy->insert_or_assign("permeability", sc.hydraulics.permeability);
+    }
+    return sc;
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+    auto doc = load_document(path);
+    for (const auto& o : overrides) apply_override(doc, o);
+    try {
+        return read_scenario(doc, path);
+    } catch (const InputError& e) {
+        // toml++ does not keep the source of a copied node, so an overridden value has no
+        // place: name the --set whose key the message is about.
+        if (!e.place().file.empty()) throw;
+        const std::string message = e.what();
+        for (const auto& o : overrides) {
+            const auto key = o.substr(0, o.find('='));
+            if (message.find("'" + key) != std::string::npos || overrides.size() == 1)
+                throw InputError({"--set " + o, 0, 0}, message);
+        }
+        throw InputError({path, 0, 0}, message);
+    }
+}
+
+} // namespace ehm

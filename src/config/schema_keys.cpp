@@ -1,0 +1,74 @@
+// The declaration of every scenario key. Keep this the only list: docs/scenario.md is
+// generated from it (`ehmsph schema`), and a test checks the two agree.
+#include "ehm/config/schema.hpp"
+
+namespace ehm {
+namespace {
+
+using K = KeyKind;
+using R = Range;
+
+constexpr KeySpec keys[] = {
+    {"name", K::String, "", "", "Scenario name; the default output folder is out/<name>.", true},
+    {"dimension", K::Integer, "", "2", "2 or 3.", false, R::Positive, "2|3"},
+    {"seed", K::Integer, "", "1", "Seed of the scenario's random generator.", false, R::NonNegative},
+
+    {"domain", K::Table, "", "", "The sample: a box filled with a square (cubic) lattice.", true},
+    {"domain.box", K::Box, "m", "", "Lower and upper corners of the sample.", true},
+    {"domain.spacing", K::Quantity, "m", "", "Lattice spacing dx; particle centres at lo + (i + 1/2) dx.", true, R::Positive},
+    {"domain.horizon", K::Number, "", "3.015", "Kernel support radius delta, in spacings (> 1).", false, R::Positive},
+
+    {"hydraulics", K::Table, "", "", "Pore water and its flow through the links (paper section 2).", true},
+    {"hydraulics.permeability", K::QuantityAuto, "m/s", "", "Intact (storage-domain) permeability kappa_s; \"auto\" = Eq 5 from flaw_density and aperture.", true, R::NonNegative},
+    {"hydraulics.flaw_density", K::Quantity, "1/m", "0", "lambda of Eq 5: natural fractures per unit length, used when permeability = \"auto\".", false, R::NonNegative},
+    {"hydraulics.specific_storage", K::QuantityAuto, "1/m", "\"auto\"", "S; \"auto\" = rho_w g (alpha + n beta) (Eq 1).", false, R::Positive},
+    {"hydraulics.rock_compressibility", K::Quantity, "1/Pa", "2.1e-10", "alpha in S = rho_w g (alpha + n beta).", false, R::NonNegative},
+    {"hydraulics.water_compressibility", K::Quantity, "1/Pa", "4.76e-10", "beta in S = rho_w g (alpha + n beta).", false, R::NonNegative},
+    {"hydraulics.porosity", K::Number, "", "0.05", "n, the porosity.", false, R::Fraction},
+    {"hydraulics.initial_pressure", K::Quantity, "Pa", "0", "Pore pressure everywhere at t = 0 (reservoirs excepted).", false},
+    {"hydraulics.aperture", K::Quantity, "m", "2.5e-5", "b0, the crack aperture giving the damaged-domain permeability kappa_d = rho_w g b0^2 / (12 eta) (Eq 5).", false, R::NonNegative},
+    {"hydraulics.viscosity", K::Quantity, "Pa*s", "1e-3", "eta, dynamic viscosity of water.", false, R::Positive},
+    {"hydraulics.damage_thresholds", K::NumberList, "", "[0.0, 0.5]", "c1, c2 of Eq 6: psi_d = (D - c1)/(c2 - c1), clamped to [0, 1].", false},
+    {"hydraulics.boundaries", K::TableArray, "", "", "Fixed-pressure boundaries; edges not listed are no-flow walls (mirror ghosts)."},
+    {"hydraulics.boundaries[].where", K::Table, "", "", "Where: { box = [[..],[..]] } (particles inside are held) or { edge = \"left\" } (the edge line is held).", true},
+    {"hydraulics.boundaries[].where.box", K::Box, "m", "", "Particles whose centres lie in this box are fixed-pressure reservoirs."},
+    {"hydraulics.boundaries[].where.edge", K::String, "", "", "A sample edge held at the pressure (antisymmetric mirror ghosts).", false, R::Any, "left|right|bottom|top|front|back"},
+    {"hydraulics.boundaries[].pressure", K::Quantity, "Pa", "", "The held pore pressure.", true},
+
+    {"flaws", K::TableArray, "", "", "Pre-existing flaws: inclined slots (paper 2.3, 4.2)."},
+    {"flaws[].center", K::Point, "m", "", "Centre of the slot.", true},
+    {"flaws[].length", K::Quantity, "m", "", "Length along the flaw plane.", true, R::Positive},
+    {"flaws[].width", K::Quantity, "m", "0", "Opening; 0 = a cut line that only cuts the links crossing it.", false, R::NonNegative},
+    {"flaws[].angle", K::Quantity, "rad", "0", "Inclination from the x axis, counter-clockwise (in the x-z plane in 3D).", false},
+    {"flaws[].depth", K::Quantity, "m", "", "3D only: extent along y (default: through the sample).", false, R::Positive},
+    {"flaws[].water_pressure", K::Quantity, "Pa", "", "If given, the slot's particles are water reservoirs held at this pressure; otherwise the slot is empty.", false},
+
+    {"seepage", K::Table, "", "", "The seepage solver."},
+    {"seepage.scheme", K::String, "", "\"paper\"", "paper = two-pass Eq 4/9 (gradient of Darcy velocity); brookshaw = single-pass Laplacian.", false, R::Any, "paper|brookshaw"},
+    {"seepage.integration", K::String, "", "\"explicit\"", "explicit (forward Euler), implicit (backward Euler) or steady (one solve of the steady state).", false, R::Any, "explicit|implicit|steady"},
+    {"seepage.dt", K::Quantity, "s", "", "Seepage step. Explicit: default 0.9 x the stable step, larger is refused. Implicit: required.", false, R::Positive},
+    {"seepage.dt_growth", K::Number, "", "1.0", "Implicit only: each step is this factor longer than the last (>= 1), up to dt_max.", false, R::Positive},
+    {"seepage.dt_max", K::Quantity, "s", "", "Implicit only: the longest step when dt_growth > 1 (default: no limit).", false, R::Positive},
+    {"seepage.tolerance", K::Number, "", "1e-10", "Implicit and steady: relative residual of the linear solve.", false, R::Positive},
+
+    {"time", K::Table, "", "", "Simulated time: give end_time or steps."},
+    {"time.end_time", K::Quantity, "s", "", "Simulated time to reach.", false, R::Positive},
+    {"time.steps", K::Integer, "", "", "Number of steps to take.", false, R::Positive},
+
+    {"output", K::Table, "", "", "What the run writes to its output folder."},
+    {"output.times", K::QuantityList, "s", "", "Output at these simulated times (steps are shortened to land on them)."},
+    {"output.every", K::StepsOrTime, "", "", "Output every N steps (integer) or every interval of time (quantity)."},
+    {"output.fields", K::StringList, "", "[\"pressure\", \"darcy_velocity\", \"damage\"]", "Fields in the VTU files and images.", false, R::Any, "pressure|head|darcy_velocity|damage|permeability"},
+    {"output.images", K::Boolean, "", "true", "Write images/<field>_<step>.png colour maps."},
+    {"output.lines", K::TableArray, "", "", "Sampling lines, written to lines/<name>.csv."},
+    {"output.lines[].name", K::String, "", "", "File name of the line.", true},
+    {"output.lines[].from", K::Point, "m", "", "Start point.", true},
+    {"output.lines[].to", K::Point, "m", "", "End point.", true},
+    {"output.lines[].points", K::Integer, "", "101", "Number of sample points, ends included (>= 2).", false, R::Positive},
+};
+
+} // namespace
+
+std::span<const KeySpec> scenario_keys() { return keys; }
+
+} // namespace ehm

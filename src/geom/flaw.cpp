@@ -1,0 +1,78 @@
+#include "ehm/geom/flaw.hpp"
+
+#include <cmath>
+
+namespace ehm {
+
+template <int Dim> bool Slot<Dim>::contains(const Vec<Dim>& x) const {
+    const Vec<Dim> s = axes.transpose() * (x - center);
+    const double eps = 1e-12 * half[0];
+    for (int k = 0; k < Dim; ++k) {
+        if (k == 1) {
+            if (!(std::abs(s[k]) < half[k] - eps)) return false; // strict: width 0 is empty
+        } else if (std::abs(s[k]) > half[k] + eps) {
+            return false;
+        }
+    }
+    return true;
+}
+
+template <int Dim> bool Slot<Dim>::crosses(const Vec<Dim>& a, const Vec<Dim>& b) const {
+    // Liang-Barsky clipping of the segment against the slabs |s_k| <= half_k.
+    const Vec<Dim> p = axes.transpose() * (a - center);
+    const Vec<Dim> d = axes.transpose() * (b - a);
+    double t0 = 0.0, t1 = 1.0;
+    for (int k = 0; k < Dim; ++k) {
+        if (std::abs(d[k]) < 1e-300) {
+            if (std::abs(p[k]) > half[k]) return false;
+            if (k == 1 && half[k] == 0.0) return false; // parallel to a cut line: no crossing
+            continue;
+        }
+        double ta = (-half[k] - p[k]) / d[k];
+        double tb = (half[k] - p[k]) / d[k];
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        if (t0 > t1) return false;
+    }
+    return true;
+}
+
+template <int Dim> Slot<Dim> Slot<Dim>::mirrored(int axis, double wall) const {
+    Slot out = *this;
+    out.center[axis] = 2.0 * wall - center[axis];
+    out.axes.row(axis) *= -1.0;
+    return out;
+}
+
+template <int Dim> Slot<Dim> make_slot(const FlawSpec& f, const Box<Dim>& sample) {
+    Slot<Dim> s;
+    for (int d = 0; d < Dim; ++d) s.center[d] = f.center[d];
+    const double c = std::cos(f.angle), n = std::sin(f.angle);
+    s.axes.setZero();
+    s.half.setZero();
+    // The flaw plane lies in x-y (2D) or x-z (3D, z vertical); in 3D it extends along y.
+    const int up = Dim == 3 ? 2 : 1;
+    s.axes(0, 0) = c;
+    s.axes(up, 0) = n;
+    s.axes(0, 1) = -n;
+    s.axes(up, 1) = c;
+    s.half[0] = 0.5 * f.length;
+    s.half[1] = 0.5 * f.width;
+    if constexpr (Dim == 3) {
+        s.axes(1, 2) = 1.0;
+        s.half[2] = f.depth ? 0.5 * *f.depth : sample.size()[1]; // through the sample
+    }
+    if (f.water_pressure) {
+        s.has_water = true;
+        s.head = *f.water_pressure / water_unit_weight;
+    }
+    return s;
+}
+
+template struct Slot<2>;
+template struct Slot<3>;
+template Slot<2> make_slot(const FlawSpec&, const Box<2>&);
+template Slot<3> make_slot(const FlawSpec&, const Box<3>&);
+
+} // namespace ehm

@@ -1,0 +1,143 @@
+#include "ehm/links/link_list.hpp"
+
+#include "ehm/links/cell_list.hpp"
+#include "ehm/links/kernel.hpp"
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+
+namespace ehm {
+namespace {
+
+// The slots as seen from a ghost: mirrored across every wall the ghost was reflected over,
+// and across every subset of them (a link to a corner ghost can cross either image).
+template <int Dim>
+bool link_is_cut(const std::vector<Slot<Dim>>& slots, const Vec<Dim>& a, const Vec<Dim>& b,
+                 std::uint8_t flip, const Box<Dim>& walls) {
+    for (const auto& slot : slots) {
+        for (unsigned subset = 0; subset < (1u << Dim); ++subset) {
+            if ((subset & ~flip) != 0) continue;
+            Slot<Dim> s = slot;
+            for (int d = 0; d < Dim; ++d) {
+                if (!(subset & (1u << d))) continue;
+                // The ghost lies beyond the wall nearer to it.
+                const double wall = b[d] < walls.lo[d] ? walls.lo[d] : walls.hi[d];
+                s = s.mirrored(d, wall);
+            }
+            if (!s.crosses(a, b)) continue;
+            if (s.has_water && s.contains(a) && s.contains(b)) continue; // inside one reservoir
+            return true;
+        }
+    }
+    return false;
+}
+
+} // namespace
+
+template <int Dim>
+LinkList<Dim> build_links(const Particles<Dim>& p, double radius, const std::vector<Slot<Dim>>& slots,
+                          const Box<Dim>& walls) {
+    const CellList<Dim> cells(p.position, radius);
+    const CubicSpline<Dim> kernel(radius);
+    LinkList<Dim> links;
+    links.offset.assign(static_cast<std::size_t>(p.owned) + 1, 0);
+    // Two passes: count, then fill, each in parallel over particles (gather form).
+    std::vector<LinkIndex> count(static_cast<std::size_t>(p.owned));
+#pragma omp parallel for schedule(dynamic, 256)
+    for (Index i = 0; i < p.owned; ++i) {
+        LinkIndex n = 0;
+        cells.for_each_near(p.position[i], [&](Index j, double) { n += (j != i); });
+        count[i] = n;
+    }
+    for (Index i = 0; i < p.owned; ++i) links.offset[i + 1] = links.offset[i] + count[i];
+    const auto total = static_cast<std::size_t>(links.offset[p.owned]);
+    links.partner.resize(total);
+    links.reverse.assign(total, -1);
+    links.r0.resize(total);
+    links.w.resize(total);
+    links.dwdr.resize(total);
+    links.grad.resize(total);
+    links.factor.assign(total, 1.0);
+#pragma omp parallel for schedule(dynamic, 256)
+    for (Index i = 0; i < p.owned; ++i) {
+        LinkIndex k = links.offset[i];
+        cells.for_each_near(p.position[i], [&](Index j, double r) {
+            if (j == i) return;
+            links.partner[k] = static_cast<std::int32_t>(j);
+            links.r0[k] = p.position[j] - p.position[i];
+            links.w[k] = kernel.value(r);
+            links.dwdr[k] = kernel.derivative(r);
+            const std::uint8_t flip = j >= p.owned ? p.ghost[j - p.owned].flip : 0;
+            if (!slots.empty() && link_is_cut(slots, p.position[i], p.position[j], flip, walls))
+                links.factor[k] = 0.0;
+            ++k;
+        });
+    }
+    // Reverse links: partners are sorted, so j's link to i is found by binary search.
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < p.owned; ++i) {
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const Index j = links.partner[k];
+            if (j >= p.owned) continue;
+            const auto first = links.partner.begin() + links.offset[j];
+            const auto last = links.partner.begin() + links.offset[j + 1];
+            const auto it = std::lower_bound(first, last, static_cast<std::int32_t>(i));
+            links.reverse[k] = it - links.partner.begin();
+        }
+    }
+    return links;
+}
+
+template <int Dim> Index correct_gradients(const Particles<Dim>& p, LinkList<Dim>& links) {
+    Index singular = 0;
+#pragma omp parallel for schedule(static) reduction(+ : singular)
+    for (Index i = 0; i < p.owned; ++i) {
+        Mat<Dim> m = Mat<Dim>::Zero();
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const double r = links.r0[k].norm();
+            const Vec<Dim> g = -links.dwdr[k] / r * links.r0[k]; // grad_i W(X_i - X_j)
+            m += p.volume[links.partner[k]] * g * links.r0[k].transpose();
+        }
+        Eigen::JacobiSVD<Mat<Dim>> svd(m);
+        const auto sv = svd.singularValues();
+        Mat<Dim> b;
+        if (sv[0] > 0 && sv[Dim - 1] > 1e-6 * sv[0]) {
+            b = m.inverse();
+        } else {
+            ++singular;
+            const double tr = m.trace();
+            b = tr > 0 ? Mat<Dim>(Mat<Dim>::Identity() * (Dim / tr)) : Mat<Dim>(Mat<Dim>::Zero());
+        }
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const double r = links.r0[k].norm();
+            links.grad[k] = b * (-links.dwdr[k] / r * links.r0[k]);
+        }
+    }
+    return singular;
+}
+
+template <int Dim>
+void link_damage(const Particles<Dim>& p, const LinkList<Dim>& links, std::span<double> damage) {
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < p.owned; ++i) {
+        double all = 0.0, intact = 0.0;
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const double v = p.volume[links.partner[k]];
+            all += v;
+            intact += links.factor[k] * v;
+        }
+        damage[i] = all > 0 ? 1.0 - intact / all : 0.0;
+    }
+}
+
+#define EHM_INSTANTIATE(D)                                                                          \
+    template LinkList<D> build_links(const Particles<D>&, double, const std::vector<Slot<D>>&,       \
+                                     const Box<D>&);                                                \
+    template Index correct_gradients(const Particles<D>&, LinkList<D>&);                            \
+    template void link_damage(const Particles<D>&, const LinkList<D>&, std::span<double>);
+EHM_INSTANTIATE(2)
+EHM_INSTANTIATE(3)
+#undef EHM_INSTANTIATE
+
+} // namespace ehm

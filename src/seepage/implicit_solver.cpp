@@ -1,0 +1,204 @@
+#include "ehm/seepage/implicit_solver.hpp"
+
+#include "ehm/core/error.hpp"
+
+#include <fmt/format.h>
+
+namespace ehm {
+namespace {
+
+// Accumulates one sparse row: values by column, with the list of touched columns.
+struct RowAccumulator {
+    std::vector<double> value;
+    std::vector<unsigned char> used;
+    std::vector<std::int64_t> touched;
+
+    explicit RowAccumulator(Index n) : value(n, 0.0), used(n, 0) {}
+    void add(Index col, double v) {
+        if (!used[col]) used[col] = 1, touched.push_back(col);
+        value[col] += v;
+    }
+    template <class Emit> void flush(Emit&& emit) {
+        std::sort(touched.begin(), touched.end());
+        for (auto c : touched) emit(c, value[c]), value[c] = 0.0, used[c] = 0;
+        touched.clear();
+    }
+};
+
+// The owned column a partner's head stands on, with its sign and offset.
+struct Source {
+    Index col;
+    double sign;
+    double offset;
+    std::uint8_t flip;
+};
+template <int Dim> Source source_of(const Particles<Dim>& p, Index j) {
+    if (j < p.owned) return {j, 1.0, 0.0, 0};
+    const auto& g = p.ghost[j - p.owned];
+    return {g.source, g.sign, g.offset, g.flip};
+}
+
+// v_k as a linear function of owned heads: v_k = sum coef H_col + constant (paper pass 1).
+template <int Dim> struct DarcyRows {
+    std::vector<LinkIndex> offset;
+    std::vector<Index> col;
+    std::vector<Vec<Dim>> coef;
+    std::vector<Vec<Dim>> constant;
+};
+
+template <int Dim> DarcyRows<Dim> darcy_rows(const SeepageModel<Dim>& m) {
+    const auto& p = m.particles();
+    const auto& L = m.links();
+    const auto& kappa = m.permeability();
+    DarcyRows<Dim> d;
+    d.offset.assign(p.owned + 1, 0);
+    for (Index i = 0; i < p.owned; ++i) d.offset[i + 1] = d.offset[i] + (L.offset[i + 1] - L.offset[i]) + 1;
+    d.col.resize(d.offset[p.owned]);
+    d.coef.resize(d.offset[p.owned]);
+    d.constant.assign(p.owned, Vec<Dim>::Zero());
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < p.owned; ++i) {
+        LinkIndex out = d.offset[i];
+        Vec<Dim> self = Vec<Dim>::Zero();
+        for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+            const Index j = L.partner[k];
+            const Vec<Dim> c = 0.5 * (kappa[i] + kappa[j]) * p.volume[j] * L.grad[k];
+            const Source s = source_of(p, j);
+            self += c;
+            d.col[out] = s.col;
+            d.coef[out++] = -s.sign * c;
+            d.constant[i] -= s.offset * c;
+        }
+        d.col[out] = i;
+        d.coef[out] = self;
+    }
+    return d;
+}
+
+template <int Dim> Vec<Dim> reflect(Vec<Dim> v, std::uint8_t flip) {
+    for (int d = 0; d < Dim; ++d)
+        if (flip & (1u << d)) v[d] = -v[d];
+    return v;
+}
+
+} // namespace
+
+template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim>& m) {
+    const auto& p = m.particles();
+    const auto& L = m.links();
+    const auto& kappa = m.permeability();
+    const Index n = p.owned;
+    AffineOperator<Dim> op;
+    op.shift = Eigen::VectorXd::Zero(n);
+    std::vector<std::int64_t> row_start(n + 1, 0), cols;
+    std::vector<double> vals;
+    RowAccumulator acc(n);
+    DarcyRows<Dim> darcy;
+    if (m.scheme() == SeepageScheme::Paper) darcy = darcy_rows(m);
+
+    for (Index i = 0; i < n; ++i) {
+        acc.add(i, 0.0); // keep the diagonal in the pattern
+        if (!m.fixed()[i]) {
+            const double inv_s = 1.0 / m.storage()[i];
+            if (m.scheme() == SeepageScheme::Paper) {
+                // rate_i = (1/S_i) [ a_i . v_i - sum_j V_j grad_ij . v_j ], v_ghost = s R v_source
+                auto add_velocity = [&](Index k, const Vec<Dim>& w) {
+                    for (LinkIndex e = darcy.offset[k]; e < darcy.offset[k + 1]; ++e)
+                        acc.add(darcy.col[e], inv_s * w.dot(darcy.coef[e]));
+                    op.shift[i] += inv_s * w.dot(darcy.constant[k]);
+                };
+                Vec<Dim> a = Vec<Dim>::Zero();
+                for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+                    const Index j = L.partner[k];
+                    const Vec<Dim> g = p.volume[j] * L.grad[k];
+                    a += g;
+                    const Source s = source_of(p, j);
+                    add_velocity(s.col, -s.sign * reflect<Dim>(g, s.flip));
+                }
+                add_velocity(i, a);
+            } else {
+                for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+                    const Index j = L.partner[k];
+                    const double c = inv_s * 2.0 * 0.5 * (kappa[i] + kappa[j]) * p.volume[j] *
+                                     L.dwdr[k] / L.r0[k].norm();
+                    const Source s = source_of(p, j);
+                    acc.add(i, c);
+                    acc.add(s.col, -c * s.sign);
+                    op.shift[i] -= c * s.offset;
+                }
+            }
+        }
+        acc.flush([&](std::int64_t c, double v) { cols.push_back(c), vals.push_back(v); });
+        row_start[i + 1] = static_cast<std::int64_t>(cols.size());
+    }
+    op.matrix.resize(n, n);
+    op.matrix.resizeNonZeros(static_cast<Eigen::Index>(vals.size()));
+    std::copy(row_start.begin(), row_start.end(), op.matrix.outerIndexPtr());
+    std::copy(cols.begin(), cols.end(), op.matrix.innerIndexPtr());
+    std::copy(vals.begin(), vals.end(), op.matrix.valuePtr());
+    return op;
+}
+
+template <int Dim>
+ImplicitSeepage<Dim>::ImplicitSeepage(const SeepageModel<Dim>& model, double tolerance)
+    : model_(model), op_(assemble_operator(model)), tolerance_(tolerance), system_(op_.matrix) {}
+
+template <int Dim>
+SolveReport ImplicitSeepage<Dim>::solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
+                                        std::span<double> head) {
+    Eigen::BiCGSTAB<SparseMatrix, Eigen::DiagonalPreconditioner<double>> solver;
+    solver.setTolerance(tolerance_);
+    solver.setMaxIterations(20000);
+    solver.compute(system_);
+    const Index n = model_.particles().owned;
+    Eigen::Map<Eigen::VectorXd> x(head.data(), n);
+    const Eigen::VectorXd sol = solver.solveWithGuess(rhs, guess);
+    if (solver.info() != Eigen::Success || !sol.allFinite())
+        throw RunError(fmt::format("seepage: linear solve did not converge ({} iterations, residual {:.3g})",
+                                   solver.iterations(), solver.error()));
+    x = sol;
+    return {static_cast<int>(solver.iterations()), solver.error()};
+}
+
+template <int Dim> SolveReport ImplicitSeepage<Dim>::step(std::span<double> head, double dt) {
+    const Index n = model_.particles().owned;
+    const auto& fixed = model_.fixed();
+    // system = I - dt L on free rows, identity on reservoir rows; same pattern as L.
+    for (Index i = 0; i < n; ++i) {
+        for (auto e = op_.matrix.outerIndexPtr()[i]; e < op_.matrix.outerIndexPtr()[i + 1]; ++e) {
+            const auto c = op_.matrix.innerIndexPtr()[e];
+            const double diag = c == i ? 1.0 : 0.0;
+            system_.valuePtr()[e] = fixed[i] ? diag : diag - dt * op_.matrix.valuePtr()[e];
+        }
+    }
+    Eigen::VectorXd rhs(n);
+    for (Index i = 0; i < n; ++i) rhs[i] = fixed[i] ? model_.fixed_head()[i] : head[i] + dt * op_.shift[i];
+    const Eigen::Map<const Eigen::VectorXd> now(head.data(), n);
+    Eigen::VectorXd guess = now;
+    if (previous_dt_ > 0) guess += (dt / previous_dt_) * (now - previous_);
+    previous_ = now;
+    previous_dt_ = dt;
+    return solve(rhs, guess, head);
+}
+
+template <int Dim> SolveReport ImplicitSeepage<Dim>::steady(std::span<double> head) {
+    const Index n = model_.particles().owned;
+    const auto& fixed = model_.fixed();
+    for (Index i = 0; i < n; ++i) {
+        for (auto e = op_.matrix.outerIndexPtr()[i]; e < op_.matrix.outerIndexPtr()[i + 1]; ++e) {
+            const auto c = op_.matrix.innerIndexPtr()[e];
+            system_.valuePtr()[e] = fixed[i] ? (c == i ? 1.0 : 0.0) : -op_.matrix.valuePtr()[e];
+        }
+    }
+    Eigen::VectorXd rhs(n);
+    for (Index i = 0; i < n; ++i) rhs[i] = fixed[i] ? model_.fixed_head()[i] : op_.shift[i];
+    const Eigen::VectorXd guess = Eigen::Map<const Eigen::VectorXd>(head.data(), n);
+    return solve(rhs, guess, head);
+}
+
+template AffineOperator<2> assemble_operator(const SeepageModel<2>&);
+template AffineOperator<3> assemble_operator(const SeepageModel<3>&);
+template class ImplicitSeepage<2>;
+template class ImplicitSeepage<3>;
+
+} // namespace ehm

@@ -1,0 +1,103 @@
+#include "ehm/seepage/seepage_model.hpp"
+
+#include "ehm/boundary/ghosts.hpp"
+
+#include <algorithm>
+
+namespace ehm {
+
+double PermeabilityLaw::operator()(double damage) const {
+    const double psi_d = std::clamp((damage - c1) / (c2 - c1), 0.0, 1.0); // Eq 6, guide: clamped
+    return psi_d * damaged + (1.0 - psi_d) * intact;                     // Eq 7
+}
+
+template <int Dim>
+SeepageModel<Dim>::SeepageModel(const Particles<Dim>& p, const LinkList<Dim>& links, SeepageScheme scheme)
+    : particles_(p), links_(links), scheme_(scheme), permeability_(p.size(), 0.0),
+      storage_(p.owned, 1.0), fixed_(p.owned, 0), fixed_head_(p.owned, 0.0) {}
+
+template <int Dim> void SeepageModel<Dim>::set_permeability(std::span<const double> k) {
+    std::copy(k.begin(), k.begin() + particles_.owned, permeability_.begin());
+    update_ghost_scalars(particles_, std::span<double>(permeability_));
+}
+
+template <int Dim> void SeepageModel<Dim>::set_storage(std::span<const double> s) {
+    std::copy(s.begin(), s.begin() + particles_.owned, storage_.begin());
+}
+
+template <int Dim> void SeepageModel<Dim>::hold(Index i, double head) {
+    fixed_[i] = 1;
+    fixed_head_[i] = head;
+}
+
+template <int Dim>
+void SeepageModel<Dim>::refresh_ghost_heads(std::span<double> head, bool homogeneous) const {
+    const auto& p = particles_;
+    const Index n = p.ghosts();
+#pragma omp parallel for schedule(static)
+    for (Index k = 0; k < n; ++k) {
+        const auto& g = p.ghost[k];
+        head[p.owned + k] = g.sign * head[g.source] + (homogeneous ? 0.0 : g.offset);
+    }
+}
+
+template <int Dim>
+void SeepageModel<Dim>::darcy_pass(std::span<const double> head, std::span<Vec<Dim>> darcy) const {
+    const auto& L = links_;
+    const auto& V = particles_.volume;
+    const auto& kappa = permeability_;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < particles_.owned; ++i) {
+        Vec<Dim> v = Vec<Dim>::Zero();
+        for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+            const Index j = L.partner[k];
+            const double kappa_ij = 0.5 * (kappa[i] + kappa[j]); // Eq 8, inside the sum (guide)
+            v += kappa_ij * V[j] * (head[i] - head[j]) * L.grad[k]; // Eq 4 first line
+        }
+        darcy[i] = v;
+    }
+    update_ghost_vectors(particles_, darcy);
+}
+
+template <int Dim>
+void SeepageModel<Dim>::darcy_velocity(std::span<double> head, std::span<Vec<Dim>> darcy) const {
+    refresh_ghost_heads(head, false);
+    darcy_pass(head, darcy);
+}
+
+template <int Dim>
+void SeepageModel<Dim>::head_rate(std::span<double> head, std::span<Vec<Dim>> darcy,
+                                  std::span<double> rate, bool homogeneous) const {
+    const auto& L = links_;
+    const auto& V = particles_.volume;
+    const auto& kappa = permeability_;
+    refresh_ghost_heads(head, homogeneous);
+    if (scheme_ == SeepageScheme::Paper) {
+        darcy_pass(head, darcy);
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < particles_.owned; ++i) {
+            double sum = 0.0;
+            for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+                const Index j = L.partner[k];
+                sum += V[j] * (darcy[i] - darcy[j]).dot(L.grad[k]); // Eq 4 second line
+            }
+            rate[i] = fixed_[i] ? 0.0 : sum / storage_[i];
+        }
+        return;
+    }
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < particles_.owned; ++i) {
+        double sum = 0.0;
+        for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+            const Index j = L.partner[k];
+            const double kappa_ij = 0.5 * (kappa[i] + kappa[j]);
+            sum += 2.0 * kappa_ij * V[j] * (head[i] - head[j]) * L.dwdr[k] / L.r0[k].norm();
+        }
+        rate[i] = fixed_[i] ? 0.0 : sum / storage_[i];
+    }
+}
+
+template class SeepageModel<2>;
+template class SeepageModel<3>;
+
+} // namespace ehm

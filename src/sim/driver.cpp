@@ -1,0 +1,146 @@
+#include "ehm/sim/driver.hpp"
+
+#include "ehm/sim/output_writer.hpp"
+#include "ehm/sim/progress.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <omp.h>
+
+namespace ehm {
+namespace {
+
+const char* scheme_name(SeepageScheme s) { return s == SeepageScheme::Paper ? "paper" : "brookshaw"; }
+const char* integration_name(Integration i) {
+    return i == Integration::Explicit ? "explicit" : i == Integration::Implicit ? "implicit" : "steady";
+}
+
+// Times at which the run stops to write output, ending with end_time.
+std::vector<double> output_times(const Scenario& sc) {
+    std::vector<double> t = sc.output.times;
+    if (sc.output.every_time && sc.end_time)
+        for (double s = *sc.output.every_time; s < *sc.end_time * (1 - 1e-12); s += *sc.output.every_time)
+            t.push_back(s);
+    if (sc.end_time) t.push_back(*sc.end_time);
+    std::sort(t.begin(), t.end());
+    t.erase(std::unique(t.begin(), t.end(), [](double a, double b) { return std::abs(a - b) <= 1e-12 * b; }),
+            t.end());
+    return t;
+}
+
+template <int Dim> nlohmann::json run_dim(const Scenario& sc, const RunOptions& opt) {
+    auto model = build_model<Dim>(sc);
+    SeepageRun<Dim> run(sc, *model); // refuses an unstable dt before anything is written
+    for (const auto& w : model->warnings)
+        if (!opt.quiet) fmt::print(stderr, "warning: {}\n", w);
+
+    OutputWriter<Dim> writer(sc, *model, opt.out);
+    writer.start();
+    writer.frame(run);
+
+    const Index n = model->particles.owned;
+    Progress progress(Progress::terminal_wanted(opt.quiet));
+    const auto start = std::chrono::steady_clock::now();
+    double loop_seconds = 0.0, output_seconds = 0.0; // throughput excludes writing output
+    if (sc.seepage.integration == Integration::Steady) {
+        run.solve_steady();
+        loop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        writer.frame(run);
+    } else {
+        const auto stops = output_times(sc);
+        std::size_t next = 0;
+        const double end = sc.end_time.value_or(std::numeric_limits<double>::infinity());
+        while (true) {
+            if (sc.steps && run.steps() >= *sc.steps) break;
+            if (!sc.steps && run.time() >= end) break;
+            const double limit = next < stops.size() ? stops[next] : end;
+            run.step(limit);
+            bool write = false;
+            if (next < stops.size() && run.time() >= stops[next]) write = true, ++next;
+            if (sc.output.every_steps && run.steps() % *sc.output.every_steps == 0) write = true;
+            const bool last = sc.steps ? run.steps() >= *sc.steps : run.time() >= end;
+            if (!std::isfinite(run.head()[0]))
+                throw RunError(fmt::format("seepage diverged at step {} (t = {} s)", run.steps(), run.time()));
+            const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const double fraction = sc.steps ? double(run.steps()) / double(*sc.steps) : run.time() / end;
+            progress.update(run.steps(), run.time(), fraction, elapsed > 0 ? double(n) * run.steps() / elapsed : 0.0);
+            if (write || last) {
+                const auto before = std::chrono::steady_clock::now();
+                writer.frame(run);
+                output_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - before).count();
+            }
+            if (last) break;
+        }
+        progress.finish();
+        loop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - output_seconds;
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    nlohmann::json s;
+    s["status"] = "completed";
+    s["version"] = EHM_VERSION;
+    s["scenario"] = sc.name;
+    s["dimension"] = Dim;
+    s["particles"] = n;
+    s["ghost_particles"] = model->particles.ghosts();
+    s["links"] = model->links.size();
+    s["reservoir_particles"] = model->reservoirs;
+    s["cut_links"] = std::count(model->links.factor.begin(), model->links.factor.end(), 0.0);
+    s["steps"] = run.steps();
+    s["simulated_time_s"] = run.time();
+    s["wall_seconds"] = wall;
+    s["time_loop_seconds"] = loop_seconds;
+    s["particle_steps_per_second"] = loop_seconds > 0 ? double(n) * run.steps() / loop_seconds : 0.0;
+    s["threads"] = omp_get_max_threads();
+    s["seepage"] = {{"scheme", scheme_name(sc.seepage.scheme)},
+                    {"integration", integration_name(sc.seepage.integration)},
+                    {"dt_s", run.planned_dt()},
+                    {"smallest_dt_s", run.smallest_dt()},
+                    {"largest_dt_s", run.largest_dt()},
+                    {"explicit_stable_dt_s", run.stable_dt()},
+                    {"linear_iterations", run.linear_iterations()}};
+    s["stored_water_m3"] = run.stored_water();
+    s["output_frames"] = writer.frames();
+    writer.finish(s);
+    return s;
+}
+
+template <int Dim> std::string check_dim(const Scenario& sc) {
+    auto model = build_model<Dim>(sc);
+    SeepageRun<Dim> run(sc, *model);
+    const double gib = double(model_bytes(*model, sc.seepage.integration != Integration::Explicit)) / (1 << 20);
+    std::string out = fmt::format("scenario '{}' ({}D) is valid\n", sc.name, Dim);
+    for (const auto& w : model->warnings) out += fmt::format("  warning: {}\n", w);
+    out += fmt::format("  particles          {} owned, {} ghosts, {} reservoirs\n", model->particles.owned,
+                       model->particles.ghosts(), model->reservoirs);
+    out += fmt::format("  links              {} ({:.1f} per particle), {} cut by flaws\n", model->links.size(),
+                       double(model->links.size()) / model->particles.owned,
+                       std::count(model->links.factor.begin(), model->links.factor.end(), 0.0));
+    const double k_max = *std::max_element(model->seepage->permeability().begin(), model->seepage->permeability().end());
+    out += fmt::format("  seepage            scheme {}, integration {}\n", scheme_name(sc.seepage.scheme),
+                       integration_name(sc.seepage.integration));
+    out += fmt::format("  stable explicit dt {:.4g} s  (= {:.3g} dx^2 S / kappa_max)\n", run.stable_dt(),
+                       run.stable_dt() * k_max / (sc.spacing * sc.spacing * sc.hydraulics.specific_storage));
+    if (sc.seepage.integration != Integration::Steady) out += fmt::format("  step used          {:.4g} s\n", run.planned_dt());
+    out += fmt::format("  memory estimate    {:.1f} MiB\n", gib);
+    if (model->singular_corrections > 0)
+        out += fmt::format("  note               {} particles have too few links for a gradient correction\n",
+                           model->singular_corrections);
+    return out;
+}
+
+} // namespace
+
+nlohmann::json run_scenario(const Scenario& sc, const RunOptions& opt) {
+    if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    return sc.dimension == 3 ? run_dim<3>(sc, opt) : run_dim<2>(sc, opt);
+}
+
+std::string check_scenario(const Scenario& sc) {
+    return sc.dimension == 3 ? check_dim<3>(sc) : check_dim<2>(sc);
+}
+
+} // namespace ehm

@@ -1,0 +1,179 @@
+#include "ehm/sim/output_writer.hpp"
+
+#include "ehm/boundary/ghosts.hpp"
+#include "ehm/io/atomic_file.hpp"
+#include "ehm/io/png_writer.hpp"
+#include "ehm/io/vtu_writer.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <sstream>
+
+namespace ehm {
+
+namespace fs = std::filesystem;
+
+std::string human_time(double s) {
+    if (s == 0) return "0 s";
+    if (s >= 86400.0 * 0.1) return fmt::format("{:.4g} d", s / 86400.0);
+    if (s >= 3600.0) return fmt::format("{:.4g} h", s / 3600.0);
+    if (s >= 1.0) return fmt::format("{:.4g} s", s);
+    if (s >= 1e-3) return fmt::format("{:.4g} ms", s * 1e3);
+    return fmt::format("{:.4g} us", s * 1e6);
+}
+
+template <int Dim>
+OutputWriter<Dim>::OutputWriter(const Scenario& sc, const Model<Dim>& model, fs::path folder)
+    : sc_(sc), model_(model), folder_(std::move(folder)), line_rows_(sc.output.lines.size()) {
+    for (const auto& line : sc.output.lines)
+        samplers_.emplace_back(line, model.particles, sc.horizon * sc.spacing);
+}
+
+template <int Dim> void OutputWriter<Dim>::start() {
+    std::error_code ec;
+    for (const char* sub : {"", "fields", "images", "lines"}) {
+        fs::create_directories(folder_ / sub, ec);
+        if (ec) throw RunError(fmt::format("cannot create {}: {}", (folder_ / sub).string(), ec.message()));
+    }
+    std::ostringstream toml_text;
+    toml_text << "# Every value of " << sc_.source << " after defaults and --set overrides, in SI units.\n"
+              << sc_.resolved << "\n";
+    io::write_file_atomic(folder_ / "scenario.resolved.toml", toml_text.str());
+    history_ = "step,time_s,stored_water_m3,mean_pressure_Pa,max_pressure_Pa,max_darcy_speed_m_per_s\n";
+    for (std::size_t k = 0; k < sc_.output.lines.size(); ++k) {
+        std::string header = "time_s,distance_m,x_m,y_m";
+        if (Dim == 3) header += ",z_m";
+        header += ",pressure_Pa,head_m,darcy_x_m_per_s,darcy_y_m_per_s";
+        if (Dim == 3) header += ",darcy_z_m_per_s";
+        line_rows_[k] = header + ",damage,permeability_m_per_s\n";
+    }
+}
+
+template <int Dim> void OutputWriter<Dim>::frame(SeepageRun<Dim>& run) {
+    const auto file = fmt::format("fields/frame_{:06d}.vtu", run.steps());
+    write_vtu(run, file);
+    pvd_.push_back({run.time(), file});
+    std::vector<io::PvdEntry> entries;
+    for (const auto& f : pvd_) entries.push_back({f.time, f.file});
+    io::write_pvd(folder_ / "fields.pvd", entries);
+    if (sc_.output.images) write_images(run);
+    write_lines(run);
+    write_history(run);
+}
+
+template <int Dim> void OutputWriter<Dim>::write_vtu(SeepageRun<Dim>& run, const std::string& file) {
+    const auto& p = model_.particles;
+    const auto n = static_cast<std::size_t>(p.owned);
+    std::vector<std::array<double, 3>> points(n);
+    for (std::size_t i = 0; i < n; ++i)
+        for (int d = 0; d < 3; ++d) points[i][d] = d < Dim ? p.position[i][d] : 0.0;
+    const auto head = run.head();
+    const auto darcy = run.darcy();
+    std::vector<io::PointArray> arrays;
+    auto scalar = [&](std::string name, auto&& value) {
+        io::PointArray a{std::move(name), 1, std::vector<double>(n)};
+        for (std::size_t i = 0; i < n; ++i) a.values[i] = value(i);
+        arrays.push_back(std::move(a));
+    };
+    for (const auto& f : sc_.output.fields) {
+        if (f == "pressure") scalar("pressure_Pa", [&](std::size_t i) { return water_unit_weight * head[i]; });
+        if (f == "head") scalar("head_m", [&](std::size_t i) { return head[i]; });
+        if (f == "damage") scalar("damage", [&](std::size_t i) { return model_.damage[i]; });
+        if (f == "permeability")
+            scalar("permeability_m_per_s", [&](std::size_t i) { return model_.seepage->permeability()[i]; });
+        if (f == "darcy_velocity") {
+            io::PointArray a{"darcy_velocity_m_per_s", 3, std::vector<double>(3 * n, 0.0)};
+            for (std::size_t i = 0; i < n; ++i)
+                for (int d = 0; d < Dim; ++d) a.values[3 * i + d] = darcy[i][d];
+            arrays.push_back(std::move(a));
+        }
+    }
+    scalar("reservoir", [&](std::size_t i) { return static_cast<double>(model_.seepage->fixed()[i]); });
+    io::write_vtu(folder_ / file, points, arrays);
+}
+
+template <int Dim> void OutputWriter<Dim>::write_images(SeepageRun<Dim>& run) {
+    const auto& lat = model_.lattice;
+    const int nx = lat.count[0];
+    const int up = Dim == 3 ? 2 : 1;
+    const int ny = lat.count[up];
+    const int slice = Dim == 3 ? lat.count[1] / 2 : 0; // 3D: the x-z plane through the middle
+    const auto head = run.head();
+    const auto darcy = run.darcy();
+    auto draw = [&](const std::string& name, const std::string& title, double unit_scale, auto&& value) {
+        io::GridImage img;
+        img.nx = nx;
+        img.ny = ny;
+        img.values.assign(static_cast<std::size_t>(nx) * ny, std::nan(""));
+        img.unit_scale = unit_scale;
+        img.title = fmt::format("{}, t = {}", title, human_time(run.time()));
+        for (Index i = 0; i < model_.particles.owned; ++i) {
+            const auto& c = model_.particles.cell[i];
+            if (Dim == 3 && c[1] != slice) continue;
+            img.values[static_cast<std::size_t>(c[up]) * nx + c[0]] = value(i);
+        }
+        io::write_png_map(folder_ / "images" / fmt::format("{}_{:06d}.png", name, run.steps()), img);
+    };
+    for (const auto& f : sc_.output.fields) {
+        if (f == "pressure") draw("pressure", "pore pressure (MPa)", 1e-6, [&](Index i) { return water_unit_weight * head[i]; });
+        if (f == "head") draw("head", "head (m)", 1.0, [&](Index i) { return head[i]; });
+        if (f == "damage") draw("damage", "damage D", 1.0, [&](Index i) { return model_.damage[i]; });
+        if (f == "permeability")
+            draw("permeability", "permeability (m/s)", 1.0, [&](Index i) { return model_.seepage->permeability()[i]; });
+        if (f == "darcy_velocity") {
+            draw("darcy_speed", "Darcy speed (m/s)", 1.0, [&](Index i) { return darcy[i].norm(); });
+            draw("darcy_vertical", "vertical Darcy velocity (m/s)", 1.0, [&](Index i) { return darcy[i][up]; });
+        }
+    }
+}
+
+template <int Dim> void OutputWriter<Dim>::write_lines(SeepageRun<Dim>& run) {
+    if (samplers_.empty()) return;
+    const auto& p = model_.particles;
+    const auto head = run.head();
+    const auto darcy = run.darcy();
+    std::vector<double> damage(p.size()), kappa(model_.seepage->permeability());
+    std::copy(model_.damage.begin(), model_.damage.end(), damage.begin());
+    update_ghost_scalars(p, std::span<double>(damage));
+    for (std::size_t k = 0; k < samplers_.size(); ++k) {
+        const auto& s = samplers_[k];
+        std::string rows;
+        for (int q = 0; q < s.points(); ++q) {
+            const auto x = s.point(q);
+            const double h = s.sample(q, std::span<const double>(head));
+            const Vec<Dim> v = s.sample(q, darcy);
+            rows += fmt::format("{:.9g},{:.9g}", run.time(), s.distance(q));
+            for (int d = 0; d < Dim; ++d) rows += fmt::format(",{:.9g}", x[d]);
+            rows += fmt::format(",{:.9g},{:.9g}", water_unit_weight * h, h);
+            for (int d = 0; d < Dim; ++d) rows += fmt::format(",{:.9g}", v[d]);
+            rows += fmt::format(",{:.6g},{:.6g}\n", s.sample(q, std::span<const double>(damage)),
+                                s.sample(q, std::span<const double>(kappa)));
+        }
+        line_rows_[k] += rows;
+        io::write_file_atomic(folder_ / "lines" / (sc_.output.lines[k].name + ".csv"), line_rows_[k]);
+    }
+}
+
+template <int Dim> void OutputWriter<Dim>::write_history(SeepageRun<Dim>& run) {
+    const auto head = run.head();
+    const auto darcy = run.darcy();
+    const Index n = model_.particles.owned;
+    double sum = 0.0, max_p = -INFINITY, max_v = 0.0;
+    for (Index i = 0; i < n; ++i) {
+        sum += head[i];
+        max_p = std::max(max_p, head[i]);
+        max_v = std::max(max_v, darcy[i].norm());
+    }
+    history_ += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", run.steps(), run.time(), run.stored_water(),
+                            water_unit_weight * sum / static_cast<double>(n), water_unit_weight * max_p, max_v);
+    io::write_file_atomic(folder_ / "history.csv", history_);
+}
+
+template <int Dim> void OutputWriter<Dim>::finish(const nlohmann::json& summary) {
+    io::write_file_atomic(folder_ / "summary.json", summary.dump(2) + "\n");
+}
+
+template class OutputWriter<2>;
+template class OutputWriter<3>;
+
+} // namespace ehm

@@ -1,0 +1,82 @@
+#include "ehm/sim/seepage_run.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+
+namespace ehm {
+
+template <int Dim>
+SeepageRun<Dim>::SeepageRun(const Scenario& sc, Model<Dim>& model)
+    : sc_(sc), model_(model), head_(model.initial_head), rate_(model.particles.owned, 0.0),
+      darcy_(model.particles.size(), Vec<Dim>::Zero()) {
+    const auto integration = sc.seepage.integration;
+    if (integration == Integration::Explicit) {
+        stable_ = explicit_stable_step(*model.seepage);
+        if (sc.seepage.dt) {
+            if (*sc.seepage.dt > stable_.dt)
+                throw InputError(sc.seepage.dt_place,
+                                 fmt::format("key 'seepage.dt': {:.4g} s is above the stable step of explicit "
+                                             "integration, {:.4g} s (scheme \"{}\"); use a smaller dt, leave it "
+                                             "out, or use integration = \"implicit\"",
+                                             *sc.seepage.dt, stable_.dt,
+                                             sc.seepage.scheme == SeepageScheme::Paper ? "paper" : "brookshaw"));
+            dt_ = *sc.seepage.dt;
+        } else {
+            dt_ = 0.9 * stable_.dt;
+        }
+    } else {
+        stable_ = explicit_stable_step(*model.seepage);
+        implicit_ = std::make_unique<ImplicitSeepage<Dim>>(*model.seepage, sc.seepage.tolerance);
+        dt_ = sc.seepage.dt.value_or(0.0);
+    }
+}
+
+template <int Dim> double SeepageRun<Dim>::step(double limit) {
+    double dt = std::min(dt_, limit - time_);
+    // Do not leave a sliver of a step before the limit.
+    if (limit - time_ - dt < 1e-9 * dt_) dt = limit - time_;
+    if (implicit_) {
+        const auto report = implicit_->step(head_, dt);
+        linear_iterations_ += report.iterations;
+        if (dt >= 0.999 * dt_) {
+            dt_ *= sc_.seepage.dt_growth;
+            if (sc_.seepage.dt_max) dt_ = std::min(dt_, *sc_.seepage.dt_max);
+        }
+    } else {
+        model_.seepage->head_rate(head_, darcy_, rate_);
+        const Index n = model_.particles.owned;
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) head_[i] += dt * rate_[i];
+    }
+    darcy_fresh_ = false;
+    dt_min_used_ = steps_ == 0 ? dt : std::min(dt_min_used_, dt);
+    dt_max_used_ = std::max(dt_max_used_, dt);
+    time_ = (limit - time_ - dt == 0.0) ? limit : time_ + dt;
+    ++steps_;
+    return dt;
+}
+
+template <int Dim> void SeepageRun<Dim>::solve_steady() {
+    const auto report = implicit_->steady(head_);
+    linear_iterations_ += report.iterations;
+    darcy_fresh_ = false;
+}
+
+template <int Dim> std::span<const Vec<Dim>> SeepageRun<Dim>::darcy() {
+    if (!darcy_fresh_) model_.seepage->darcy_velocity(head_, darcy_);
+    darcy_fresh_ = true;
+    return darcy_;
+}
+
+template <int Dim> double SeepageRun<Dim>::stored_water() const {
+    const auto& p = model_.particles;
+    const auto& s = model_.seepage->storage();
+    double total = 0.0; // serial: the same sum for any thread count
+    for (Index i = 0; i < p.owned; ++i) total += s[i] * p.volume[i] * (head_[i] - model_.initial_head[i]);
+    return total;
+}
+
+template class SeepageRun<2>;
+template class SeepageRun<3>;
+
+} // namespace ehm

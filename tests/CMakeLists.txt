@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(ehm_unit_tests
+    unit/test_units.cpp
+    unit/test_scenario.cpp
+    unit/test_links.cpp
+    unit/test_seepage_operator.cpp
+    unit/test_io.cpp
+)
+target_link_libraries(ehm_unit_tests PRIVATE ehm GTest::gtest_main PNG::PNG)
+gtest_discover_tests(ehm_unit_tests PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=passive)
+
+add_executable(ehm_verification_tests
+    verification/test_column.cpp
+    verification/test_conservation.cpp
+    verification/test_five_spot.cpp
+    verification/test_threads.cpp
+)
+target_link_libraries(ehm_verification_tests PRIVATE ehm GTest::gtest_main)
+target_compile_definitions(ehm_verification_tests PRIVATE EHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(ehm_verification_tests PROPERTIES LABELS verification ENVIRONMENT OMP_WAIT_POLICY=passive)
+
+# The command line end to end: exit codes, error format, output folder.
+add_test(NAME cli.end_to_end
+         COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:ehmsph> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.end_to_end PROPERTIES LABELS cli)

@@ -1,0 +1,225 @@
+// Output writers: VTU/PVD structure, PNG maps read back with libpng, the bitmap font, and the
+// atomic file writer.
+#include "ehm/core/error.hpp"
+#include "ehm/io/atomic_file.hpp"
+#include "ehm/io/png_writer.hpp"
+#include "ehm/io/vtu_writer.hpp"
+
+#include <gtest/gtest.h>
+#include <png.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A fresh folder per test, removed afterwards, so tests can run in parallel and leave nothing.
+class IoTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = fs::temp_directory_path() /
+               ("ehm_test_io_" + std::to_string(::getpid()) + "_" + info->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override {
+        std::error_code ignored;
+        fs::remove_all(dir_, ignored);
+    }
+    [[nodiscard]] const fs::path& dir() const { return dir_; }
+
+private:
+    fs::path dir_;
+};
+
+std::string read_all(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::vector<fs::path> temp_files_in(const fs::path& dir) {
+    std::vector<fs::path> found;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        if (entry.path().filename().string().find(".tmp-") != std::string::npos) {
+            found.push_back(entry.path());
+        }
+    }
+    return found;
+}
+
+template <typename T> T read_le(const std::string& bytes, std::size_t offset) {
+    T value{};
+    std::memcpy(&value, bytes.data() + offset, sizeof(T)); // the test host is little-endian
+    return value;
+}
+
+} // namespace
+
+TEST_F(IoTest, VtuHasHeaderArraysAndAppendedBlockOfExpectedSize) {
+    const std::vector<std::array<double, 3>> points{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0},
+                                                    {0.0, 2.0, 0.0}};
+    const std::vector<ehm::io::PointArray> arrays{
+        {"pressure_Pa", 1, {10.0, 20.0, 30.0}},
+        {"velocity_m_s", 3, {1, 2, 0, 3, 4, 0, 5, 6, 0}},
+    };
+    const fs::path path = dir() / "frame.vtu";
+    ehm::io::write_vtu(path, points, arrays);
+
+    const std::string text = read_all(path);
+    EXPECT_EQ(text.rfind("<?xml", 0), 0U);
+    EXPECT_NE(text.find("NumberOfPoints=\"3\""), std::string::npos);
+    EXPECT_NE(text.find("NumberOfCells=\"3\""), std::string::npos);
+    EXPECT_NE(text.find("header_type=\"UInt64\""), std::string::npos);
+    EXPECT_NE(text.find("Name=\"pressure_Pa\""), std::string::npos);
+    EXPECT_NE(text.find("Name=\"velocity_m_s\" NumberOfComponents=\"3\""), std::string::npos);
+
+    const std::string open_tag = "<AppendedData encoding=\"raw\">";
+    const std::size_t tag = text.find(open_tag);
+    ASSERT_NE(tag, std::string::npos);
+    const std::size_t start = text.find('_', tag + open_tag.size()) + 1;
+    const std::size_t end = text.rfind("\n  </AppendedData>");
+    ASSERT_LT(start, end);
+
+    // Each array: an 8-byte UInt64 byte count, then its data.
+    const std::size_t expected = (8 + 3 * 8)      // pressure
+                                 + (8 + 9 * 8)    // velocity
+                                 + (8 + 9 * 8)    // points
+                                 + 2 * (8 + 3 * 8) // connectivity, offsets (Int64)
+                                 + (8 + 3);       // types (UInt8)
+    EXPECT_EQ(end - start, expected);
+
+    // The first array in the block is the pressure, at offset 0.
+    const std::string block = text.substr(start, end - start);
+    EXPECT_EQ(read_le<std::uint64_t>(block, 0), 24U);
+    EXPECT_EQ(read_le<double>(block, 8), 10.0);
+    EXPECT_EQ(read_le<double>(block, 24), 30.0);
+    EXPECT_TRUE(temp_files_in(dir()).empty());
+}
+
+TEST_F(IoTest, VtuRejectsArrayOfWrongSize) {
+    const std::vector<std::array<double, 3>> points{{0, 0, 0}, {1, 0, 0}};
+    const std::vector<ehm::io::PointArray> arrays{{"bad", 1, {1.0}}};
+    EXPECT_THROW(ehm::io::write_vtu(dir() / "bad.vtu", points, arrays), std::invalid_argument);
+    EXPECT_FALSE(fs::exists(dir() / "bad.vtu"));
+}
+
+TEST_F(IoTest, PvdListsEveryFrame) {
+    const std::vector<ehm::io::PvdEntry> entries{{0.0, "frames/f_0000.vtu"},
+                                                 {86400.0, "frames/f_0001.vtu"}};
+    const fs::path path = dir() / "run.pvd";
+    ehm::io::write_pvd(path, entries);
+    const std::string text = read_all(path);
+    EXPECT_EQ(text.rfind("<?xml", 0), 0U);
+    EXPECT_NE(text.find("type=\"Collection\""), std::string::npos);
+    EXPECT_NE(text.find("timestep=\"0\" group=\"\" part=\"0\" file=\"frames/f_0000.vtu\""),
+              std::string::npos);
+    EXPECT_NE(text.find("timestep=\"86400\""), std::string::npos);
+}
+
+TEST_F(IoTest, PngMapHasComputedSizeAndBottomLeftIsMinimumColour) {
+    ehm::io::GridImage grid;
+    grid.nx = 20;
+    grid.ny = 10;
+    grid.title = "ramp (Pa)";
+    grid.values.resize(200);
+    for (int j = 0; j < grid.ny; ++j) {
+        for (int i = 0; i < grid.nx; ++i) grid.values[j * grid.nx + i] = i + 20.0 * j;
+    }
+    grid.values[9 * 20 + 10] = std::numeric_limits<double>::quiet_NaN(); // top row, middle
+    const fs::path path = dir() / "map.png";
+    ehm::io::write_png_map(path, grid, 800);
+
+    png_image png{};
+    png.version = PNG_IMAGE_VERSION;
+    ASSERT_NE(png_image_begin_read_from_file(&png, path.c_str()), 0) << png.message;
+    png.format = PNG_FORMAT_RGB;
+    std::vector<unsigned char> rgb(PNG_IMAGE_SIZE(png));
+    ASSERT_NE(png_image_finish_read(&png, nullptr, rgb.data(), 0, nullptr), 0) << png.message;
+
+    // Layout for target_width 800: 40 px per cell -> an 800 x 400 map; font dots of 2 px
+    // (12 px per character, 14 px tall); margin 12. The map starts at x = 12,
+    // y = 12 + 14 + 24 = 50. The bar starts at 12 + 800 + 36 = 848, is 20 wide, and its labels
+    // ("0", "49.8", "99.5", "149", "199": 4 characters) start at 848 + 20 + 4 + 4 = 876, so
+    // width = 876 + 4 * 12 + 12 = 936 and height = 50 + 400 + 7 + 12 + 1 = 470.
+    EXPECT_EQ(png.width, 936U);
+    EXPECT_EQ(png.height, 470U);
+
+    auto pixel = [&](int x, int y) {
+        const std::size_t k = 3 * (static_cast<std::size_t>(y) * png.width + x);
+        return std::array<int, 3>{rgb[k], rgb[k + 1], rgb[k + 2]};
+    };
+    const int map_x = 12, map_y = 50, cell = 40;
+    // Grid row 0 is at the bottom of the picture: cell (0, 0) holds the minimum.
+    EXPECT_EQ(pixel(map_x + cell / 2, map_y + 400 - cell / 2), (std::array<int, 3>{68, 1, 84}));
+    // Cell (19, 9), top right, holds the maximum (viridis yellow).
+    EXPECT_EQ(pixel(map_x + 800 - cell / 2, map_y + cell / 2), (std::array<int, 3>{253, 231, 37}));
+    // The NaN cell (10, 9) is grey.
+    EXPECT_EQ(pixel(map_x + 10 * cell + cell / 2, map_y + cell / 2),
+              (std::array<int, 3>{160, 160, 160}));
+    // The corner is white background.
+    EXPECT_EQ(pixel(0, static_cast<int>(png.height) - 1), (std::array<int, 3>{255, 255, 255}));
+    EXPECT_TRUE(temp_files_in(dir()).empty());
+}
+
+TEST_F(IoTest, PngMapOfUniformFieldDoesNotDivideByZero) {
+    ehm::io::GridImage grid;
+    grid.nx = 3;
+    grid.ny = 2;
+    grid.values.assign(6, 5.0);
+    grid.title = "uniform";
+    ehm::io::write_png_map(dir() / "uniform.png", grid);
+    EXPECT_TRUE(fs::exists(dir() / "uniform.png"));
+}
+
+TEST(DrawText, DrawsDotsForTextAndNoneForSpace) {
+    const int w = 100, h = 20;
+    auto count_drawn = [&](const std::string& text) {
+        std::vector<unsigned char> rgb(3 * w * h, 255);
+        ehm::io::draw_text(rgb, w, h, 2, 2, text, 1, 0, 0, 0);
+        int drawn = 0;
+        for (std::size_t k = 0; k < rgb.size(); k += 3) drawn += rgb[k] != 255 ? 1 : 0;
+        return drawn;
+    };
+    EXPECT_GT(count_drawn("1.5e+06"), 20);
+    EXPECT_EQ(count_drawn(" "), 0);
+
+    // Text running off every edge is clipped, not written out of bounds.
+    std::vector<unsigned char> rgb(3 * w * h, 255);
+    ehm::io::draw_text(rgb, w, h, -7, -3, "clipped text that is far too long", 3, 0, 0, 0);
+    EXPECT_EQ(rgb.size(), static_cast<std::size_t>(3 * w * h));
+}
+
+TEST_F(IoTest, AtomicWriteLeavesNoTempFileAndReplacesContent) {
+    const fs::path path = dir() / "out.txt";
+    ehm::io::write_file_atomic(path, "first version, longer than the second");
+    ehm::io::write_file_atomic(path, std::string("second\0binary", 13));
+    EXPECT_EQ(read_all(path), std::string("second\0binary", 13));
+    EXPECT_TRUE(temp_files_in(dir()).empty());
+}
+
+TEST_F(IoTest, AtomicWriteIntoMissingFolderThrowsRunErrorNamingPath) {
+    const fs::path path = dir() / "no_such_folder" / "out.txt";
+    try {
+        ehm::io::write_file_atomic(path, "x");
+        FAIL() << "expected RunError";
+    } catch (const ehm::RunError& e) {
+        EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(std::strerror(ENOENT)), std::string::npos)
+            << e.what();
+    }
+    EXPECT_TRUE(temp_files_in(dir()).empty());
+}
