@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
     run->add_option("FILE", file, "Scenario file (TOML)")->required();
     run->add_option("--out", out, "Output folder (default: out/<scenario name>)");
     run->add_option("--set", sets, "Override a value: key.path=value (TOML, or a string)")->take_all();
-    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
     run->add_flag("--quiet", quiet, "No progress line or warnings");
 
     auto* check = app.add_subcommand("check", "Validate a scenario and print counts, steps and memory");

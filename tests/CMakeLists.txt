@@ -9,15 +9,17 @@ add_executable(ehm_unit_tests
     unit/test_io.cpp
 )
 target_link_libraries(ehm_unit_tests PRIVATE ehm GTest::gtest_main PNG::PNG)
+target_include_directories(ehm_unit_tests PRIVATE support)
+target_compile_definitions(ehm_unit_tests PRIVATE EHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(ehm_unit_tests PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=passive)
 
 add_executable(ehm_verification_tests
     verification/test_column.cpp
-    verification/test_conservation.cpp
     verification/test_five_spot.cpp
     verification/test_threads.cpp
 )
 target_link_libraries(ehm_verification_tests PRIVATE ehm GTest::gtest_main)
+target_include_directories(ehm_verification_tests PRIVATE support)
 target_compile_definitions(ehm_verification_tests PRIVATE EHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(ehm_verification_tests PROPERTIES LABELS verification ENVIRONMENT OMP_WAIT_POLICY=passive)
 

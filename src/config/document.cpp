@@ -108,7 +108,12 @@ void apply_override(toml::table& doc, const std::string& assignment) {
                 throw InputError({where, 1, 1}, fmt::format("index {} is past the end of '{}' ({} entries)", idx, parts[k - 1], arr->size()));
             cur = arr->get(idx);
         } else if (auto* tab = cur->as_table()) {
-            if (!tab->contains(part)) tab->insert(part, toml::table{});
+            if (!tab->contains(part)) {
+                const bool index_next = !parts[k + 1].empty() && std::isdigit(static_cast<unsigned char>(parts[k + 1][0]));
+                if (index_next)
+                    throw InputError({where, 1, 1}, fmt::format("the scenario has no '{}' entries to index", part));
+                tab->insert(part, toml::table{});
+            }
             cur = tab->get(part);
         } else {
             throw InputError({where, 1, 1}, fmt::format("'{}' is not a table or an array", part));

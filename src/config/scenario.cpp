@@ -198,6 +198,11 @@ void read_seepage_and_time(Scenario& sc, const toml::table& doc) {
         throw InputError(place_of(*sp.get("dt_growth")), "key 'seepage.dt_growth': must be >= 1");
     if (const auto* m = sp.get("dt_max")) sc.seepage.dt_max = si(*m);
     sc.seepage.tolerance = get_or(sp, "tolerance", 1e-10);
+    if (sc.seepage.integration == Integration::Steady && sc.seepage.scheme == SeepageScheme::Paper)
+        throw InputError(place_of(*sp.get("integration")),
+                         "key 'seepage.integration': \"steady\" needs scheme = \"brookshaw\": the two-pass "
+                         "paper operator is singular on the lattice's odd-even modes (docs/model.md), so its "
+                         "steady state is not unique; integrate in time instead (\"implicit\")");
     if (sc.seepage.integration == Integration::Implicit && !sc.seepage.dt)
         throw InputError(place_of(sp.empty() ? static_cast<const toml::node&>(doc) : sp),
                          "key 'seepage.dt': required with integration = \"implicit\"");
@@ -267,6 +272,10 @@ int edge_axis(Edge e, int dimension) {
     return 0;
 }
 bool edge_is_high(Edge e) { return e == Edge::Right || e == Edge::Top || e == Edge::Back; }
+const char* edge_name(Edge e) {
+    static constexpr const char* names[] = {"left", "right", "bottom", "top", "front", "back"};
+    return names[static_cast<int>(e)];
+}
 
 double damaged_permeability(const Scenario::Hydraulics& h) {
     return water_unit_weight * h.aperture * h.aperture / (12.0 * h.viscosity);
@@ -278,7 +287,7 @@ Scenario read_scenario(const toml::table& doc, const std::string& source) {
     int dimension = 2;
     if (const auto* d = doc.get("dimension")) {
         if (!d->is_integer() || (d->as_integer()->get() != 2 && d->as_integer()->get() != 3))
-            throw InputError(place_of(*d), "key 'dimension': must be 2 or 3");
+            throw InputError(place_of(*d), "key 'dimension': must be the integer 2 or 3 (no quotes)");
         dimension = static_cast<int>(d->as_integer()->get());
     }
     validate_document(doc, dimension);
@@ -301,22 +310,28 @@ Scenario read_scenario(const toml::table& doc, const std::string& source) {
     return sc;
 }
 
+InputError locate_override_error(const InputError& e, const std::string& source,
+                                 const std::vector<std::string>& overrides) {
+    if (!e.place().file.empty()) return e;
+    const std::string message = e.what();
+    for (const auto& o : overrides) {
+        const auto key = o.substr(0, o.find('='));
+        for (const char* end : {"'", ".", ":"})
+            if (message.find(key + end) != std::string::npos) return InputError({"--set " + o, 0, 0}, message);
+    }
+    if (overrides.size() == 1) return InputError({"--set " + overrides.front(), 0, 0}, message);
+    return InputError({source, 0, 0}, message);
+}
+
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
     auto doc = load_document(path);
     for (const auto& o : overrides) apply_override(doc, o);
     try {
-        return read_scenario(doc, path);
+        auto sc = read_scenario(doc, path);
+        sc.overrides = overrides;
+        return sc;
     } catch (const InputError& e) {
-        // toml++ does not keep the source of a copied node, so an overridden value has no
-        // place: name the --set whose key the message is about.
-        if (!e.place().file.empty()) throw;
-        const std::string message = e.what();
-        for (const auto& o : overrides) {
-            const auto key = o.substr(0, o.find('='));
-            if (message.find("'" + key) != std::string::npos || overrides.size() == 1)
-                throw InputError({"--set " + o, 0, 0}, message);
-        }
-        throw InputError({path, 0, 0}, message);
+        throw locate_override_error(e, path, overrides);
     }
 }
 

@@ -91,8 +91,10 @@ double check_quantity(const toml::node& node, const KeySpec& s, const std::strin
         if (!q) fail(node, fmt::format("key '{}': {}; expected {}", key, why, kind_text(s)));
         const auto want = parse_unit(s.unit);
         if (q->dim != want->dim)
-            fail(node, fmt::format("key '{}': '{}' has dimension {}, expected {} ({})", key,
-                                   str->get(), q->dim.str(), s.unit, want->dim.str()));
+            fail(node, want->dim.str() == s.unit
+                           ? fmt::format("key '{}': '{}' has dimension {}, expected {}", key, str->get(), q->dim.str(), s.unit)
+                           : fmt::format("key '{}': '{}' has dimension {}, expected {} ({})", key, str->get(),
+                                         q->dim.str(), s.unit, want->dim.str()));
         v = q->si;
     } else {
         fail(node, fmt::format("key '{}': expected {}", key, kind_text(s)));

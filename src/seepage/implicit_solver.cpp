@@ -119,8 +119,9 @@ template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim>
             } else {
                 for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
                     const Index j = L.partner[k];
-                    const double c = inv_s * 2.0 * 0.5 * (kappa[i] + kappa[j]) * p.volume[j] *
-                                     L.dwdr[k] / L.r0[k].norm();
+                    const auto& norm = m.laplacian_normalisation();
+                    const double c = inv_s * 2.0 * 0.5 * (kappa[i] + kappa[j]) * 0.5 * (norm[i] + norm[j]) *
+                                     p.volume[j] * L.dwdr[k] / L.r0[k].norm();
                     const Source s = source_of(p, j);
                     acc.add(i, c);
                     acc.add(s.col, -c * s.sign);

@@ -136,11 +136,19 @@ template <int Dim> std::string check_dim(const Scenario& sc) {
 
 nlohmann::json run_scenario(const Scenario& sc, const RunOptions& opt) {
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
-    return sc.dimension == 3 ? run_dim<3>(sc, opt) : run_dim<2>(sc, opt);
+    try {
+        return sc.dimension == 3 ? run_dim<3>(sc, opt) : run_dim<2>(sc, opt);
+    } catch (const InputError& e) {
+        throw locate_override_error(e, sc.source, sc.overrides);
+    }
 }
 
 std::string check_scenario(const Scenario& sc) {
-    return sc.dimension == 3 ? check_dim<3>(sc) : check_dim<2>(sc);
+    try {
+        return sc.dimension == 3 ? check_dim<3>(sc) : check_dim<2>(sc);
+    } catch (const InputError& e) {
+        throw locate_override_error(e, sc.source, sc.overrides);
+    }
 }
 
 } // namespace ehm

@@ -21,14 +21,19 @@ template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario& sc) {
     }
     for (const auto& f : sc.flaws) m.slots.push_back(make_slot<Dim>(f, m.lattice.box));
     m.particles = fill_lattice(m.lattice, m.slots);
-    if (m.particles.owned == 0) throw InputError({sc.source, 1, 1}, "the sample holds no particle (empty domain)");
+    if (m.particles.owned == 0)
+        throw InputError(sc.flaws.empty() ? SourcePlace{sc.source, 1, 1} : sc.flaws.front().place,
+                         "the flaws leave no particle in the sample (empty domain)");
 
     // Walls: fixed-pressure edges get antisymmetric ghosts, the rest symmetric (no flow).
     WallConditions<Dim> walls;
-    for (const auto& b : sc.hydraulics.boundaries) {
+    for (std::size_t k = 0; k < sc.hydraulics.boundaries.size(); ++k) {
+        const auto& b = sc.hydraulics.boundaries[k];
         if (!b.is_edge) continue;
         auto& slot = walls.head[edge_axis(b.edge, Dim)][edge_is_high(b.edge) ? 1 : 0];
-        if (slot) throw InputError(b.place, "hydraulics.boundaries: this edge is already held by an earlier entry");
+        if (slot)
+            throw InputError(b.place, fmt::format("hydraulics.boundaries.{}: edge '{}' is already held by an earlier entry",
+                                                  k, edge_name(b.edge)));
         slot = b.pressure / water_unit_weight;
     }
     const double radius = sc.horizon * sc.spacing;

@@ -18,6 +18,7 @@ enum class Edge { Left, Right, Bottom, Top, Front, Back };
 // bottom/top = z, so that "top" is always the loading direction.
 int edge_axis(Edge e, int dimension);
 bool edge_is_high(Edge e);
+const char* edge_name(Edge e);
 
 struct PressureBoundary {
     bool is_edge = false;
@@ -91,7 +92,13 @@ struct Scenario {
     } output;
 
     toml::table resolved; // every value after defaults and overrides, in SI
+    std::vector<std::string> overrides; // the --set assignments, in order
 };
+
+// toml++ does not keep the source of a copied node, so an error about a --set value has an
+// empty place: this names the --set it came from (the one whose key the message names).
+InputError locate_override_error(const InputError& e, const std::string& source,
+                                 const std::vector<std::string>& overrides);
 
 // Validates the document against the schema and the cross-key rules (regions inside the
 // sample, thresholds ordered, ...). Throws InputError with the place of the offending key.

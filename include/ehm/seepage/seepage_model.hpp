@@ -7,7 +7,12 @@
 //        dH_i/dt = (1/S_i) sum_j V_j (v_i - v_j) . grad_ij             (-(1/S) div v)
 //    with kappa_ij = (kappa_i + kappa_j)/2 inside the sum (guide) and corrected gradients;
 //  - "brookshaw", one pass:
-//        dH_i/dt = (1/S_i) sum_j 2 kappa_ij V_j (H_i - H_j) W'_ij / r_ij.
+//        dH_i/dt = (1/S_i) sum_j 2 kappa_ij n_ij V_j (H_i - H_j) W'_ij / r_ij,
+//    with n_ij = (n_i + n_j)/2, n_i = Dim / sum_j V_j r_ij (-W'_ij): the lattice sum of the
+//    kernel's second moment differs from its integral by an O(1) amount when h is a fixed
+//    multiple of dx, which would make the diffusivity wrong at every resolution; n_i makes
+//    the operator exact for quadratic fields on a full neighbourhood. The pair average keeps
+//    the pair terms antisymmetric, so stored water is conserved.
 // Fixed-head particles (reservoirs) have dH/dt = 0. The seepage sums run over every link,
 // broken or not (guide): f_ij enters only through the damage, and so the permeability.
 #include "ehm/config/scenario.hpp"
@@ -50,6 +55,8 @@ public:
     [[nodiscard]] const std::vector<unsigned char>& fixed() const { return fixed_; }
     [[nodiscard]] const std::vector<double>& fixed_head() const { return fixed_head_; }
     [[nodiscard]] SeepageScheme scheme() const { return scheme_; }
+    // n_i of the Brookshaw form (owned and ghosts).
+    [[nodiscard]] const std::vector<double>& laplacian_normalisation() const { return normalisation_; }
     [[nodiscard]] const Particles<Dim>& particles() const { return particles_; }
     [[nodiscard]] const LinkList<Dim>& links() const { return links_; }
 
@@ -64,6 +71,7 @@ private:
     std::vector<double> storage_;      // owned
     std::vector<unsigned char> fixed_; // owned
     std::vector<double> fixed_head_;   // owned
+    std::vector<double> normalisation_; // size(): Brookshaw n_i
 };
 
 } // namespace ehm

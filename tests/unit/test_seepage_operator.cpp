@@ -1,0 +1,156 @@
+#include "ehm/links/kernel.hpp"
+#include "ehm/seepage/implicit_solver.hpp"
+#include "ehm/seepage/stable_step.hpp"
+#include "ehm/sim/model_setup.hpp"
+#include "ehm/sim/seepage_run.hpp"
+#include "scenario_text.hpp"
+
+#include <Eigen/LU>
+#include <gtest/gtest.h>
+#include <random>
+
+using namespace ehm;
+using ehm::testing::box_scenario;
+using ehm::testing::scenario_from;
+
+namespace {
+
+const char* scheme_text(SeepageScheme s) { return s == SeepageScheme::Paper ? "paper" : "brookshaw"; }
+
+std::string with_scheme(std::string text, SeepageScheme s) {
+    return text + "[seepage]\nscheme = \"" + scheme_text(s) + "\"\n";
+}
+
+class BothSchemes : public ::testing::TestWithParam<SeepageScheme> {};
+
+} // namespace
+
+// Patch test: a linear head along x between two held edges (antisymmetric ghosts) with no-flow
+// walls along it (symmetric ghosts) is a steady state with a uniform Darcy velocity, at
+// every particle including edges and corners.
+TEST_P(BothSchemes, LinearHeadGivesUniformDarcyVelocityAndNoChange) {
+    const double k = 1e-6, g = 0.5; // head gradient (m/m)
+    const double h_left = 100.0 / water_unit_weight * 1e6;
+    const std::string bc = "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\npressure = " +
+                           std::to_string(h_left * water_unit_weight) +
+                           "\n[[hydraulics.boundaries]]\nwhere = { edge = \"right\" }\npressure = " +
+                           std::to_string((h_left - g * 10) * water_unit_weight) + "\n";
+    auto sc = scenario_from(with_scheme(box_scenario(10, 6, 0, bc), GetParam()));
+    auto m = build_model<2>(sc);
+    std::vector<double> head(m->particles.size());
+    for (Index i = 0; i < m->particles.owned; ++i) head[i] = h_left - g * m->particles.position[i].x();
+    std::vector<Vec<2>> darcy(m->particles.size());
+    std::vector<double> rate(m->particles.owned);
+    m->seepage->darcy_velocity(head, darcy);
+    m->seepage->head_rate(head, darcy, rate);
+    for (Index i = 0; i < m->particles.owned; ++i) {
+        EXPECT_NEAR(darcy[i].x(), k * g, 1e-12 * k * g * 10) << i;
+        EXPECT_NEAR(darcy[i].y(), 0.0, 1e-12 * k * g * 10) << i;
+        EXPECT_NEAR(rate[i], 0.0, 1e-12 * k / 1e-5 * h_left) << i; // round-off of kappa H / (S dx^2)
+    }
+}
+
+TEST_P(BothSchemes, ConstantHeadGivesNoFlow) {
+    auto m = build_model<2>(scenario_from(with_scheme(box_scenario(8, 8), GetParam())));
+    std::vector<double> head(m->particles.size(), 42.0), rate(m->particles.owned);
+    std::vector<Vec<2>> darcy(m->particles.size(), Vec<2>::Ones());
+    m->seepage->head_rate(head, darcy, rate);
+    m->seepage->darcy_velocity(head, darcy);
+    for (Index i = 0; i < m->particles.owned; ++i) {
+        EXPECT_EQ(darcy[i].norm(), 0.0);
+        EXPECT_EQ(rate[i], 0.0);
+    }
+}
+
+// The assembled sparse operator (implicit and steady solves) is the same operator as the
+// matrix-free passes, with held edges, a reservoir slot and a cut line.
+TEST_P(BothSchemes, AssembledOperatorMatchesMatrixFreePasses) {
+    const std::string extra = "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\npressure = \"1 MPa\"\n"
+                              "[[hydraulics.boundaries]]\nwhere = { edge = \"top\" }\npressure = \"-2 MPa\"\n";
+    const std::string flaws = "[[flaws]]\ncenter = [6, 4]\nlength = 3\nwidth = 2\nwater_pressure = \"3 MPa\"\n"
+                              "[[flaws]]\ncenter = [3, 6]\nlength = 3\nangle = \"30 deg\"\n";
+    auto m = build_model<2>(scenario_from(with_scheme(box_scenario(12, 9, 0, extra), GetParam()) + flaws));
+    const auto op = assemble_operator(*m->seepage);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const Index n = m->particles.owned;
+    std::vector<double> head(m->particles.size()), rate(n);
+    for (Index i = 0; i < n; ++i) head[i] = 100 * u(rng);
+    std::vector<Vec<2>> darcy(m->particles.size());
+    m->seepage->head_rate(head, darcy, rate);
+    const Eigen::VectorXd assembled = op.matrix * Eigen::Map<Eigen::VectorXd>(head.data(), n) + op.shift;
+    double scale = 0;
+    for (Index i = 0; i < n; ++i) scale = std::max(scale, std::abs(rate[i]));
+    for (Index i = 0; i < n; ++i) EXPECT_NEAR(assembled[i], rate[i], 1e-12 * scale) << i;
+}
+
+// A closed box (mirror walls everywhere) stores every drop: sum_i S_i V_i H_i is constant.
+TEST_P(BothSchemes, ClosedBoxConservesStoredWater) {
+    auto sc = scenario_from(with_scheme(box_scenario(16, 12), GetParam()));
+    auto m = build_model<2>(sc);
+    SeepageRun<2> run(sc, *m);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(0, 50);
+    for (Index i = 0; i < m->particles.owned; ++i) run.head()[i] = u(rng);
+    auto total = [&] {
+        double s = 0;
+        for (Index i = 0; i < m->particles.owned; ++i) s += run.head()[i];
+        return s;
+    };
+    const double before = total();
+    for (int k = 0; k < 500; ++k) run.step(1e30);
+    EXPECT_NEAR(total(), before, 1e-10 * before);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seepage, BothSchemes, ::testing::Values(SeepageScheme::Paper, SeepageScheme::Brookshaw),
+                         [](const auto& info) { return std::string(scheme_text(info.param)); });
+
+// Guide: the two-pass operator is blind to the checkerboard (and to the (pi, 0) stripes):
+// away from the walls it leaves such a field unchanged, while Brookshaw's damps it.
+TEST(Seepage, PaperSchemeIsBlindToTheCheckerboardBrookshawIsNot) {
+    for (auto scheme : {SeepageScheme::Paper, SeepageScheme::Brookshaw}) {
+        auto m = build_model<2>(scenario_from(with_scheme(box_scenario(24, 24), scheme)));
+        const auto& p = m->particles;
+        std::vector<double> head(p.size()), rate(p.owned);
+        for (Index i = 0; i < p.owned; ++i) head[i] = (p.cell[i][0] + p.cell[i][1]) % 2 ? 1.0 : -1.0;
+        std::vector<Vec<2>> darcy(p.size());
+        m->seepage->head_rate(head, darcy, rate);
+        double interior_max = 0;
+        for (Index i = 0; i < p.owned; ++i) {
+            const auto& x = p.position[i];
+            if (x.x() > 7 && x.x() < 17 && x.y() > 7 && x.y() < 17) interior_max = std::max(interior_max, std::abs(rate[i]));
+        }
+        const double scale = 1e-6 / 1e-5; // kappa / (S dx^2)
+        if (scheme == SeepageScheme::Paper) EXPECT_LT(interior_max, 1e-12 * scale);
+        else EXPECT_GT(interior_max, 1.0 * scale);
+    }
+}
+
+// The power-iteration stable step against an independent Fourier analysis of the two-pass
+// operator on the infinite lattice: lambda_max = (kappa/S) max_xi |sum_j V B g_j sin(xi.r_j)|^2.
+TEST(Seepage, StableStepAgreesWithFourierAnalysisAndTheGuide) {
+    auto sc = scenario_from(box_scenario(40, 40));
+    auto m = build_model<2>(sc);
+    const auto step = explicit_stable_step(*m->seepage, 400);
+
+    const CubicSpline<2> w(3.015);
+    std::vector<Vec<2>> offsets;
+    for (int a = -3; a <= 3; ++a)
+        for (int b = -3; b <= 3; ++b)
+            if ((a || b) && a * a + b * b <= 3.015 * 3.015) offsets.emplace_back(a, b);
+    Mat<2> mm = Mat<2>::Zero();
+    for (const auto& r : offsets) mm += (-w.derivative(r.norm()) / r.norm() * r) * r.transpose();
+    const Mat<2> b = mm.inverse();
+    double smax = 0;
+    for (int p = 0; p <= 200; ++p)
+        for (int q = 0; q <= 200; ++q) {
+            const Vec<2> xi(M_PI * p / 200, M_PI * q / 200);
+            Vec<2> s = Vec<2>::Zero();
+            for (const auto& r : offsets) s += b * (-w.derivative(r.norm()) / r.norm() * r) * std::sin(xi.dot(r));
+            smax = std::max(smax, s.squaredNorm());
+        }
+    const double lambda_fourier = 1e-6 / 1e-5 * smax;
+    EXPECT_NEAR(step.lambda_max, lambda_fourier, 0.03 * lambda_fourier);
+    // Guide: about 4 dx^2 S / kappa for the two-pass scheme.
+    EXPECT_NEAR(step.dt / (1e-5 / 1e-6), 4.0, 0.2);
+}
