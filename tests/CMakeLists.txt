@@ -28,3 +28,7 @@ add_test(NAME cli.end_to_end
          COMMAND ${CMAKE_COMMAND} -E env OMP_WAIT_POLICY=passive
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:ehmsph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.end_to_end PROPERTIES LABELS cli)
+
+# The finite-difference reference as a tool, for the full-resolution validation script.
+add_executable(five_spot_fd verification/tools/five_spot_fd.cpp)
+target_link_libraries(five_spot_fd PRIVATE Eigen3::Eigen)

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Full-resolution five-spot (paper 2.2, 200 x 200 particles at 2 m) to 100 d with both
+# schemes, against an independent 1 m finite-difference steady solve; writes the figure and
+# the numbers used in docs/validation.md and bench/README.md.
+# Usage: bench/cases/five_spot_validation.sh [BUILD_DIR]   (default build/release)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+build=${1:-build/release}
+work=out/validation/five_spot
+mkdir -p "$work" docs/figures
+"$build/tests/five_spot_fd" 400 "$work/fd_1m.csv"
+for scheme in paper brookshaw; do
+    rm -rf "$work/$scheme"
+    /usr/bin/time -f "%e" -o "$work/$scheme.time" \
+        "$build/ehmsph" run examples/five_spot.toml --quiet --out "$work/$scheme" --set seepage.scheme=$scheme
+done
+/usr/bin/python3 bench/cases/five_spot_plot.py "$work" docs/figures/five_spot_diagonal.png
