@@ -119,9 +119,7 @@ template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim>
             } else {
                 for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
                     const Index j = L.partner[k];
-                    const auto& norm = m.laplacian_normalisation();
-                    const double c = inv_s * 2.0 * 0.5 * (kappa[i] + kappa[j]) * 0.5 * (norm[i] + norm[j]) *
-                                     p.volume[j] * L.dwdr[k] / L.r0[k].norm();
+                    const double c = inv_s * 0.5 * (kappa[i] + kappa[j]) * m.laplacian_weight()[k];
                     const Source s = source_of(p, j);
                     acc.add(i, c);
                     acc.add(s.col, -c * s.sign);

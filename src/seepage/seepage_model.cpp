@@ -14,15 +14,24 @@ double PermeabilityLaw::operator()(double damage) const {
 template <int Dim>
 SeepageModel<Dim>::SeepageModel(const Particles<Dim>& p, const LinkList<Dim>& links, SeepageScheme scheme)
     : particles_(p), links_(links), scheme_(scheme), permeability_(p.size(), 0.0),
-      storage_(p.owned, 1.0), fixed_(p.owned, 0), fixed_head_(p.owned, 0.0), normalisation_(p.size(), 1.0) {
+      storage_(p.owned, 1.0), fixed_(p.owned, 0), fixed_head_(p.owned, 0.0) {
+    if (scheme != SeepageScheme::Brookshaw) return;
+    std::vector<double> n(p.size(), 1.0);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < p.owned; ++i) {
         double moment = 0.0;
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k)
             moment += p.volume[links.partner[k]] * links.r0[k].norm() * -links.dwdr[k];
-        normalisation_[i] = moment > 0 ? Dim / moment : 1.0;
+        n[i] = moment > 0 ? Dim / moment : 1.0;
     }
-    update_ghost_scalars(p, std::span<double>(normalisation_));
+    update_ghost_scalars(p, std::span<double>(n));
+    laplacian_weight_.resize(links.size());
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < p.owned; ++i)
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const Index j = links.partner[k];
+            laplacian_weight_[k] = 2.0 * 0.5 * (n[i] + n[j]) * p.volume[j] * links.dwdr[k] / links.r0[k].norm();
+        }
 }
 
 template <int Dim> void SeepageModel<Dim>::set_permeability(std::span<const double> k) {
@@ -80,6 +89,7 @@ void SeepageModel<Dim>::head_rate(std::span<double> head, std::span<Vec<Dim>> da
     const auto& L = links_;
     const auto& V = particles_.volume;
     const auto& kappa = permeability_;
+    const auto& weight = laplacian_weight_;
     refresh_ghost_heads(head, homogeneous);
     if (scheme_ == SeepageScheme::Paper) {
         darcy_pass(head, darcy);
@@ -99,9 +109,7 @@ void SeepageModel<Dim>::head_rate(std::span<double> head, std::span<Vec<Dim>> da
         double sum = 0.0;
         for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
             const Index j = L.partner[k];
-            const double kappa_ij = 0.5 * (kappa[i] + kappa[j]);
-            const double n_ij = 0.5 * (normalisation_[i] + normalisation_[j]);
-            sum += 2.0 * kappa_ij * n_ij * V[j] * (head[i] - head[j]) * L.dwdr[k] / L.r0[k].norm();
+            sum += 0.5 * (kappa[i] + kappa[j]) * weight[k] * (head[i] - head[j]);
         }
         rate[i] = fixed_[i] ? 0.0 : sum / storage_[i];
     }

@@ -50,6 +50,30 @@ TEST_P(BothSchemes, LinearHeadGivesUniformDarcyVelocityAndNoChange) {
     }
 }
 
+// The same patch test at free edges: the faces of an empty slot (particles removed, no
+// ghosts), where only the gradient correction keeps the Darcy velocity exact. Damage
+// thresholds [0.99, 1] keep the permeability uniform, so v = -kappa grad H exactly.
+TEST(Seepage, LinearHeadGivesUniformDarcyVelocityAtFreeEdges) {
+    const double k = 1e-6, g = 0.25, h0 = 50.0;
+    const std::string bc = "damage_thresholds = [0.99, 1.0]\n"
+                           "[[hydraulics.boundaries]]\nwhere = { edge = \"bottom\" }\npressure = " +
+                           std::to_string(h0 * water_unit_weight) +
+                           "\n[[hydraulics.boundaries]]\nwhere = { edge = \"top\" }\npressure = " +
+                           std::to_string((h0 - 10 * g) * water_unit_weight) + "\n";
+    auto sc = scenario_from(box_scenario(12, 10, 0, bc) +
+                            "[[flaws]]\ncenter = [6, 5]\nlength = 4\nwidth = 2\nangle = \"20 deg\"\n");
+    auto m = build_model<2>(sc);
+    ASSERT_LT(m->particles.owned, 120); // the slot removed particles
+    std::vector<double> head(m->particles.size());
+    for (Index i = 0; i < m->particles.owned; ++i) head[i] = h0 - g * m->particles.position[i].y();
+    std::vector<Vec<2>> darcy(m->particles.size());
+    m->seepage->darcy_velocity(head, darcy);
+    for (Index i = 0; i < m->particles.owned; ++i) {
+        EXPECT_NEAR(darcy[i].x(), 0.0, 1e-11 * k * g) << i;
+        EXPECT_NEAR(darcy[i].y(), k * g, 1e-11 * k * g) << i;
+    }
+}
+
 TEST_P(BothSchemes, ConstantHeadGivesNoFlow) {
     auto m = build_model<2>(scenario_from(with_scheme(box_scenario(8, 8), GetParam())));
     std::vector<double> head(m->particles.size(), 42.0), rate(m->particles.owned);

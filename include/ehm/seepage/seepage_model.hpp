@@ -55,8 +55,8 @@ public:
     [[nodiscard]] const std::vector<unsigned char>& fixed() const { return fixed_; }
     [[nodiscard]] const std::vector<double>& fixed_head() const { return fixed_head_; }
     [[nodiscard]] SeepageScheme scheme() const { return scheme_; }
-    // n_i of the Brookshaw form (owned and ghosts).
-    [[nodiscard]] const std::vector<double>& laplacian_normalisation() const { return normalisation_; }
+    // Per link: 2 n_ij V_j W'_ij / r_ij of the Brookshaw form (kappa_ij applied at use).
+    [[nodiscard]] const std::vector<double>& laplacian_weight() const { return laplacian_weight_; }
     [[nodiscard]] const Particles<Dim>& particles() const { return particles_; }
     [[nodiscard]] const LinkList<Dim>& links() const { return links_; }
 
@@ -71,7 +71,7 @@ private:
     std::vector<double> storage_;      // owned
     std::vector<unsigned char> fixed_; // owned
     std::vector<double> fixed_head_;   // owned
-    std::vector<double> normalisation_; // size(): Brookshaw n_i
+    std::vector<double> laplacian_weight_; // per link, Brookshaw scheme only
 };
 
 } // namespace ehm
