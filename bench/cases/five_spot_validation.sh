@@ -14,4 +14,12 @@ for scheme in paper brookshaw; do
     /usr/bin/time -f "%e" -o "$work/$scheme.time" \
         "$build/ehmsph" run examples/five_spot.toml --quiet --out "$work/$scheme" --set seepage.scheme=$scheme
 done
+# Explicit to 3 d at the automatic stable step, the reference for the implicit transient.
+rm -rf "$work/explicit"
+sed -e 's/^integration = "implicit".*/integration = "explicit"/' -e '/^dt = /d' -e '/^dt_growth/d' \
+    -e '/^dt_max/d' -e 's/^end_time = "100 d"/end_time = "3 d"/' -e 's/, "100 d"\]/]/' \
+    examples/five_spot.toml > "$work/explicit.toml"
+"$build/ehmsph" run "$work/explicit.toml" --quiet --out "$work/explicit" --set output.images=false
+echo "implicit (examples/five_spot.toml) against explicit, paper scheme, diagonal:"
+/usr/bin/python3 bench/cases/compare_lines.py "$work/explicit/lines/diagonal.csv" "$work/paper/lines/diagonal.csv"
 /usr/bin/python3 bench/cases/five_spot_plot.py "$work" docs/figures/five_spot_diagonal.png

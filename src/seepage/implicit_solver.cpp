@@ -3,6 +3,7 @@
 #include "ehm/core/error.hpp"
 
 #include <fmt/format.h>
+#include <limits>
 
 namespace ehm {
 namespace {
@@ -89,46 +90,66 @@ template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim>
     const auto& kappa = m.permeability();
     const Index n = p.owned;
     AffineOperator<Dim> op;
-    op.shift = Eigen::VectorXd::Zero(n);
-    std::vector<std::int64_t> row_start(n + 1, 0), cols;
-    std::vector<double> vals;
-    RowAccumulator acc(n);
+    std::vector<std::vector<std::int32_t>> row_cols(n);
+    std::vector<std::vector<double>> row_vals(n);
+    std::vector<double> shift(n, 0.0);
     DarcyRows<Dim> darcy;
     if (m.scheme() == SeepageScheme::Paper) darcy = darcy_rows(m);
 
-    for (Index i = 0; i < n; ++i) {
-        acc.add(i, 0.0); // keep the diagonal in the pattern
-        if (!m.fixed()[i]) {
-            const double inv_s = 1.0 / m.storage()[i];
-            if (m.scheme() == SeepageScheme::Paper) {
-                // rate_i = (1/S_i) [ a_i . v_i - sum_j V_j grad_ij . v_j ], v_ghost = s R v_source
-                auto add_velocity = [&](Index k, const Vec<Dim>& w) {
-                    for (LinkIndex e = darcy.offset[k]; e < darcy.offset[k + 1]; ++e)
-                        acc.add(darcy.col[e], inv_s * w.dot(darcy.coef[e]));
-                    op.shift[i] += inv_s * w.dot(darcy.constant[k]);
-                };
-                Vec<Dim> a = Vec<Dim>::Zero();
-                for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
-                    const Index j = L.partner[k];
-                    const Vec<Dim> g = p.volume[j] * L.grad[k];
-                    a += g;
-                    const Source s = source_of(p, j);
-                    add_velocity(s.col, -s.sign * reflect<Dim>(g, s.flip));
-                }
-                add_velocity(i, a);
-            } else {
-                for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
-                    const Index j = L.partner[k];
-                    const double c = inv_s * 0.5 * (kappa[i] + kappa[j]) * m.laplacian_weight()[k];
-                    const Source s = source_of(p, j);
-                    acc.add(i, c);
-                    acc.add(s.col, -c * s.sign);
-                    op.shift[i] -= c * s.offset;
+#pragma omp parallel
+    {
+        RowAccumulator acc(n); // one per thread; each row is written by one thread only
+#pragma omp for schedule(dynamic, 64)
+        for (Index i = 0; i < n; ++i) {
+            acc.add(i, 0.0); // keep the diagonal in the pattern
+            if (!m.fixed()[i]) {
+                const double inv_s = 1.0 / m.storage()[i];
+                if (m.scheme() == SeepageScheme::Paper) {
+                    // rate_i = (1/S_i) [ a_i . v_i - sum_j V_j grad_ij . v_j ], v_ghost = s R v_source
+                    auto add_velocity = [&](Index k, const Vec<Dim>& w) {
+                        for (LinkIndex e = darcy.offset[k]; e < darcy.offset[k + 1]; ++e)
+                            acc.add(darcy.col[e], inv_s * w.dot(darcy.coef[e]));
+                        shift[i] += inv_s * w.dot(darcy.constant[k]);
+                    };
+                    Vec<Dim> a = Vec<Dim>::Zero();
+                    for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+                        const Index j = L.partner[k];
+                        const Vec<Dim> g = p.volume[j] * L.grad[k];
+                        a += g;
+                        const Source s = source_of(p, j);
+                        add_velocity(s.col, -s.sign * reflect<Dim>(g, s.flip));
+                    }
+                    add_velocity(i, a);
+                } else {
+                    for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+                        const Index j = L.partner[k];
+                        const double c = inv_s * 0.5 * (kappa[i] + kappa[j]) * m.laplacian_weight()[k];
+                        const Source s = source_of(p, j);
+                        acc.add(i, c);
+                        acc.add(s.col, -c * s.sign);
+                        shift[i] -= c * s.offset;
+                    }
                 }
             }
+            acc.flush([&](std::int64_t c, double v) {
+                row_cols[i].push_back(static_cast<std::int32_t>(c)), row_vals[i].push_back(v);
+            });
         }
-        acc.flush([&](std::int64_t c, double v) { cols.push_back(c), vals.push_back(v); });
-        row_start[i + 1] = static_cast<std::int64_t>(cols.size());
+    }
+    if (n >= std::numeric_limits<std::int32_t>::max()) throw RunError("seepage: too many particles for one implicit matrix");
+    std::vector<std::int32_t> row_start(n + 1, 0);
+    std::int64_t total = 0;
+    for (Index i = 0; i < n; ++i) total += static_cast<std::int64_t>(row_cols[i].size());
+    if (total >= std::numeric_limits<std::int32_t>::max())
+        throw RunError("seepage: the implicit matrix has more than 2^31 entries; use more ranks or explicit steps");
+    for (Index i = 0; i < n; ++i) row_start[i + 1] = row_start[i] + static_cast<std::int32_t>(row_cols[i].size());
+    op.shift = Eigen::Map<Eigen::VectorXd>(shift.data(), n);
+    std::vector<std::int32_t> cols(row_start[n]);
+    std::vector<double> vals(row_start[n]);
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        std::copy(row_cols[i].begin(), row_cols[i].end(), cols.begin() + row_start[i]);
+        std::copy(row_vals[i].begin(), row_vals[i].end(), vals.begin() + row_start[i]);
     }
     op.matrix.resize(n, n);
     op.matrix.resizeNonZeros(static_cast<Eigen::Index>(vals.size()));

@@ -25,7 +25,8 @@ SeepageRun<Dim>::SeepageRun(const Scenario& sc, Model<Dim>& model)
             dt_ = 0.9 * stable_.dt;
         }
     } else {
-        stable_ = explicit_stable_step(*model.seepage);
+        // Only reported with implicit integration: a rougher estimate will do.
+        stable_ = explicit_stable_step(*model.seepage, 30);
         implicit_ = std::make_unique<ImplicitSeepage<Dim>>(*model.seepage, sc.seepage.tolerance);
         dt_ = sc.seepage.dt.value_or(0.0);
     }

@@ -13,7 +13,8 @@
 
 namespace ehm {
 
-using SparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, std::int64_t>;
+// 32-bit column indices: the solve is bound by memory traffic, and a rank holds < 2^31 entries.
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, std::int32_t>;
 
 template <int Dim> struct AffineOperator {
     SparseMatrix matrix;   // L, owned x owned
