@@ -31,6 +31,15 @@ std::vector<double> output_times(const Scenario& sc) {
     return t;
 }
 
+// Checked at every output, so that no NaN field is ever written.
+template <int Dim> void check_finite(const SeepageRun<Dim>& run, Index owned) {
+    const auto head = run.head();
+    for (Index i = 0; i < owned; ++i)
+        if (!std::isfinite(head[i]))
+            throw RunError(fmt::format("seepage diverged: head of particle {} is {} at step {} (t = {} s)", i,
+                                       head[i], run.steps(), run.time()));
+}
+
 template <int Dim> nlohmann::json run_dim(const Scenario& sc, const RunOptions& opt) {
     auto model = build_model<Dim>(sc);
     SeepageRun<Dim> run(sc, *model); // refuses an unstable dt before anything is written
@@ -47,6 +56,7 @@ template <int Dim> nlohmann::json run_dim(const Scenario& sc, const RunOptions& 
     double loop_seconds = 0.0, output_seconds = 0.0; // throughput excludes writing output
     if (sc.seepage.integration == Integration::Steady) {
         run.solve_steady();
+        check_finite(run, n);
         loop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         writer.frame(run);
     } else {
@@ -62,12 +72,11 @@ template <int Dim> nlohmann::json run_dim(const Scenario& sc, const RunOptions& 
             if (next < stops.size() && run.time() >= stops[next]) write = true, ++next;
             if (sc.output.every_steps && run.steps() % *sc.output.every_steps == 0) write = true;
             const bool last = sc.steps ? run.steps() >= *sc.steps : run.time() >= end;
-            if (!std::isfinite(run.head()[0]))
-                throw RunError(fmt::format("seepage diverged at step {} (t = {} s)", run.steps(), run.time()));
             const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             const double fraction = sc.steps ? double(run.steps()) / double(*sc.steps) : run.time() / end;
             progress.update(run.steps(), run.time(), fraction, elapsed > 0 ? double(n) * run.steps() / elapsed : 0.0);
             if (write || last) {
+                check_finite(run, n);
                 const auto before = std::chrono::steady_clock::now();
                 writer.frame(run);
                 output_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - before).count();
