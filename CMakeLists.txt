@@ -36,6 +36,8 @@ add_library(ehm
     src/io/png_writer.cpp
     src/io/bitmap_font.cpp
     src/sim/line_sampler.cpp
+    src/mechanics/kinematics.cpp
+    src/mechanics/internal_force.cpp
     src/sim/model_setup.cpp
     src/sim/seepage_run.cpp
     src/sim/output_writer.cpp
