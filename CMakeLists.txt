@@ -38,6 +38,8 @@ add_library(ehm
     src/sim/line_sampler.cpp
     src/mechanics/kinematics.cpp
     src/mechanics/internal_force.cpp
+    src/mechanics/stabilisation.cpp
+    src/mechanics/solid_model.cpp
     src/sim/model_setup.cpp
     src/sim/seepage_run.cpp
     src/sim/output_writer.cpp

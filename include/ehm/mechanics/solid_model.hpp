@@ -1,0 +1,69 @@
+#pragma once
+// The TLSPH rock skeleton: state (positions, velocities), the force evaluation that chains
+// kinematics -> stress -> internal force + artificial viscosity + hourglass control, and
+// velocity-Verlet steps with prescribed velocity components (platens, fixed particles) and
+// optional mass-proportional damping.
+#include "ehm/mechanics/elastic_law.hpp"
+#include "ehm/mechanics/stabilisation.hpp"
+
+#include <span>
+#include <vector>
+
+namespace ehm {
+
+struct SolidParameters {
+    double density = 0.0;           // rho0
+    double young = 0.0;             // E, for the hourglass term
+    LinearElastic law;
+    ViscosityParameters viscosity;  // alpha = beta = 0 disables it
+    double hourglass = 0.0;         // C of the hourglass term
+    double damping = 0.0;           // 1/s, a_i -= damping v_i
+    double kernel_at_zero = 1.0;    // W(0)
+};
+
+template <int Dim> class SolidModel {
+public:
+    SolidModel(const Particles<Dim>& particles, const LinkList<Dim>& links, SolidParameters params);
+
+    // Components of velocity that are prescribed: mask bit d set = v_d held at `value[d]`.
+    void prescribe(Index i, std::uint8_t mask, const Vec<Dim>& value);
+
+    // F, P and force per unit volume for the current state.
+    void evaluate_forces();
+    // One velocity-Verlet step (kick, drift, forces, kick).
+    void step(double dt);
+    // Largest stable step of the undamped elastic system, 2 / omega_max, from power iteration
+    // on the linearised stiffness (small displacements about the reference state).
+    [[nodiscard]] double stable_step(int iterations = 60) const;
+
+    [[nodiscard]] std::span<Vec<Dim>> position() { return x_; }
+    [[nodiscard]] std::span<Vec<Dim>> velocity() { return v_; }
+    [[nodiscard]] std::span<const Vec<Dim>> position() const { return x_; }
+    [[nodiscard]] std::span<const Vec<Dim>> velocity() const { return v_; }
+    [[nodiscard]] std::span<const Vec<Dim>> force() const { return force_; }
+    [[nodiscard]] std::span<const Mat<Dim>> deformation() const { return f_; }
+    [[nodiscard]] std::span<const Mat<Dim>> cauchy() const { return sigma_; }
+    [[nodiscard]] std::span<const Vec<Dim>> gradients() const { return grad_; }
+    [[nodiscard]] const SolidParameters& parameters() const { return params_; }
+
+    // sum_i 1/2 rho0 V_i |v_i|^2
+    [[nodiscard]] double kinetic_energy() const;
+    // sum_i V_i 1/2 sigma_i : e_i (the stored energy of the linear law at small strain)
+    [[nodiscard]] double strain_energy() const;
+    // Power of the prescribed motion: - sum over held components of V_i f_i,d v_i,d.
+    [[nodiscard]] double external_power() const;
+
+private:
+    void apply_prescribed();
+
+    const Particles<Dim>& particles_;
+    const LinkList<Dim>& links_;
+    SolidParameters params_;
+    std::vector<Vec<Dim>> grad_;
+    std::vector<Vec<Dim>> x_, v_, force_;
+    std::vector<Mat<Dim>> f_, sigma_, piola_;
+    std::vector<std::uint8_t> held_;
+    std::vector<Vec<Dim>> held_value_;
+};
+
+} // namespace ehm

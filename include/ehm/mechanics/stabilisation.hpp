@@ -1,0 +1,42 @@
+#pragma once
+// Two numerical terms of the TLSPH momentum equation, each per unit reference volume and
+// pairwise antisymmetric (momentum is conserved):
+//
+// Artificial viscosity (paper Eq 19, Monaghan): for approaching pairs (v_ij . x_ij < 0),
+//     mu_ij = h v_ij . x_ij / (|x_ij|^2 + eps h^2),  q_ij = rho0 (-alpha c mu_ij + beta mu_ij^2),
+//     f_i  -= sum_j f_ij V_j q_ij (J_i F_i^-T g_ij - J_j F_j^-T g_ji) / 2,
+// with c = sqrt(4G / (3 rho0)) as in the paper (viscosity only; the stable step uses c_p),
+// h = delta / 2, eps = 0.01. (P_av = J Pi F^-T of Eq 18, with the pair average.)
+//
+// Hourglass control (Ganzenmueller 2015): the link's deviation from the motion its two
+// deformation gradients predict, delta_ij = ((F_i + F_j) X_ij - 2 x_ij) . x_ij / |x_ij|
+// (X_ij = X_j - X_i, x_ij = x_j - x_i), pulls it back:
+//     f_i -= (C / 2) sum_j f_ij V_j (W_ij / W(0)) E delta_ij / |X_ij|^2 x_ij / |x_ij|.
+// Zero for any affine motion, so it only acts on zero-energy (hourglass) modes.
+#include "ehm/geom/particles.hpp"
+#include "ehm/links/link_list.hpp"
+
+#include <span>
+
+namespace ehm {
+
+struct ViscosityParameters {
+    double alpha = 1.0, beta = 1.0, epsilon = 0.01;
+    double smoothing = 0.0;   // h
+    double sound_speed = 0.0; // c = sqrt(4G / (3 rho0))
+    double density = 0.0;     // rho0
+};
+
+template <int Dim>
+void add_artificial_viscosity(const Particles<Dim>& particles, const LinkList<Dim>& links,
+                              std::span<const Vec<Dim>> gradient, std::span<const Mat<Dim>> deformation,
+                              std::span<const Vec<Dim>> position, std::span<const Vec<Dim>> velocity,
+                              const ViscosityParameters& params, std::span<Vec<Dim>> force);
+
+template <int Dim>
+void add_hourglass_control(const Particles<Dim>& particles, const LinkList<Dim>& links,
+                           std::span<const Mat<Dim>> deformation, std::span<const Vec<Dim>> position,
+                           double coefficient, double young, double kernel_at_zero,
+                           std::span<Vec<Dim>> force);
+
+} // namespace ehm

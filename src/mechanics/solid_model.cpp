@@ -1,0 +1,134 @@
+#include "ehm/mechanics/solid_model.hpp"
+
+#include "ehm/mechanics/internal_force.hpp"
+#include "ehm/mechanics/kinematics.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+
+namespace ehm {
+
+template <int Dim>
+SolidModel<Dim>::SolidModel(const Particles<Dim>& p, const LinkList<Dim>& links, SolidParameters params)
+    : particles_(p), links_(links), params_(params), grad_(links.size()), x_(p.position.begin(), p.position.begin() + p.owned),
+      v_(p.owned, Vec<Dim>::Zero()), force_(p.owned, Vec<Dim>::Zero()), f_(p.owned, Mat<Dim>::Identity()),
+      sigma_(p.owned, Mat<Dim>::Zero()), piola_(p.owned, Mat<Dim>::Zero()), held_(p.owned, 0),
+      held_value_(p.owned, Vec<Dim>::Zero()) {
+    mechanical_gradients(p, links, std::span<Vec<Dim>>(grad_));
+}
+
+template <int Dim> void SolidModel<Dim>::prescribe(Index i, std::uint8_t mask, const Vec<Dim>& value) {
+    held_[i] = mask;
+    held_value_[i] = value;
+    for (int d = 0; d < Dim; ++d)
+        if (mask & (1u << d)) v_[i][d] = value[d];
+}
+
+template <int Dim> void SolidModel<Dim>::evaluate_forces() {
+    const Index n = particles_.owned;
+    deformation_gradient(particles_, links_, std::span<const Vec<Dim>>(grad_), std::span<const Vec<Dim>>(x_),
+                         std::span<Mat<Dim>>(f_));
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        // A particle without a gradient (all links broken) carries no stress.
+        if (f_[i].determinant() <= 0.0) {
+            sigma_[i].setZero();
+            piola_[i].setZero();
+            continue;
+        }
+        sigma_[i] = params_.law.cauchy<Dim>(almansi<Dim>(f_[i]), 0.0); // Eq 13 (p = 0 until coupling)
+        piola_[i] = first_piola<Dim>(f_[i], sigma_[i]);                 // Eq 14
+    }
+    internal_force(particles_, links_, std::span<const Vec<Dim>>(grad_), std::span<const Mat<Dim>>(piola_),
+                   std::span<Vec<Dim>>(force_));
+    if (params_.viscosity.alpha != 0.0 || params_.viscosity.beta != 0.0)
+        add_artificial_viscosity(particles_, links_, std::span<const Vec<Dim>>(grad_), std::span<const Mat<Dim>>(f_),
+                                 std::span<const Vec<Dim>>(x_), std::span<const Vec<Dim>>(v_), params_.viscosity,
+                                 std::span<Vec<Dim>>(force_));
+    add_hourglass_control(particles_, links_, std::span<const Mat<Dim>>(f_), std::span<const Vec<Dim>>(x_),
+                          params_.hourglass, params_.young, params_.kernel_at_zero, std::span<Vec<Dim>>(force_));
+}
+
+template <int Dim> void SolidModel<Dim>::apply_prescribed() {
+    const Index n = particles_.owned;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+        if (held_[i])
+            for (int d = 0; d < Dim; ++d)
+                if (held_[i] & (1u << d)) v_[i][d] = held_value_[i][d];
+}
+
+template <int Dim> void SolidModel<Dim>::step(double dt) {
+    const Index n = particles_.owned;
+    const double inv_rho = 1.0 / params_.density;
+    const double c = params_.damping;
+    // Kick-drift-kick; damping is applied implicitly in each half kick, v <- (v + dt/2 a) / (1 + c dt/2).
+    auto kick = [&] {
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) v_[i] = (v_[i] + 0.5 * dt * inv_rho * force_[i]) / (1.0 + 0.5 * c * dt);
+        apply_prescribed();
+    };
+    kick();
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) x_[i] += dt * v_[i];
+    evaluate_forces();
+    kick();
+}
+
+template <int Dim> double SolidModel<Dim>::stable_step(int iterations) const {
+    // Linearised stiffness by evaluating the elastic force at a tiny displacement.
+    SolidModel probe(particles_, links_, params_);
+    probe.params_.viscosity.alpha = probe.params_.viscosity.beta = 0.0;
+    probe.params_.damping = 0.0;
+    const Index n = particles_.owned;
+    std::vector<Vec<Dim>> u(n);
+    for (Index i = 0; i < n; ++i)
+        for (int d = 0; d < Dim; ++d) {
+            const auto h = (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) ^ (0xBF58476D1CE4E5B9ull * (d + 1));
+            u[i][d] = static_cast<double>((h >> 11) % 1000003) / 1000003.0 - 0.5;
+        }
+    double omega2 = 0.0;
+    const double amplitude = 1e-9 * std::sqrt(particles_.volume[0]);
+    for (int it = 0; it < iterations; ++it) {
+        double norm = 0.0;
+        for (const auto& ui : u) norm += ui.squaredNorm();
+        norm = std::sqrt(norm);
+        for (Index i = 0; i < n; ++i) probe.x_[i] = particles_.position[i] + amplitude * u[i] / norm;
+        probe.evaluate_forces();
+        double out = 0.0;
+        for (Index i = 0; i < n; ++i) {
+            u[i] = -probe.force_[i] / (params_.density * amplitude);
+            out += u[i].squaredNorm();
+        }
+        omega2 = std::sqrt(out);
+    }
+    return omega2 > 0 ? 2.0 / std::sqrt(omega2) : std::numeric_limits<double>::infinity();
+}
+
+template <int Dim> double SolidModel<Dim>::kinetic_energy() const {
+    double e = 0.0;
+    for (Index i = 0; i < particles_.owned; ++i) e += 0.5 * params_.density * particles_.volume[i] * v_[i].squaredNorm();
+    return e;
+}
+
+template <int Dim> double SolidModel<Dim>::strain_energy() const {
+    double e = 0.0;
+    for (Index i = 0; i < particles_.owned; ++i) {
+        if (f_[i].determinant() <= 0.0) continue;
+        e += 0.5 * particles_.volume[i] * (sigma_[i].cwiseProduct(almansi<Dim>(f_[i]))).sum();
+    }
+    return e;
+}
+
+template <int Dim> double SolidModel<Dim>::external_power() const {
+    double power = 0.0;
+    for (Index i = 0; i < particles_.owned; ++i)
+        for (int d = 0; d < Dim; ++d)
+            if (held_[i] & (1u << d)) power -= particles_.volume[i] * force_[i][d] * v_[i][d];
+    return power;
+}
+
+template class SolidModel<2>;
+template class SolidModel<3>;
+
+} // namespace ehm
