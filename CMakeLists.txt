@@ -43,6 +43,9 @@ add_library(ehm
     src/sim/model_setup.cpp
     src/sim/seepage_run.cpp
     src/sim/output_writer.cpp
+    src/sim/frame_helpers.cpp
+    src/sim/solid_setup.cpp
+    src/sim/solid_driver.cpp
     src/sim/progress.cpp
     src/sim/driver.cpp
 )

@@ -19,6 +19,7 @@ add_executable(ehm_verification_tests
     verification/test_column.cpp
     verification/test_five_spot.cpp
     verification/test_threads.cpp
+    verification/test_solid_run.cpp
 )
 target_link_libraries(ehm_verification_tests PRIVATE ehm GTest::gtest_main)
 target_include_directories(ehm_verification_tests PRIVATE support)

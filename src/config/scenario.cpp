@@ -5,6 +5,7 @@
 #include "ehm/config/units.hpp"
 #include "ehm/core/types.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -93,6 +94,8 @@ void read_domain(Scenario& sc, const toml::table& doc) {
 }
 
 void read_hydraulics(Scenario& sc, const toml::table& doc) {
+    if (!doc.contains("hydraulics")) return;
+    sc.has_hydraulics = true;
     const auto& hy = sub(doc, "hydraulics");
     auto& h = sc.hydraulics;
     h.rock_compressibility = get_or(hy, "rock_compressibility", 2.1e-10);
@@ -157,6 +160,43 @@ void read_hydraulics(Scenario& sc, const toml::table& doc) {
     }
 }
 
+void read_solid(Scenario& sc, const toml::table& doc) {
+    if (!doc.contains("material")) {
+        for (const char* key : {"mechanics", "loading"})
+            if (const auto* t = doc.get(key))
+                throw InputError(place_of(*t), fmt::format("table '{}' needs a [material] table", key));
+        return;
+    }
+    sc.has_material = true;
+    const auto& mat = sub(doc, "material");
+    sc.material.density = si(*mat.get("density"));
+    sc.material.young = si(*mat.get("young_modulus"));
+    sc.material.poisson = si(*mat.get("poisson_ratio"));
+    if (!(sc.material.poisson > -1.0 && sc.material.poisson < 0.5))
+        throw InputError(place_of(*mat.get("poisson_ratio")),
+                         fmt::format("key 'material.poisson_ratio': must lie in (-1, 0.5), got {}", sc.material.poisson));
+    const auto& mech = sub(doc, "mechanics");
+    if (const auto* plane = mech.get("plane")) {
+        sc.mechanics.plane_stress = plane->as_string()->get() == "stress";
+        if (sc.dimension == 3) throw InputError(place_of(*plane), "key 'mechanics.plane': only for dimension = 2");
+    }
+    const auto& av = sub(mech, "artificial_viscosity");
+    sc.mechanics.alpha = get_or(av, "alpha", 1.0);
+    sc.mechanics.beta = get_or(av, "beta", 1.0);
+    sc.mechanics.hourglass = get_or(mech, "hourglass", 0.1);
+    sc.mechanics.damping = get_or(mech, "damping", 0.0);
+    if (const auto* dt = mech.get("dt")) sc.mechanics.dt = si(*dt), sc.mechanics.dt_place = place_of(*dt);
+    const auto& pl = sub(sub(doc, "loading"), "platens");
+    if (const auto* t = pl.get("top")) sc.platens.top = si(*t);
+    if (const auto* b = pl.get("bottom")) sc.platens.bottom = si(*b);
+    if (const auto* l = pl.get("lateral")) sc.platens.lateral_fixed = l->as_string()->get() == "fixed";
+    if (sc.platens.any()) {
+        // A platen that is named without a velocity does not exist; one without the other is held.
+        if (!sc.platens.top) sc.platens.top = 0.0;
+        if (!sc.platens.bottom) sc.platens.bottom = 0.0;
+    }
+}
+
 void read_flaws(Scenario& sc, const toml::table& doc) {
     const auto* fs = doc.get("flaws");
     if (!fs) return;
@@ -174,7 +214,11 @@ void read_flaws(Scenario& sc, const toml::table& doc) {
                 throw InputError(place_of(*d), fmt::format("key 'flaws.{}.depth': only for dimension = 3", k));
             flaw.depth = si(*d);
         }
-        if (const auto* wp = f.get("water_pressure")) flaw.water_pressure = si(*wp);
+        if (const auto* wp = f.get("water_pressure")) {
+            if (!doc.contains("hydraulics"))
+                throw InputError(place_of(*wp), fmt::format("key 'flaws.{}.water_pressure': needs a [hydraulics] table", k));
+            flaw.water_pressure = si(*wp);
+        }
         check_point_inside(sc, flaw.center, *f.get("center"), fmt::format("flaws.{}.center", k));
         sc.flaws.push_back(flaw);
     }
@@ -198,6 +242,8 @@ void read_seepage_and_time(Scenario& sc, const toml::table& doc) {
         throw InputError(place_of(*sp.get("dt_growth")), "key 'seepage.dt_growth': must be >= 1");
     if (const auto* m = sp.get("dt_max")) sc.seepage.dt_max = si(*m);
     sc.seepage.tolerance = get_or(sp, "tolerance", 1e-10);
+    if (sc.seepage.integration == Integration::Steady && !sc.has_hydraulics)
+        throw InputError(place_of(*sp.get("integration")), "key 'seepage.integration': \"steady\" needs a [hydraulics] table");
     if (sc.seepage.integration == Integration::Steady && sc.seepage.scheme == SeepageScheme::Paper)
         throw InputError(place_of(*sp.get("integration")),
                          "key 'seepage.integration': \"steady\" needs scheme = \"brookshaw\": the two-pass "
@@ -234,12 +280,35 @@ void read_output(Scenario& sc, const toml::table& doc) {
         if (e->is_integer()) sc.output.every_steps = e->as_integer()->get();
         else sc.output.every_time = si(*e);
     }
-    sc.output.fields = {"pressure", "darcy_velocity", "damage"};
+    if (sc.has_hydraulics) sc.output.fields = {"pressure", "darcy_velocity", "damage"};
+    else sc.output.fields = {"displacement", "stress", "max_principal_stress", "von_mises"};
     if (const auto* f = out.get("fields")) {
         sc.output.fields.clear();
         for (auto& e : *f->as_array()) sc.output.fields.push_back(e.as_string()->get());
     }
+    static constexpr std::array seepage_fields{"pressure", "head", "darcy_velocity", "damage", "permeability"};
+    if (const auto* f = out.get("fields"))
+        for (auto& e : *f->as_array()) {
+            const auto& name = e.as_string()->get();
+            const bool is_seepage = std::find(seepage_fields.begin(), seepage_fields.end(), name) != seepage_fields.end();
+            if (is_seepage != sc.has_hydraulics && name != "damage")
+                throw InputError(place_of(e), fmt::format("key 'output.fields': '{}' is a {} field and this scenario has no [{}] table",
+                                                          name, is_seepage ? "seepage" : "solid", is_seepage ? "hydraulics" : "material"));
+        }
     if (const auto* im = out.get("images")) sc.output.images = im->as_boolean()->get();
+    if (const auto* ps = out.get("probes")) {
+        const auto& arr = *ps->as_array();
+        for (std::size_t k = 0; k < arr.size(); ++k) {
+            const auto& t = *arr.get(k)->as_table();
+            ProbeSpec probe;
+            probe.name = t.get("name")->as_string()->get();
+            if (probe.name.empty() || probe.name.find_first_of("/\\. ") != std::string::npos)
+                throw InputError(place_of(*t.get("name")), fmt::format("key 'output.probes.{}.name': use letters, digits, '-' or '_'", k));
+            probe.at = point(*t.get("at"));
+            check_point_inside(sc, probe.at, *t.get("at"), fmt::format("output.probes.{}.at", k));
+            sc.output.probes.push_back(probe);
+        }
+    }
     if (const auto* ls = out.get("lines")) {
         const auto& arr = *ls->as_array();
         for (std::size_t k = 0; k < arr.size(); ++k) {
@@ -298,12 +367,23 @@ Scenario read_scenario(const toml::table& doc, const std::string& source) {
     if (const auto* s = doc.get("seed")) sc.seed = static_cast<unsigned long>(s->as_integer()->get());
     read_domain(sc, doc);
     read_hydraulics(sc, doc);
+    read_solid(sc, doc);
+    if (sc.has_hydraulics == sc.has_material)
+        throw InputError(place_of(sc.has_material ? *doc.get("material") : static_cast<const toml::node&>(doc)),
+                         sc.has_material ? "a scenario with both [hydraulics] and [material] needs the hydro-mechanical "
+                                           "coupling, which is not implemented yet"
+                                         : "the scenario needs a [hydraulics] table (seepage) or a [material] table (solid)");
     read_flaws(sc, doc);
     read_seepage_and_time(sc, doc);
     read_output(sc, doc);
 
     sc.resolved = resolved_document(doc);
-    if (auto* hy = sc.resolved.get("hydraulics")->as_table()) {
+    if (auto* out = sc.resolved.get("output"); out && out->is_table()) {
+        toml::array fields;
+        for (const auto& f : sc.output.fields) fields.push_back(f);
+        out->as_table()->insert_or_assign("fields", std::move(fields));
+    }
+    if (auto* hy = sc.has_hydraulics ? sc.resolved.get("hydraulics")->as_table() : nullptr) {
         hy->insert_or_assign("specific_storage", sc.hydraulics.specific_storage);
         hy->insert_or_assign("permeability", sc.hydraulics.permeability);
     }

@@ -18,7 +18,7 @@ constexpr KeySpec keys[] = {
     {"domain.spacing", K::Quantity, "m", "", "Lattice spacing dx; particle centres at lo + (i + 1/2) dx.", true, R::Positive},
     {"domain.horizon", K::Number, "", "3.015", "Kernel support radius delta, in spacings (> 1).", false, R::Positive},
 
-    {"hydraulics", K::Table, "", "", "Pore water and its flow through the links (paper section 2).", true},
+    {"hydraulics", K::Table, "", "", "Pore water and its flow through the links (paper section 2). A scenario has [hydraulics] (seepage) or [material] (solid mechanics); both together need the coupling, not implemented yet."},
     {"hydraulics.permeability", K::QuantityAuto, "m/s", "", "Intact (storage-domain) permeability kappa_s; \"auto\" = Eq 5 from flaw_density and aperture.", true, R::NonNegative},
     {"hydraulics.flaw_density", K::Quantity, "1/m", "0", "lambda of Eq 5: natural fractures per unit length, used when permeability = \"auto\".", false, R::NonNegative},
     {"hydraulics.specific_storage", K::QuantityAuto, "1/m", "\"auto\"", "S; \"auto\" = rho_w g (alpha + n beta) (Eq 1).", false, R::Positive},
@@ -34,6 +34,26 @@ constexpr KeySpec keys[] = {
     {"hydraulics.boundaries[].where.box", K::Box, "m", "", "Particles whose centres lie in this box are fixed-pressure reservoirs."},
     {"hydraulics.boundaries[].where.edge", K::String, "", "", "A sample edge held at the pressure (antisymmetric mirror ghosts).", false, R::Any, "left|right|bottom|top|front|back"},
     {"hydraulics.boundaries[].pressure", K::Quantity, "Pa", "", "The held pore pressure.", true},
+
+    {"material", K::Table, "", "", "The rock skeleton (paper section 3, Tables 3-5)."},
+    {"material.density", K::Quantity, "kg/m3", "", "rho0, reference density.", true, R::Positive},
+    {"material.young_modulus", K::Quantity, "Pa", "", "E.", true, R::Positive},
+    {"material.poisson_ratio", K::Number, "", "", "nu, in (-1, 0.5).", true},
+
+    {"mechanics", K::Table, "", "", "Total-Lagrangian SPH of the skeleton."},
+    {"mechanics.plane", K::String, "", "\"strain\"", "2D only: plane strain or plane stress.", false, R::Any, "strain|stress"},
+    {"mechanics.artificial_viscosity", K::Table, "", "", "Monaghan viscosity, Eq 19 (alpha = beta = 0 disables it)."},
+    {"mechanics.artificial_viscosity.alpha", K::Number, "", "1.0", "Linear coefficient.", false, R::NonNegative},
+    {"mechanics.artificial_viscosity.beta", K::Number, "", "1.0", "Quadratic coefficient.", false, R::NonNegative},
+    {"mechanics.hourglass", K::Number, "", "0.1", "Hourglass-control coefficient C (Ganzenmueller 2015); 0 disables it.", false, R::NonNegative},
+    {"mechanics.damping", K::Quantity, "1/s", "0", "Mass-proportional damping for quasi-static loading.", false, R::NonNegative},
+    {"mechanics.dt", K::Quantity, "s", "", "Mechanical step; default half the stable step; above the stable step is refused.", false, R::Positive},
+
+    {"loading", K::Table, "", "", "Loads and supports of the skeleton."},
+    {"loading.platens", K::Table, "", "", "Rigid particle layers (one horizon thick) beyond the top and bottom of the sample (along y in 2D, z in 3D)."},
+    {"loading.platens.top", K::Quantity, "m/s", "", "Velocity of the top platen along the loading axis (negative = down); a platen with no velocity is held still.", false},
+    {"loading.platens.bottom", K::Quantity, "m/s", "", "Velocity of the bottom platen.", false},
+    {"loading.platens.lateral", K::String, "", "\"free\"", "free: platens slide sideways with the sample (frictionless); fixed: no lateral motion.", false, R::Any, "free|fixed"},
 
     {"flaws", K::TableArray, "", "", "Pre-existing flaws: inclined slots (paper 2.3, 4.2)."},
     {"flaws[].center", K::Point, "m", "", "Centre of the slot.", true},
@@ -58,13 +78,16 @@ constexpr KeySpec keys[] = {
     {"output", K::Table, "", "", "What the run writes to its output folder."},
     {"output.times", K::QuantityList, "s", "", "Output at these simulated times (steps are shortened to land on them)."},
     {"output.every", K::StepsOrTime, "", "", "Output every N steps (integer) or every interval of time (quantity)."},
-    {"output.fields", K::StringList, "", "[\"pressure\", \"darcy_velocity\", \"damage\"]", "Fields in the VTU files and images.", false, R::Any, "pressure|head|darcy_velocity|damage|permeability"},
+    {"output.fields", K::StringList, "", "", "Fields in the VTU files and images. Default: pressure, darcy_velocity, damage (seepage); displacement, stress, max_principal_stress, von_mises (solid).", false, R::Any, "pressure|head|darcy_velocity|damage|permeability|displacement|velocity|stress|strain|max_principal_stress|von_mises"},
     {"output.images", K::Boolean, "", "true", "Write images/<field>_<step>.png colour maps."},
     {"output.lines", K::TableArray, "", "", "Sampling lines, written to lines/<name>.csv."},
     {"output.lines[].name", K::String, "", "", "File name of the line.", true},
     {"output.lines[].from", K::Point, "m", "", "Start point.", true},
     {"output.lines[].to", K::Point, "m", "", "End point.", true},
     {"output.lines[].points", K::Integer, "", "101", "Number of sample points, ends included (>= 2).", false, R::Positive},
+    {"output.probes", K::TableArray, "", "", "Solid: stress histories at points, written to probes/<name>.csv."},
+    {"output.probes[].name", K::String, "", "", "File name of the probe.", true},
+    {"output.probes[].at", K::Point, "m", "", "Where the stress is sampled (kernel interpolation).", true},
 };
 
 } // namespace

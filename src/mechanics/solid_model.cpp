@@ -12,7 +12,8 @@ template <int Dim>
 SolidModel<Dim>::SolidModel(const Particles<Dim>& p, const LinkList<Dim>& links, SolidParameters params)
     : particles_(p), links_(links), params_(params), grad_(links.size()), x_(p.position.begin(), p.position.begin() + p.owned),
       v_(p.owned, Vec<Dim>::Zero()), force_(p.owned, Vec<Dim>::Zero()), f_(p.owned, Mat<Dim>::Identity()),
-      sigma_(p.owned, Mat<Dim>::Zero()), piola_(p.owned, Mat<Dim>::Zero()), held_(p.owned, 0),
+      sigma_(p.owned, Mat<Dim>::Zero()), piola_(p.owned, Mat<Dim>::Zero()), cofactor_(p.owned, Mat<Dim>::Identity()),
+      held_(p.owned, 0),
       held_value_(p.owned, Vec<Dim>::Zero()) {
     mechanical_gradients(p, links, std::span<Vec<Dim>>(grad_));
 }
@@ -31,18 +32,23 @@ template <int Dim> void SolidModel<Dim>::evaluate_forces() {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         // A particle without a gradient (all links broken) carries no stress.
-        if (f_[i].determinant() <= 0.0) {
+        const double j = f_[i].determinant();
+        if (j <= 0.0) {
             sigma_[i].setZero();
             piola_[i].setZero();
+            cofactor_[i].setZero();
             continue;
         }
-        sigma_[i] = params_.law.cauchy<Dim>(almansi<Dim>(f_[i]), 0.0); // Eq 13 (p = 0 until coupling)
-        piola_[i] = first_piola<Dim>(f_[i], sigma_[i]);                 // Eq 14
+        const Mat<Dim> f_inv = f_[i].inverse();
+        const Mat<Dim> e = f_inv.transpose() * green_lagrange<Dim>(f_[i]) * f_inv; // Eq 12
+        sigma_[i] = params_.law.cauchy<Dim>(e, 0.0);                           // Eq 13 (p = 0 until coupling)
+        cofactor_[i] = j * f_inv.transpose();
+        piola_[i] = sigma_[i] * cofactor_[i];                                   // Eq 14: J sigma F^-T
     }
     internal_force(particles_, links_, std::span<const Vec<Dim>>(grad_), std::span<const Mat<Dim>>(piola_),
                    std::span<Vec<Dim>>(force_));
     if (params_.viscosity.alpha != 0.0 || params_.viscosity.beta != 0.0)
-        add_artificial_viscosity(particles_, links_, std::span<const Vec<Dim>>(grad_), std::span<const Mat<Dim>>(f_),
+        add_artificial_viscosity(particles_, links_, std::span<const Vec<Dim>>(grad_), std::span<const Mat<Dim>>(cofactor_),
                                  std::span<const Vec<Dim>>(x_), std::span<const Vec<Dim>>(v_), params_.viscosity,
                                  std::span<Vec<Dim>>(force_));
     add_hourglass_control(particles_, links_, std::span<const Mat<Dim>>(f_), std::span<const Vec<Dim>>(x_),
@@ -102,7 +108,18 @@ template <int Dim> double SolidModel<Dim>::stable_step(int iterations) const {
         }
         omega2 = std::sqrt(out);
     }
-    return omega2 > 0 ? 2.0 / std::sqrt(omega2) : std::numeric_limits<double>::infinity();
+    if (omega2 <= 0) return std::numeric_limits<double>::infinity();
+    // Velocity Verlet of a damped oscillator is stable for dt <= (2/omega)(sqrt(1 + z^2) - z).
+    // z from mass damping is c / (2 omega); from the linear artificial viscosity, whose stress
+    // at the highest mode is about alpha c h omega / c_p^2 of the elastic one and acts only
+    // on approaching pairs (half of each cycle), z = alpha c h omega / (4 c_p^2) (heuristic,
+    // checked on examples/elastic_block.toml: the estimate 4.3e-7 s; 5.0e-7 s ran, 5.6e-7 s
+    // diverged).
+    const double omega = std::sqrt(omega2);
+    const double cp2 = params_.law.p_wave_modulus() / params_.density;
+    const auto& av = params_.viscosity;
+    const double z = params_.damping / (2.0 * omega) + av.alpha * av.sound_speed * av.smoothing * omega / (4.0 * cp2);
+    return 2.0 / omega * (std::sqrt(1.0 + z * z) - z);
 }
 
 template <int Dim> double SolidModel<Dim>::kinetic_energy() const {

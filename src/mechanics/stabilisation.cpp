@@ -6,12 +6,11 @@ namespace ehm {
 
 template <int Dim>
 void add_artificial_viscosity(const Particles<Dim>& p, const LinkList<Dim>& links, std::span<const Vec<Dim>> gradient,
-                              std::span<const Mat<Dim>> deformation, std::span<const Vec<Dim>> x,
+                              std::span<const Mat<Dim>> cofactor, std::span<const Vec<Dim>> x,
                               std::span<const Vec<Dim>> v, const ViscosityParameters& vp, std::span<Vec<Dim>> force) {
     const double h = vp.smoothing;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < p.owned; ++i) {
-        const Mat<Dim> ci = deformation[i].determinant() * deformation[i].inverse().transpose();
         Vec<Dim> f = Vec<Dim>::Zero();
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
@@ -21,8 +20,8 @@ void add_artificial_viscosity(const Particles<Dim>& p, const LinkList<Dim>& link
             if (approach >= 0.0) continue;
             const double mu = h * approach / (xij.squaredNorm() + vp.epsilon * h * h);
             const double q = vp.density * (-vp.alpha * vp.sound_speed * mu + vp.beta * mu * mu);
-            const Mat<Dim> cj = deformation[j].determinant() * deformation[j].inverse().transpose();
-            f -= links.factor[k] * p.volume[j] * q * 0.5 * (ci * gradient[k] - cj * gradient[links.reverse[k]]);
+            f -= links.factor[k] * p.volume[j] * q * 0.5 *
+                 (cofactor[i] * gradient[k] - cofactor[j] * gradient[links.reverse[k]]);
         }
         force[i] += f;
     }

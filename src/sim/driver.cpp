@@ -2,6 +2,7 @@
 
 #include "ehm/sim/output_writer.hpp"
 #include "ehm/sim/progress.hpp"
+#include "ehm/sim/solid_driver.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -146,6 +147,7 @@ template <int Dim> std::string check_dim(const Scenario& sc) {
 nlohmann::json run_scenario(const Scenario& sc, const RunOptions& opt) {
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
     try {
+        if (sc.has_material) return sc.dimension == 3 ? run_solid<3>(sc, opt) : run_solid<2>(sc, opt);
         return sc.dimension == 3 ? run_dim<3>(sc, opt) : run_dim<2>(sc, opt);
     } catch (const InputError& e) {
         throw locate_override_error(e, sc.source, sc.overrides);
@@ -154,6 +156,7 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& opt) {
 
 std::string check_scenario(const Scenario& sc) {
     try {
+        if (sc.has_material) return sc.dimension == 3 ? check_solid<3>(sc) : check_solid<2>(sc);
         return sc.dimension == 3 ? check_dim<3>(sc) : check_dim<2>(sc);
     } catch (const InputError& e) {
         throw locate_override_error(e, sc.source, sc.overrides);

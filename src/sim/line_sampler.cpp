@@ -16,7 +16,7 @@ LineSampler<Dim>::LineSampler(const LineSpec& line, const Particles<Dim>& p, dou
     for (int d = 0; d < Dim; ++d) a[d] = line.from[d], b[d] = line.to[d];
     offset_.push_back(0);
     for (int k = 0; k < line.points; ++k) {
-        const double t = static_cast<double>(k) / (line.points - 1);
+        const double t = line.points > 1 ? static_cast<double>(k) / (line.points - 1) : 0.0; // 1 point: a probe
         const Vec<Dim> x = a + t * (b - a);
         where_.push_back(x);
         distance_.push_back(t * (b - a).norm());

@@ -4,6 +4,7 @@
 #include "ehm/io/atomic_file.hpp"
 #include "ehm/io/png_writer.hpp"
 #include "ehm/io/vtu_writer.hpp"
+#include "ehm/sim/frame_helpers.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -24,7 +25,7 @@ std::string human_time(double s) {
 
 template <int Dim>
 OutputWriter<Dim>::OutputWriter(const Scenario& sc, const Model<Dim>& model, fs::path folder)
-    : sc_(sc), model_(model), folder_(std::move(folder)), line_rows_(sc.output.lines.size()) {
+    : sc_(sc), model_(model), folder_(std::move(folder)), frames_(folder_ / "fields.pvd") {
     for (const auto& line : sc.output.lines)
         samplers_.emplace_back(line, model.particles, sc.horizon * sc.spacing);
 }
@@ -39,23 +40,21 @@ template <int Dim> void OutputWriter<Dim>::start() {
     toml_text << "# Every value of " << sc_.source << " after defaults and --set overrides, in SI units.\n"
               << sc_.resolved << "\n";
     io::write_file_atomic(folder_ / "scenario.resolved.toml", toml_text.str());
-    history_ = "step,time_s,stored_water_m3,mean_pressure_Pa,max_pressure_Pa,max_darcy_speed_m_per_s\n";
-    for (std::size_t k = 0; k < sc_.output.lines.size(); ++k) {
+    history_.emplace(folder_ / "history.csv",
+                     "step,time_s,stored_water_m3,mean_pressure_Pa,max_pressure_Pa,max_darcy_speed_m_per_s");
+    for (const auto& line : sc_.output.lines) {
         std::string header = "time_s,distance_m,x_m,y_m";
         if (Dim == 3) header += ",z_m";
         header += ",pressure_Pa,head_m,darcy_x_m_per_s,darcy_y_m_per_s";
         if (Dim == 3) header += ",darcy_z_m_per_s";
-        line_rows_[k] = header + ",damage,permeability_m_per_s\n";
+        lines_.emplace_back(folder_ / "lines" / (line.name + ".csv"), header + ",damage,permeability_m_per_s");
     }
 }
 
 template <int Dim> void OutputWriter<Dim>::frame(SeepageRun<Dim>& run) {
     const auto file = fmt::format("fields/frame_{:06d}.vtu", run.steps());
     write_vtu(run, file);
-    pvd_.push_back({run.time(), file});
-    std::vector<io::PvdEntry> entries;
-    for (const auto& f : pvd_) entries.push_back({f.time, f.file});
-    io::write_pvd(folder_ / "fields.pvd", entries);
+    frames_.add(run.time(), file);
     if (sc_.output.images) write_images(run);
     write_lines(run);
     write_history(run);
@@ -64,9 +63,7 @@ template <int Dim> void OutputWriter<Dim>::frame(SeepageRun<Dim>& run) {
 template <int Dim> void OutputWriter<Dim>::write_vtu(SeepageRun<Dim>& run, const std::string& file) {
     const auto& p = model_.particles;
     const auto n = static_cast<std::size_t>(p.owned);
-    std::vector<std::array<double, 3>> points(n);
-    for (std::size_t i = 0; i < n; ++i)
-        for (int d = 0; d < 3; ++d) points[i][d] = d < Dim ? p.position[i][d] : 0.0;
+    const auto points = vtu_points<Dim>(p.position, p.owned);
     const auto head = run.head();
     const auto darcy = run.darcy();
     std::vector<io::PointArray> arrays;
@@ -93,26 +90,13 @@ template <int Dim> void OutputWriter<Dim>::write_vtu(SeepageRun<Dim>& run, const
 }
 
 template <int Dim> void OutputWriter<Dim>::write_images(SeepageRun<Dim>& run) {
-    const auto& lat = model_.lattice;
-    const int nx = lat.count[0];
     const int up = Dim == 3 ? 2 : 1;
-    const int ny = lat.count[up];
-    const int slice = Dim == 3 ? lat.count[1] / 2 : 0; // 3D: the x-z plane through the middle
     const auto head = run.head();
     const auto darcy = run.darcy();
-    auto draw = [&](const std::string& name, const std::string& title, double unit_scale, auto&& value) {
-        io::GridImage img;
-        img.nx = nx;
-        img.ny = ny;
-        img.values.assign(static_cast<std::size_t>(nx) * ny, std::nan(""));
-        img.unit_scale = unit_scale;
-        img.title = fmt::format("{}, t = {}", title, human_time(run.time()));
-        for (Index i = 0; i < model_.particles.owned; ++i) {
-            const auto& c = model_.particles.cell[i];
-            if (Dim == 3 && c[1] != slice) continue;
-            img.values[static_cast<std::size_t>(c[up]) * nx + c[0]] = value(i);
-        }
-        io::write_png_map(folder_ / "images" / fmt::format("{}_{:06d}.png", name, run.steps()), img);
+    auto draw = [&](const std::string& name, const std::string& title, double unit_scale,
+                    const std::function<double(Index)>& value) {
+        write_field_image(folder_ / "images" / fmt::format("{}_{:06d}.png", name, run.steps()), model_.lattice,
+                          model_.particles, fmt::format("{}, t = {}", title, human_time(run.time())), unit_scale, value);
     };
     for (const auto& f : sc_.output.fields) {
         if (f == "pressure") draw("pressure", "pore pressure (MPa)", 1e-6, [&](Index i) { return water_unit_weight * head[i]; });
@@ -149,8 +133,7 @@ template <int Dim> void OutputWriter<Dim>::write_lines(SeepageRun<Dim>& run) {
             rows += fmt::format(",{:.6g},{:.6g}\n", s.sample(q, std::span<const double>(damage)),
                                 s.sample(q, std::span<const double>(kappa)));
         }
-        line_rows_[k] += rows;
-        io::write_file_atomic(folder_ / "lines" / (sc_.output.lines[k].name + ".csv"), line_rows_[k]);
+        lines_[k].append(rows);
     }
 }
 
@@ -164,9 +147,8 @@ template <int Dim> void OutputWriter<Dim>::write_history(SeepageRun<Dim>& run) {
         max_p = std::max(max_p, head[i]);
         max_v = std::max(max_v, darcy[i].norm());
     }
-    history_ += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", run.steps(), run.time(), run.stored_water(),
-                            water_unit_weight * sum / static_cast<double>(n), water_unit_weight * max_p, max_v);
-    io::write_file_atomic(folder_ / "history.csv", history_);
+    history_->append(fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", run.steps(), run.time(), run.stored_water(),
+                                 water_unit_weight * sum / static_cast<double>(n), water_unit_weight * max_p, max_v));
 }
 
 template <int Dim> void OutputWriter<Dim>::finish(const nlohmann::json& summary) {

@@ -37,3 +37,46 @@ TEST(Threads, ExplicitAndImplicitResultsAreBitIdenticalOnOneAndTwoThreads) {
         for (std::size_t k = 0; k < one.size(); ++k) ASSERT_EQ(one[k], two[k]) << integration << " entry " << k;
     }
 }
+
+#include "ehm/geom/lattice.hpp"
+#include "ehm/links/kernel.hpp"
+#include "ehm/mechanics/solid_model.hpp"
+
+namespace {
+std::vector<double> solid_with(int threads) {
+    omp_set_num_threads(threads);
+    Box<2> box;
+    box.hi = Vec<2>(20, 30);
+    FlawSpec flaw;
+    flaw.center = {10, 15, 0};
+    flaw.length = 8;
+    flaw.width = 2;
+    flaw.angle = 0.7;
+    const std::vector<Slot<2>> slots{make_slot<2>(flaw, box)};
+    auto p = fill_lattice(make_lattice(box, 1.0), slots);
+    auto links = build_links(p, 3.015, slots, box);
+    SolidParameters params;
+    params.density = 1.0;
+    params.young = 1.0;
+    params.law = LinearElastic::from_young(1.0, 0.2, 2, Plane::Strain);
+    params.viscosity = {1.0, 1.0, 0.01, 1.5, std::sqrt(4 * params.law.shear / 3), 1.0};
+    params.hourglass = 0.1;
+    params.kernel_at_zero = CubicSpline<2>(3.015).value(0);
+    SolidModel<2> solid(p, links, params);
+    for (Index i = 0; i < p.owned; ++i) {
+        if (p.position[i].y() > 28) solid.prescribe(i, 0b10, Vec<2>(0, -1e-3));
+        if (p.position[i].y() < 2) solid.prescribe(i, 0b11, Vec<2>::Zero());
+    }
+    const double dt = 0.5 * solid.stable_step();
+    solid.evaluate_forces();
+    for (int s = 0; s < 200; ++s) solid.step(dt);
+    std::vector<double> out;
+    for (Index i = 0; i < p.owned; ++i)
+        out.insert(out.end(), {solid.position()[i].x(), solid.position()[i].y(), solid.velocity()[i].x()});
+    return out;
+}
+} // namespace
+
+TEST(Threads, SolidStepsAreBitIdenticalOnOneAndTwoThreads) {
+    EXPECT_EQ(solid_with(1), solid_with(2));
+}

@@ -38,6 +38,11 @@ struct FlawSpec {
     SourcePlace place;
 };
 
+struct ProbeSpec {
+    std::string name;
+    Point3 at{};
+};
+
 struct LineSpec {
     std::string name;
     Point3 from{}, to{};
@@ -69,6 +74,28 @@ struct Scenario {
 
     std::vector<FlawSpec> flaws;
 
+    bool has_hydraulics = false; // [hydraulics]: the seepage model runs
+    bool has_material = false;   // [material]: the solid model runs
+
+    struct Material {
+        double density = 0.0, young = 0.0, poisson = 0.0;
+    } material;
+
+    struct Mechanics {
+        bool plane_stress = false;
+        double alpha = 1.0, beta = 1.0;
+        double hourglass = 0.1;
+        double damping = 0.0;
+        std::optional<double> dt;
+        SourcePlace dt_place;
+    } mechanics;
+
+    struct Platens {
+        std::optional<double> top, bottom; // velocity along the loading axis; unset = no platen
+        bool lateral_fixed = false;
+        [[nodiscard]] bool any() const { return top.has_value() || bottom.has_value(); }
+    } platens;
+
     struct Seepage {
         SeepageScheme scheme = SeepageScheme::Paper;
         Integration integration = Integration::Explicit;
@@ -89,6 +116,7 @@ struct Scenario {
         std::vector<std::string> fields;
         bool images = true;
         std::vector<LineSpec> lines;
+        std::vector<ProbeSpec> probes;
     } output;
 
     toml::table resolved; // every value after defaults and overrides, in SI

@@ -32,9 +32,10 @@ public:
     void evaluate_forces();
     // One velocity-Verlet step (kick, drift, forces, kick).
     void step(double dt);
-    // Largest stable step of the undamped elastic system, 2 / omega_max, from power iteration
-    // on the linearised stiffness (small displacements about the reference state).
-    [[nodiscard]] double stable_step(int iterations = 60) const;
+    // Largest stable step: omega_max from power iteration on the linearised stiffness (small
+    // displacements about the reference state, hourglass term included), reduced for the
+    // damping and the artificial viscosity (see the .cpp).
+    [[nodiscard]] double stable_step(int iterations = 300) const;
 
     [[nodiscard]] std::span<Vec<Dim>> position() { return x_; }
     [[nodiscard]] std::span<Vec<Dim>> velocity() { return v_; }
@@ -61,7 +62,7 @@ private:
     SolidParameters params_;
     std::vector<Vec<Dim>> grad_;
     std::vector<Vec<Dim>> x_, v_, force_;
-    std::vector<Mat<Dim>> f_, sigma_, piola_;
+    std::vector<Mat<Dim>> f_, sigma_, piola_, cofactor_; // cofactor = J F^-T
     std::vector<std::uint8_t> held_;
     std::vector<Vec<Dim>> held_value_;
 };

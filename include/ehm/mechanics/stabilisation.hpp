@@ -27,9 +27,10 @@ struct ViscosityParameters {
     double density = 0.0;     // rho0
 };
 
+// cofactor_i = J_i F_i^-T, computed once per step by the caller.
 template <int Dim>
 void add_artificial_viscosity(const Particles<Dim>& particles, const LinkList<Dim>& links,
-                              std::span<const Vec<Dim>> gradient, std::span<const Mat<Dim>> deformation,
+                              std::span<const Vec<Dim>> gradient, std::span<const Mat<Dim>> cofactor,
                               std::span<const Vec<Dim>> position, std::span<const Vec<Dim>> velocity,
                               const ViscosityParameters& params, std::span<Vec<Dim>> force);
 

@@ -3,10 +3,12 @@
 // lines/<name>.csv, fields.pvd + fields/*.vtu, images/<field>_<step>.png and summary.json.
 // Every file is written whole and atomically (tmp + rename); CSVs are rewritten at each
 // output from rows kept in memory, so a killed run leaves complete files.
+#include "ehm/sim/frame_helpers.hpp"
 #include "ehm/sim/line_sampler.hpp"
 #include "ehm/sim/seepage_run.hpp"
 
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -22,7 +24,7 @@ public:
     void finish(const nlohmann::json& summary);
 
     [[nodiscard]] const std::filesystem::path& folder() const { return folder_; }
-    [[nodiscard]] int frames() const { return static_cast<int>(pvd_.size()); }
+    [[nodiscard]] int frames() const { return frames_.size(); }
 
 private:
     void write_vtu(SeepageRun<Dim>& run, const std::string& file);
@@ -34,10 +36,9 @@ private:
     const Model<Dim>& model_;
     std::filesystem::path folder_;
     std::vector<LineSampler<Dim>> samplers_;
-    std::vector<std::string> line_rows_;
-    std::string history_;
-    struct Frame { double time; std::string file; };
-    std::vector<Frame> pvd_;
+    std::vector<CsvLog> lines_;
+    std::optional<CsvLog> history_;
+    FrameList frames_;
 };
 
 // Short human time: "0.1 d", "12 ms", "3.5 h".

@@ -1,0 +1,53 @@
+#pragma once
+// Pieces shared by the seepage and solid output writers.
+#include "ehm/geom/lattice.hpp"
+#include "ehm/io/atomic_file.hpp"
+#include "ehm/io/vtu_writer.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace ehm {
+
+// A CSV file kept in memory and rewritten whole (atomically) at each append, so that a
+// killed run leaves a complete file.
+class CsvLog {
+public:
+    CsvLog(std::filesystem::path path, std::string header) : path_(std::move(path)), text_(std::move(header) + "\n") {}
+    void append(const std::string& rows) {
+        text_ += rows;
+        io::write_file_atomic(path_, text_);
+    }
+
+private:
+    std::filesystem::path path_;
+    std::string text_;
+};
+
+// The .pvd collection of every frame written so far.
+class FrameList {
+public:
+    explicit FrameList(std::filesystem::path pvd) : pvd_(std::move(pvd)) {}
+    void add(double time, const std::string& file) {
+        entries_.push_back({time, file});
+        io::write_pvd(pvd_, entries_);
+    }
+    [[nodiscard]] int size() const { return static_cast<int>(entries_.size()); }
+
+private:
+    std::filesystem::path pvd_;
+    std::vector<io::PvdEntry> entries_;
+};
+
+// A colour map of a per-particle value on the lattice (3D: the x-z plane through the middle).
+template <int Dim>
+void write_field_image(const std::filesystem::path& path, const Lattice<Dim>& lattice,
+                       const Particles<Dim>& particles, const std::string& title, double unit_scale,
+                       const std::function<double(Index)>& value);
+
+// Reference positions of the owned particles as 3-component points for VTU.
+template <int Dim> std::vector<std::array<double, 3>> vtu_points(std::span<const Vec<Dim>> positions, Index count);
+
+} // namespace ehm

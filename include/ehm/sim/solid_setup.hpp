@@ -1,0 +1,36 @@
+#pragma once
+// From a scenario to the solid model: the lattice of the sample, platen layers one horizon
+// thick beyond its top and bottom (along y in 2D, z in 3D), dry flaws, links and the TLSPH
+// solid with the platens' prescribed velocities.
+#include "ehm/config/scenario.hpp"
+#include "ehm/geom/lattice.hpp"
+#include "ehm/links/link_list.hpp"
+#include "ehm/mechanics/solid_model.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ehm {
+
+enum class SolidKind : std::uint8_t { Rock = 0, TopPlaten = 1, BottomPlaten = 2 };
+
+template <int Dim> struct SolidSetup {
+    Lattice<Dim> lattice; // the sample, extended by the platen layers
+    Box<Dim> sample;      // the rock alone
+    std::vector<Slot<Dim>> slots;
+    Particles<Dim> particles;
+    LinkList<Dim> links;
+    std::vector<SolidKind> kind;
+    std::vector<double> damage;
+    std::unique_ptr<SolidModel<Dim>> solid;
+    int platen_layers = 0;
+    Index rock_particles = 0;
+    std::vector<std::string> warnings;
+
+    [[nodiscard]] static constexpr int up() { return Dim - 1; } // the loading axis
+};
+
+template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario& sc);
+
+} // namespace ehm

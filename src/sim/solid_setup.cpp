@@ -1,0 +1,73 @@
+#include "ehm/sim/solid_setup.hpp"
+
+#include "ehm/links/kernel.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+namespace ehm {
+
+template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario& sc) {
+    auto owner = std::make_unique<SolidSetup<Dim>>();
+    auto& s = *owner;
+    constexpr int up = SolidSetup<Dim>::up();
+    Box<Dim> box;
+    for (int d = 0; d < Dim; ++d) box.lo[d] = sc.box_lo[d], box.hi[d] = sc.box_hi[d];
+    bool trimmed = false;
+    const auto sample_lattice = make_lattice(box, sc.spacing, &trimmed);
+    if (trimmed) s.warnings.push_back("domain.box is not a whole number of spacings: the sample is trimmed to the last whole cell");
+    s.sample = sample_lattice.box;
+    Box<Dim> extended = s.sample;
+    if (sc.platens.any()) {
+        s.platen_layers = static_cast<int>(std::ceil(sc.horizon - 1e-9));
+        extended.lo[up] -= s.platen_layers * sc.spacing;
+        extended.hi[up] += s.platen_layers * sc.spacing;
+    }
+    s.lattice = make_lattice(extended, sc.spacing);
+    for (const auto& f : sc.flaws) s.slots.push_back(make_slot<Dim>(f, s.sample));
+    s.particles = fill_lattice(s.lattice, s.slots);
+    const double radius = sc.horizon * sc.spacing;
+    s.links = build_links(s.particles, radius, s.slots, s.lattice.box);
+    s.damage.assign(s.particles.owned, 0.0);
+    link_damage(s.particles, s.links, std::span<double>(s.damage));
+
+    s.kind.assign(s.particles.owned, SolidKind::Rock);
+    for (Index i = 0; i < s.particles.owned; ++i) {
+        const double z = s.particles.position[i][up];
+        if (z > s.sample.hi[up]) s.kind[i] = SolidKind::TopPlaten;
+        else if (z < s.sample.lo[up]) s.kind[i] = SolidKind::BottomPlaten;
+        else ++s.rock_particles;
+    }
+    if (s.rock_particles == 0)
+        throw InputError(sc.flaws.empty() ? SourcePlace{sc.source, 1, 1} : sc.flaws.front().place,
+                         "the flaws leave no particle in the sample (empty domain)");
+
+    SolidParameters params;
+    params.density = sc.material.density;
+    params.young = sc.material.young;
+    params.law = LinearElastic::from_young(sc.material.young, sc.material.poisson, Dim,
+                                           sc.mechanics.plane_stress ? Plane::Stress : Plane::Strain);
+    params.viscosity.alpha = sc.mechanics.alpha;
+    params.viscosity.beta = sc.mechanics.beta;
+    params.viscosity.smoothing = 0.5 * radius;
+    params.viscosity.sound_speed = std::sqrt(4.0 * params.law.shear / (3.0 * params.density)); // Eq 19, paper
+    params.viscosity.density = params.density;
+    params.hourglass = sc.mechanics.hourglass;
+    params.damping = sc.mechanics.damping;
+    params.kernel_at_zero = CubicSpline<Dim>(radius).value(0.0);
+    s.solid = std::make_unique<SolidModel<Dim>>(s.particles, s.links, params);
+
+    const auto lateral = static_cast<std::uint8_t>(sc.platens.lateral_fixed ? ((1u << Dim) - 1) & ~(1u << up) : 0u);
+    for (Index i = 0; i < s.particles.owned; ++i) {
+        if (s.kind[i] == SolidKind::Rock) continue;
+        Vec<Dim> v = Vec<Dim>::Zero();
+        v[up] = s.kind[i] == SolidKind::TopPlaten ? *sc.platens.top : *sc.platens.bottom;
+        s.solid->prescribe(i, static_cast<std::uint8_t>(lateral | (1u << up)), v);
+    }
+    return owner;
+}
+
+template std::unique_ptr<SolidSetup<2>> build_solid(const Scenario&);
+template std::unique_ptr<SolidSetup<3>> build_solid(const Scenario&);
+
+} // namespace ehm
