@@ -43,4 +43,4 @@ void paper_3d(benchmark::State& s) { explicit_step<3>(s, "paper"); }
 BENCHMARK(paper_2d)->Args({200, 1})->Args({200, 2})->Args({1000, 1})->Args({1000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(brookshaw_2d)->Args({200, 1})->Args({200, 2})->Args({1000, 1})->Args({1000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(paper_3d)->Args({34, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_MAIN();
+BENCHMARK_MAIN(); // one main for every micro-benchmark file

@@ -16,6 +16,10 @@ SolidModel<Dim>::SolidModel(const Particles<Dim>& p, const LinkList<Dim>& links,
       held_(p.owned, 0),
       held_value_(p.owned, Vec<Dim>::Zero()) {
     mechanical_gradients(p, links, std::span<Vec<Dim>>(grad_));
+    reverse_grad_.resize(links.size());
+    gather_reverse_gradients(links, std::span<const Vec<Dim>>(grad_), std::span<Vec<Dim>>(reverse_grad_));
+    hourglass_weight_.resize(links.size());
+    hourglass_weights(p, links, params_.hourglass, params_.young, params_.kernel_at_zero, std::span<double>(hourglass_weight_));
 }
 
 template <int Dim> void SolidModel<Dim>::prescribe(Index i, std::uint8_t mask, const Vec<Dim>& value) {
@@ -45,14 +49,16 @@ template <int Dim> void SolidModel<Dim>::evaluate_forces() {
         cofactor_[i] = j * f_inv.transpose();
         piola_[i] = sigma_[i] * cofactor_[i];                                   // Eq 14: J sigma F^-T
     }
-    internal_force(particles_, links_, std::span<const Vec<Dim>>(grad_), std::span<const Mat<Dim>>(piola_),
-                   std::span<Vec<Dim>>(force_));
+    internal_force(particles_, links_, std::span<const Vec<Dim>>(grad_), std::span<const Vec<Dim>>(reverse_grad_),
+                   std::span<const Mat<Dim>>(piola_), std::span<Vec<Dim>>(force_));
     if (params_.viscosity.alpha != 0.0 || params_.viscosity.beta != 0.0)
-        add_artificial_viscosity(particles_, links_, std::span<const Vec<Dim>>(grad_), std::span<const Mat<Dim>>(cofactor_),
+        add_artificial_viscosity(particles_, links_, std::span<const Vec<Dim>>(grad_),
+                                 std::span<const Vec<Dim>>(reverse_grad_), std::span<const Mat<Dim>>(cofactor_),
                                  std::span<const Vec<Dim>>(x_), std::span<const Vec<Dim>>(v_), params_.viscosity,
                                  std::span<Vec<Dim>>(force_));
-    add_hourglass_control(particles_, links_, std::span<const Mat<Dim>>(f_), std::span<const Vec<Dim>>(x_),
-                          params_.hourglass, params_.young, params_.kernel_at_zero, std::span<Vec<Dim>>(force_));
+    if (params_.hourglass != 0.0)
+        add_hourglass_control(particles_, links_, std::span<const Mat<Dim>>(f_), std::span<const Vec<Dim>>(x_),
+                              std::span<const double>(hourglass_weight_), std::span<Vec<Dim>>(force_));
 }
 
 template <int Dim> void SolidModel<Dim>::apply_prescribed() {

@@ -16,7 +16,7 @@ namespace {
 template <int Dim> struct Block {
     Particles<Dim> p;
     LinkList<Dim> links;
-    std::vector<Vec<Dim>> grad;
+    std::vector<Vec<Dim>> grad, reverse;
 
     explicit Block(int n, std::vector<Slot<Dim>> slots = {}) {
         Box<Dim> box;
@@ -25,6 +25,8 @@ template <int Dim> struct Block {
         links = build_links(p, 3.015, slots, box);
         grad.resize(links.size());
         mechanical_gradients(p, links, std::span<Vec<Dim>>(grad));
+        reverse.resize(links.size());
+        gather_reverse_gradients(links, std::span<const Vec<Dim>>(grad), std::span<Vec<Dim>>(reverse));
     }
     std::vector<Mat<Dim>> deformation(const std::vector<Vec<Dim>>& x) const {
         std::vector<Mat<Dim>> f(p.owned);
@@ -128,7 +130,8 @@ TEST(InternalForce, ConservesMomentumAndBalancesUniformStressInside) {
     std::vector<Mat<2>> piola(b.p.owned);
     for (auto& m : piola) m << n(rng), n(rng), n(rng), n(rng);
     std::vector<Vec<2>> force(b.p.owned);
-    internal_force(b.p, b.links, std::span<const Vec<2>>(b.grad), std::span<const Mat<2>>(piola),
+    internal_force(b.p, b.links, std::span<const Vec<2>>(b.grad), std::span<const Vec<2>>(b.reverse),
+                   std::span<const Mat<2>>(piola),
                    std::span<Vec<2>>(force));
     Vec<2> total = Vec<2>::Zero();
     double scale = 0;
@@ -140,7 +143,8 @@ TEST(InternalForce, ConservesMomentumAndBalancesUniformStressInside) {
     uniform << 2e6, 5e5, 5e5, -1e6;
     std::vector<Mat<2>> same(plain.p.owned, uniform);
     std::vector<Vec<2>> f2(plain.p.owned);
-    internal_force(plain.p, plain.links, std::span<const Vec<2>>(plain.grad), std::span<const Mat<2>>(same),
+    internal_force(plain.p, plain.links, std::span<const Vec<2>>(plain.grad), std::span<const Vec<2>>(plain.reverse),
+                   std::span<const Mat<2>>(same),
                    std::span<Vec<2>>(f2));
     for (Index i = 0; i < plain.p.owned; ++i) {
         const auto& x = plain.p.position[i];

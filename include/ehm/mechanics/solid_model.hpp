@@ -60,7 +60,8 @@ private:
     const Particles<Dim>& particles_;
     const LinkList<Dim>& links_;
     SolidParameters params_;
-    std::vector<Vec<Dim>> grad_;
+    std::vector<Vec<Dim>> grad_, reverse_grad_; // per link: g_ij and g_ji
+    std::vector<double> hourglass_weight_;     // per link
     std::vector<Vec<Dim>> x_, v_, force_;
     std::vector<Mat<Dim>> f_, sigma_, piola_, cofactor_; // cofactor = J F^-T
     std::vector<std::uint8_t> held_;
