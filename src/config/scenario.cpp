@@ -206,7 +206,19 @@ void read_flaws(Scenario& sc, const toml::table& doc) {
         FlawSpec flaw;
         flaw.place = place_of(f);
         flaw.center = point(*f.get("center"));
-        flaw.length = si(*f.get("length"));
+        flaw.circle = f.contains("shape") && f.get("shape")->as_string()->get() == "circle";
+        if (flaw.circle) {
+            if (!f.contains("radius")) throw InputError(place_of(f), fmt::format("flaws.{}: a circle needs 'radius'", k));
+            for (const char* key : {"length", "width", "angle"})
+                if (const auto* n = f.get(key))
+                    throw InputError(place_of(*n), fmt::format("key 'flaws.{}.{}': not used by a circle (give radius)", k, key));
+            flaw.radius = si(*f.get("radius"));
+        } else {
+            if (!f.contains("length")) throw InputError(place_of(f), fmt::format("missing required key 'flaws.{}.length'", k));
+            if (const auto* r = f.get("radius"))
+                throw InputError(place_of(*r), fmt::format("key 'flaws.{}.radius': only for shape = \"circle\"", k));
+            flaw.length = si(*f.get("length"));
+        }
         flaw.width = get_or(f, "width", 0.0);
         flaw.angle = get_or(f, "angle", 0.0);
         if (const auto* d = f.get("depth")) {

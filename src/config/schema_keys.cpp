@@ -55,9 +55,11 @@ constexpr KeySpec keys[] = {
     {"loading.platens.bottom", K::Quantity, "m/s", "", "Velocity of the bottom platen.", false},
     {"loading.platens.lateral", K::String, "", "\"free\"", "free: platens slide sideways with the sample (frictionless); fixed: no lateral motion.", false, R::Any, "free|fixed"},
 
-    {"flaws", K::TableArray, "", "", "Pre-existing flaws: inclined slots (paper 2.3, 4.2)."},
+    {"flaws", K::TableArray, "", "", "Pre-existing flaws: inclined slots (paper 2.3, 4.2) or circular holes."},
+    {"flaws[].shape", K::String, "", "\"slot\"", "slot (length x width at an angle) or circle (radius; a cylinder along y in 3D).", false, R::Any, "slot|circle"},
+    {"flaws[].radius", K::Quantity, "m", "", "Radius of a circular hole (shape = \"circle\").", false, R::Positive},
     {"flaws[].center", K::Point, "m", "", "Centre of the slot.", true},
-    {"flaws[].length", K::Quantity, "m", "", "Length along the flaw plane.", true, R::Positive},
+    {"flaws[].length", K::Quantity, "m", "", "Length along the flaw plane (required for a slot).", false, R::Positive},
     {"flaws[].width", K::Quantity, "m", "0", "Opening; 0 = a cut line that only cuts the links crossing it.", false, R::NonNegative},
     {"flaws[].angle", K::Quantity, "rad", "0", "Inclination from the x axis, counter-clockwise (in the x-z plane in 3D).", false},
     {"flaws[].depth", K::Quantity, "m", "", "3D only: extent along y (default: through the sample).", false, R::Positive},

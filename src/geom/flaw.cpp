@@ -1,11 +1,13 @@
 #include "ehm/geom/flaw.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ehm {
 
 template <int Dim> bool Slot<Dim>::contains(const Vec<Dim>& x) const {
     const Vec<Dim> s = axes.transpose() * (x - center);
+    if (circle) return s.template head<2>().norm() < half[0] && (Dim == 2 || std::abs(s[Dim - 1]) <= half[Dim - 1]);
     const double eps = 1e-12 * half[0];
     for (int k = 0; k < Dim; ++k) {
         if (k == 1) {
@@ -18,6 +20,14 @@ template <int Dim> bool Slot<Dim>::contains(const Vec<Dim>& x) const {
 }
 
 template <int Dim> bool Slot<Dim>::crosses(const Vec<Dim>& a, const Vec<Dim>& b) const {
+    if (circle) {
+        // The in-plane distance from the centre to the segment (3D: within the cylinder's length).
+        const Vec<Dim> p = axes.transpose() * (a - center), q = axes.transpose() * (b - center);
+        const Eigen::Vector2d p2 = p.template head<2>(), d2 = (q - p).template head<2>();
+        const double t = d2.squaredNorm() > 0 ? std::clamp(-p2.dot(d2) / d2.squaredNorm(), 0.0, 1.0) : 0.0;
+        const bool inside_length = Dim == 2 || std::abs(p[Dim - 1] + t * (q[Dim - 1] - p[Dim - 1])) <= half[Dim - 1];
+        return (p2 + t * d2).norm() < half[0] && inside_length;
+    }
     // Liang-Barsky clipping of the segment against the slabs |s_k| <= half_k.
     const Vec<Dim> p = axes.transpose() * (a - center);
     const Vec<Dim> d = axes.transpose() * (b - a);
@@ -48,6 +58,7 @@ template <int Dim> Slot<Dim> Slot<Dim>::mirrored(int axis, double wall) const {
 template <int Dim> Slot<Dim> make_slot(const FlawSpec& f, const Box<Dim>& sample) {
     Slot<Dim> s;
     for (int d = 0; d < Dim; ++d) s.center[d] = f.center[d];
+    s.circle = f.circle;
     const double c = std::cos(f.angle), n = std::sin(f.angle);
     s.axes.setZero();
     s.half.setZero();
@@ -57,8 +68,8 @@ template <int Dim> Slot<Dim> make_slot(const FlawSpec& f, const Box<Dim>& sample
     s.axes(up, 0) = n;
     s.axes(0, 1) = -n;
     s.axes(up, 1) = c;
-    s.half[0] = 0.5 * f.length;
-    s.half[1] = 0.5 * f.width;
+    s.half[0] = f.circle ? f.radius : 0.5 * f.length;
+    s.half[1] = f.circle ? f.radius : 0.5 * f.width;
     if constexpr (Dim == 3) {
         s.axes(1, 2) = 1.0;
         s.half[2] = f.depth ? 0.5 * *f.depth : sample.size()[1]; // through the sample

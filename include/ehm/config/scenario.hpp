@@ -29,6 +29,8 @@ struct PressureBoundary {
 };
 
 struct FlawSpec {
+    bool circle = false; // a circular hole of `radius` instead of a slot
+    double radius = 0.0;
     Point3 center{};
     double length = 0.0;
     double width = 0.0;

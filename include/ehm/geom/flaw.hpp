@@ -1,6 +1,7 @@
 #pragma once
 // A flaw is a slot: an oriented box of length x width (x depth in 3D). Width 0 gives a cut
-// line (a cut plane in 3D) that has no interior and only cuts the links crossing it.
+// line (a cut plane in 3D) that has no interior and only cuts the links crossing it. A
+// circular hole is a flaw too: a disc (a cylinder along y in 3D) of radius half[0].
 #include "ehm/config/scenario.hpp"
 #include "ehm/core/types.hpp"
 
@@ -10,6 +11,7 @@ template <int Dim> struct Slot {
     Vec<Dim> center;
     Mat<Dim> axes;        // columns: along the flaw, normal to it (in-plane), and y in 3D
     Vec<Dim> half;        // half-length, half-width (, half-depth)
+    bool circle = false;
     bool has_water = false;
     double head = 0.0;    // reservoir head when has_water
 
