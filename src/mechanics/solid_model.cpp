@@ -49,16 +49,22 @@ template <int Dim> void SolidModel<Dim>::evaluate_forces() {
         cofactor_[i] = j * f_inv.transpose();
         piola_[i] = sigma_[i] * cofactor_[i];                                   // Eq 14: J sigma F^-T
     }
-    internal_force(particles_, links_, std::span<const Vec<Dim>>(grad_), std::span<const Vec<Dim>>(reverse_grad_),
-                   std::span<const Mat<Dim>>(piola_), std::span<Vec<Dim>>(force_));
-    if (params_.viscosity.alpha != 0.0 || params_.viscosity.beta != 0.0)
-        add_artificial_viscosity(particles_, links_, std::span<const Vec<Dim>>(grad_),
-                                 std::span<const Vec<Dim>>(reverse_grad_), std::span<const Mat<Dim>>(cofactor_),
-                                 std::span<const Vec<Dim>>(x_), std::span<const Vec<Dim>>(v_), params_.viscosity,
-                                 std::span<Vec<Dim>>(force_));
-    if (params_.hourglass != 0.0)
-        add_hourglass_control(particles_, links_, std::span<const Mat<Dim>>(f_), std::span<const Vec<Dim>>(x_),
-                              std::span<const double>(hourglass_weight_), std::span<Vec<Dim>>(force_));
+    LinkForceInputs<Dim> in;
+    in.gradient = grad_;
+    in.reverse_gradient = reverse_grad_;
+    in.piola = piola_;
+    if (params_.viscosity.alpha != 0.0 || params_.viscosity.beta != 0.0) {
+        in.viscosity = &params_.viscosity;
+        in.cofactor = cofactor_;
+        in.position = x_;
+        in.velocity = v_;
+    }
+    if (params_.hourglass != 0.0) {
+        in.hourglass_weight = hourglass_weight_;
+        in.deformation = f_;
+        in.position = x_;
+    }
+    link_forces(particles_, links_, in, std::span<Vec<Dim>>(force_));
 }
 
 template <int Dim> void SolidModel<Dim>::apply_prescribed() {

@@ -1,6 +1,7 @@
 #pragma once
 // Two numerical terms of the TLSPH momentum equation, each per unit reference volume and
-// pairwise antisymmetric (momentum is conserved):
+// pairwise antisymmetric (momentum is conserved); they are evaluated inside the one link pass
+// of link_forces() (internal_force.hpp):
 //
 // Artificial viscosity (paper Eq 19, Monaghan): for approaching pairs (v_ij . x_ij < 0),
 //     mu_ij = h v_ij . x_ij / (|x_ij|^2 + eps h^2),  q_ij = rho0 (-alpha c mu_ij + beta mu_ij^2),
@@ -27,22 +28,9 @@ struct ViscosityParameters {
     double density = 0.0;     // rho0
 };
 
-// cofactor_i = J_i F_i^-T, computed once per step by the caller.
-template <int Dim>
-void add_artificial_viscosity(const Particles<Dim>& particles, const LinkList<Dim>& links,
-                              std::span<const Vec<Dim>> gradient, std::span<const Vec<Dim>> reverse_gradient,
-                              std::span<const Mat<Dim>> cofactor,
-                              std::span<const Vec<Dim>> position, std::span<const Vec<Dim>> velocity,
-                              const ViscosityParameters& params, std::span<Vec<Dim>> force);
-
 // Per link: (C/2) f_ij V_j (W_ij / W(0)) E / |X_ij|^2, zero for ghost partners and broken links.
 template <int Dim>
 void hourglass_weights(const Particles<Dim>& particles, const LinkList<Dim>& links, double coefficient,
                        double young, double kernel_at_zero, std::span<double> weight);
-
-template <int Dim>
-void add_hourglass_control(const Particles<Dim>& particles, const LinkList<Dim>& links,
-                           std::span<const Mat<Dim>> deformation, std::span<const Vec<Dim>> position,
-                           std::span<const double> weight, std::span<Vec<Dim>> force);
 
 } // namespace ehm
