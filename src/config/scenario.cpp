@@ -186,7 +186,28 @@ void read_solid(Scenario& sc, const toml::table& doc) {
     sc.mechanics.hourglass = get_or(mech, "hourglass", 0.1);
     sc.mechanics.damping = get_or(mech, "damping", 0.0);
     if (const auto* dt = mech.get("dt")) sc.mechanics.dt = si(*dt), sc.mechanics.dt_place = place_of(*dt);
-    const auto& pl = sub(sub(doc, "loading"), "platens");
+    const auto& loading = sub(doc, "loading");
+    if (const auto* v = loading.get("initial_velocity")) sc.initial_velocity = point(*v);
+    if (const auto* b = loading.get("body_force")) sc.body_force = point(*b);
+    if (const auto* fx = loading.get("fixed")) {
+        const auto& arr = *fx->as_array();
+        for (std::size_t k = 0; k < arr.size(); ++k) {
+            const auto& t = *arr.get(k)->as_table();
+            Scenario::Support support;
+            support.place = place_of(t);
+            const auto& box = *t.get("box")->as_array();
+            support.lo = point(*box.get(0));
+            support.hi = point(*box.get(1));
+            check_box_inside(sc, support.lo, support.hi, *t.get("box"), fmt::format("loading.fixed.{}.box", k));
+            const std::string which = t.contains("components") ? t.get("components")->as_string()->get() : "all";
+            if (which == "z" && sc.dimension == 2)
+                throw InputError(place_of(*t.get("components")), fmt::format("key 'loading.fixed.{}.components': no z in 2D", k));
+            support.mask = which == "all" ? static_cast<std::uint8_t>((1u << sc.dimension) - 1)
+                         : static_cast<std::uint8_t>(1u << (which == "x" ? 0 : which == "y" ? 1 : 2));
+            sc.supports.push_back(support);
+        }
+    }
+    const auto& pl = sub(loading, "platens");
     if (const auto* t = pl.get("top")) sc.platens.top = si(*t);
     if (const auto* b = pl.get("bottom")) sc.platens.bottom = si(*b);
     if (const auto* l = pl.get("lateral")) sc.platens.lateral_fixed = l->as_string()->get() == "fixed";

@@ -53,6 +53,11 @@ constexpr KeySpec keys[] = {
     {"loading.platens", K::Table, "", "", "Rigid particle layers (one horizon thick) beyond the top and bottom of the sample (along y in 2D, z in 3D)."},
     {"loading.platens.top", K::Quantity, "m/s", "", "Velocity of the top platen along the loading axis (negative = down); a platen with no velocity is held still.", false},
     {"loading.platens.bottom", K::Quantity, "m/s", "", "Velocity of the bottom platen.", false},
+    {"loading.initial_velocity", K::Point, "m/s", "", "Initial velocity of every rock particle.", false},
+    {"loading.body_force", K::Point, "N/m3", "", "Body force per unit volume on the rock, e.g. [0, -2.2e4] for gravity.", false},
+    {"loading.fixed", K::TableArray, "", "", "Supports: particles whose centres lie in a box are held still."},
+    {"loading.fixed[].box", K::Box, "m", "", "The region.", true},
+    {"loading.fixed[].components", K::String, "", "\"all\"", "Which velocity components are held: all, x, y or z.", false, R::Any, "all|x|y|z"},
     {"loading.platens.lateral", K::String, "", "\"free\"", "free: platens slide sideways with the sample (frictionless); fixed: no lateral motion.", false, R::Any, "free|fixed"},
 
     {"flaws", K::TableArray, "", "", "Pre-existing flaws: inclined slots (paper 2.3, 4.2) or circular holes."},

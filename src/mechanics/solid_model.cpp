@@ -83,7 +83,7 @@ template <int Dim> void SolidModel<Dim>::step(double dt) {
     // Kick-drift-kick; damping is applied implicitly in each half kick, v <- (v + dt/2 a) / (1 + c dt/2).
     auto kick = [&] {
 #pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) v_[i] = (v_[i] + 0.5 * dt * inv_rho * force_[i]) / (1.0 + 0.5 * c * dt);
+        for (Index i = 0; i < n; ++i) v_[i] = (v_[i] + 0.5 * dt * inv_rho * (force_[i] + body_)) / (1.0 + 0.5 * c * dt);
         apply_prescribed();
     };
     kick();

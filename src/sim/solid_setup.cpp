@@ -57,6 +57,22 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario& 
     params.kernel_at_zero = CubicSpline<Dim>(radius).value(0.0);
     s.solid = std::make_unique<SolidModel<Dim>>(s.particles, s.links, params);
 
+    Vec<Dim> body, v0;
+    for (int d = 0; d < Dim; ++d) body[d] = sc.body_force[d], v0[d] = sc.initial_velocity[d];
+    s.solid->set_body_force(body);
+    for (Index i = 0; i < s.particles.owned; ++i)
+        if (s.kind[i] == SolidKind::Rock) s.solid->velocity()[i] = v0;
+    for (std::size_t k = 0; k < sc.supports.size(); ++k) {
+        const auto& sup = sc.supports[k];
+        Box<Dim> region;
+        for (int d = 0; d < Dim; ++d) region.lo[d] = sup.lo[d], region.hi[d] = sup.hi[d];
+        Index held = 0;
+        for (Index i = 0; i < s.particles.owned; ++i)
+            if (s.kind[i] == SolidKind::Rock && region.contains(s.particles.position[i], 1e-12 * sc.spacing))
+                s.solid->prescribe(i, sup.mask, Vec<Dim>::Zero()), ++held;
+        if (held == 0)
+            throw InputError(sup.place, fmt::format("loading.fixed.{}: the box holds no particle centre", k));
+    }
     const auto lateral = static_cast<std::uint8_t>(sc.platens.lateral_fixed ? ((1u << Dim) - 1) & ~(1u << up) : 0u);
     for (Index i = 0; i < s.particles.owned; ++i) {
         if (s.kind[i] == SolidKind::Rock) continue;

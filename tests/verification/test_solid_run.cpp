@@ -66,3 +66,50 @@ probes = [{ name = "middle", at = ["8 mm", "16 mm"] }]
         EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
     std::filesystem::remove_all(out);
 }
+
+// A column standing on a fixed base under its own weight (body force b per unit volume,
+// free sides, damped to rest): equilibrium alone gives sigma_yy(y) = -b (H - y) away from the
+// base, whatever the constants.
+TEST(SolidRun, ColumnUnderBodyForceCarriesItsWeight) {
+    const auto sc = ehm::testing::scenario_from(R"(
+name = "column"
+[domain]
+box = [["0 m", "0 m"], ["0.08 m", "0.4 m"]]
+spacing = "0.01 m"
+[material]
+density = "1000 kg/m3"
+young_modulus = "10 MPa"
+poisson_ratio = 0.25
+[mechanics]
+damping = "200 1/s"
+[loading]
+body_force = ["0 N/m3", "-2e4 N/m3"]
+fixed = [{ box = [["0 m", "0 m"], ["0.08 m", "0.03 m"]] }]
+[time]
+end_time = "0.3 s"
+[output]
+every = 100000
+images = false
+probes = [{ name = "mid", at = ["0.04 m", "0.2 m"] }, { name = "upper", at = ["0.04 m", "0.3 m"] }]
+)");
+    const auto out = std::filesystem::temp_directory_path() / "ehm-column-test";
+    std::filesystem::remove_all(out);
+    RunOptions opt;
+    opt.out = out;
+    opt.quiet = true;
+    run_scenario(sc, opt);
+    for (const auto& [name, y] : {std::pair{"mid", 0.2}, std::pair{"upper", 0.3}}) {
+        std::ifstream probe(out / "probes" / (std::string(name) + ".csv"));
+        std::string line, last;
+        while (std::getline(probe, line)) last = line;
+        std::stringstream ss(last);
+        std::string cell;
+        std::getline(ss, cell, ',');
+        std::getline(ss, cell, ',');
+        std::getline(ss, cell, ',');
+        const double syy = std::stod(cell), want = -2e4 * (0.4 - y);
+        std::printf("column under its weight, y = %.2f m: sigma_yy %.4g Pa (equilibrium %.4g Pa)\n", y, syy, want);
+        EXPECT_NEAR(syy, want, 0.05 * std::abs(want));
+    }
+    std::filesystem::remove_all(out);
+}

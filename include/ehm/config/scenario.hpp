@@ -4,6 +4,7 @@
 #include "ehm/core/error.hpp"
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <toml++/toml.h>
@@ -91,6 +92,15 @@ struct Scenario {
         std::optional<double> dt;
         SourcePlace dt_place;
     } mechanics;
+
+    struct Support {
+        Point3 lo{}, hi{};
+        std::uint8_t mask = 0; // bit d: velocity component d held at zero
+        SourcePlace place;
+    };
+    std::vector<Support> supports;
+    Point3 initial_velocity{};
+    Point3 body_force{};
 
     struct Platens {
         std::optional<double> top, bottom; // velocity along the loading axis; unset = no platen

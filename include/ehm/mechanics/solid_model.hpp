@@ -28,6 +28,9 @@ public:
     // Components of velocity that are prescribed: mask bit d set = v_d held at `value[d]`.
     void prescribe(Index i, std::uint8_t mask, const Vec<Dim>& value);
 
+    // A body force per unit volume on every particle that is not fully held.
+    void set_body_force(const Vec<Dim>& b) { body_ = b; }
+
     // F, P and force per unit volume for the current state.
     void evaluate_forces();
     // One velocity-Verlet step (kick, drift, forces, kick).
@@ -64,6 +67,7 @@ private:
     std::vector<double> hourglass_weight_;     // per link
     std::vector<Vec<Dim>> x_, v_, force_;
     std::vector<Mat<Dim>> f_, sigma_, piola_, cofactor_; // cofactor = J F^-T
+    Vec<Dim> body_ = Vec<Dim>::Zero();
     std::vector<std::uint8_t> held_;
     std::vector<Vec<Dim>> held_value_;
 };
