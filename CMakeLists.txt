@@ -35,6 +35,7 @@ add_library(ehm
     src/io/vtu_writer.cpp
     src/io/png_writer.cpp
     src/io/bitmap_font.cpp
+    src/io/curve_plot.cpp
     src/sim/line_sampler.cpp
     src/mechanics/kinematics.cpp
     src/mechanics/internal_force.cpp

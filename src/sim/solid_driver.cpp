@@ -1,5 +1,6 @@
 #include "ehm/sim/solid_driver.hpp"
 
+#include "ehm/io/curve_plot.hpp"
 #include "ehm/mechanics/kinematics.hpp"
 #include "ehm/sim/frame_helpers.hpp"
 #include "ehm/sim/line_sampler.hpp"
@@ -244,6 +245,17 @@ template <int Dim> nlohmann::json run_solid(const Scenario& sc, const RunOptions
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double loop = wall - output_seconds;
     const auto curve = summarise_curve(curve_strain, curve_stress);
+    if (sc.output.images && !g.top.empty()) {
+        io::CurvePlot plot;
+        plot.title = fmt::format("{}: nominal stress-strain (red line: peak)", sc.name);
+        plot.x_label = "nominal strain (%)";
+        plot.y_label = "stress (MPa)";
+        plot.x_scale = 100.0;
+        plot.y_scale = 1e-6;
+        plot.curves.push_back({curve_strain, curve_stress});
+        plot.marks_x.push_back(curve.peak_strain);
+        io::write_curve_png(opt.out / "images" / "stress_strain.png", plot);
+    }
     const double cp = std::sqrt(law.p_wave_modulus() / sc.material.density);
 
     nlohmann::json j;

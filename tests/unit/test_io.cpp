@@ -223,3 +223,26 @@ TEST_F(IoTest, AtomicWriteIntoMissingFolderThrowsRunErrorNamingPath) {
     }
     EXPECT_TRUE(temp_files_in(dir()).empty());
 }
+
+#include "ehm/io/curve_plot.hpp"
+
+TEST(CurvePlot, WritesAPngOfTheRequestedSizeWithTheCurveDrawn) {
+    const auto dir = std::filesystem::temp_directory_path() / "ehm-curve-test";
+    std::filesystem::create_directories(dir);
+    ehm::io::CurvePlot plot;
+    plot.title = "t";
+    plot.curves.push_back({{0.0, 1.0, 2.0}, {0.0, 1.0, 4.0}});
+    ehm::io::write_curve_png(dir / "c.png", plot, 400, 300);
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    ASSERT_TRUE(png_image_begin_read_from_file(&image, (dir / "c.png").c_str()));
+    EXPECT_EQ(image.width, 400u);
+    EXPECT_EQ(image.height, 300u);
+    image.format = PNG_FORMAT_RGB;
+    std::vector<unsigned char> rgb(PNG_IMAGE_SIZE(image));
+    ASSERT_TRUE(png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr));
+    int blue = 0; // the curve's colour
+    for (std::size_t k = 0; k + 2 < rgb.size(); k += 3) blue += rgb[k] == 30 && rgb[k + 1] == 80 && rgb[k + 2] == 200;
+    EXPECT_GT(blue, 200);
+    std::filesystem::remove_all(dir);
+}
