@@ -38,7 +38,7 @@ public:
     // Largest stable step: omega_max from power iteration on the linearised stiffness (small
     // displacements about the reference state, hourglass term included), reduced for the
     // damping and the artificial viscosity (see the .cpp).
-    [[nodiscard]] double stable_step(int iterations = 300) const;
+    [[nodiscard]] double stable_step(int iterations = 100) const;
 
     [[nodiscard]] std::span<Vec<Dim>> position() { return x_; }
     [[nodiscard]] std::span<Vec<Dim>> velocity() { return v_; }
