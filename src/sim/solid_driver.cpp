@@ -44,7 +44,17 @@ template <int Dim> double mean_up(const SolidSetup<Dim>& s, const std::vector<In
     return set.empty() ? 0.0 : sum / static_cast<double>(set.size());
 }
 
-template <int Dim> double step_for(double dt, double t) { return std::ceil(t / dt - 1e-9); }
+// The first step at or after time t.
+long step_for(double dt, double t) { return static_cast<long>(std::ceil(t / dt - 1e-9)); }
+
+// The step to use: mechanics.dt if given (refused above the stable step), else half of it.
+template <int Dim> std::pair<double, double> mechanical_step(const Scenario& sc, const SolidModel<Dim>& solid) {
+    const double stable = solid.stable_step();
+    if (sc.mechanics.dt && *sc.mechanics.dt > stable)
+        throw InputError(sc.mechanics.dt_place,
+                         fmt::format("key 'mechanics.dt': {:.4g} s is above the stable step {:.4g} s", *sc.mechanics.dt, stable));
+    return {sc.mechanics.dt.value_or(0.5 * stable), stable};
+}
 
 } // namespace
 
@@ -70,17 +80,10 @@ template <int Dim> nlohmann::json run_solid(const Scenario& sc, const RunOptions
     auto setup = build_solid<Dim>(sc);
     auto& s = *setup;
     auto& solid = *s.solid;
-    const double stable = solid.stable_step();
-    double dt = 0.5 * stable;
-    if (sc.mechanics.dt) {
-        if (*sc.mechanics.dt > stable)
-            throw InputError(sc.mechanics.dt_place,
-                             fmt::format("key 'mechanics.dt': {:.4g} s is above the stable step {:.4g} s", *sc.mechanics.dt, stable));
-        dt = *sc.mechanics.dt;
-    }
-    const long steps = sc.steps ? *sc.steps : static_cast<long>(step_for<Dim>(dt, *sc.end_time));
+    const auto [dt, stable] = mechanical_step(sc, solid);
+    const long steps = sc.steps ? *sc.steps : step_for(dt, *sc.end_time);
     std::vector<long> output_steps;
-    for (double t : sc.output.times) output_steps.push_back(static_cast<long>(step_for<Dim>(dt, t)));
+    for (double t : sc.output.times) output_steps.push_back(step_for(dt, t));
     long every = sc.output.every_steps.value_or(0);
     if (sc.output.every_time) every = std::max<long>(1, static_cast<long>(std::llround(*sc.output.every_time / dt)));
     for (const auto& w : s.warnings)
@@ -287,10 +290,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario& sc, const RunOptions
 
 template <int Dim> std::string check_solid(const Scenario& sc) {
     auto setup = build_solid<Dim>(sc);
-    const double stable = setup->solid->stable_step();
-    if (sc.mechanics.dt && *sc.mechanics.dt > stable)
-        throw InputError(sc.mechanics.dt_place,
-                         fmt::format("key 'mechanics.dt': {:.4g} s is above the stable step {:.4g} s", *sc.mechanics.dt, stable));
+    const auto [dt, stable] = mechanical_step(sc, *setup->solid);
     const auto& law = setup->solid->parameters().law;
     const double cp = std::sqrt(law.p_wave_modulus() / sc.material.density);
     std::string out = fmt::format("scenario '{}' ({}D, solid) is valid\n", sc.name, Dim);
@@ -301,7 +301,7 @@ template <int Dim> std::string check_solid(const Scenario& sc) {
                        std::count(setup->links.factor.begin(), setup->links.factor.end(), 0.0));
     out += fmt::format("  P-wave speed       {:.4g} m/s\n", cp);
     out += fmt::format("  stable step        {:.4g} s  (= {:.3g} dx / c_p)\n", stable, stable * cp / sc.spacing);
-    out += fmt::format("  step used          {:.4g} s\n", sc.mechanics.dt.value_or(0.5 * stable));
+    out += fmt::format("  step used          {:.4g} s\n", dt);
     const std::size_t bytes = setup->particles.owned * (8 * sizeof(Mat<Dim>) + 4 * sizeof(Vec<Dim>)) +
                               setup->links.size() * (sizeof(std::int32_t) + sizeof(LinkIndex) + 3 * sizeof(Vec<Dim>) + 3 * sizeof(double));
     out += fmt::format("  memory estimate    {:.1f} MiB\n", double(bytes) / (1 << 20));
