@@ -35,3 +35,5 @@ set_tests_properties(cli.end_to_end PROPERTIES LABELS cli)
 # The finite-difference reference as a tool, for the full-resolution validation script.
 add_executable(five_spot_fd verification/tools/five_spot_fd.cpp)
 target_link_libraries(five_spot_fd PRIVATE Eigen3::Eigen)
+add_executable(solid_figures verification/tools/solid_figures.cpp)
+target_link_libraries(solid_figures PRIVATE ehm)
