@@ -4,10 +4,12 @@
 #include "ehm/geom/lattice.hpp"
 #include "ehm/links/kernel.hpp"
 #include "ehm/mechanics/solid_model.hpp"
+#include "solid_fixtures.hpp"
 
 #include <gtest/gtest.h>
 
 using namespace ehm;
+using ehm::testing::unit_rock;
 
 namespace {
 
@@ -21,17 +23,6 @@ struct Lattice2 {
         links = build_links(p, 3.015, {}, box);
     }
 };
-
-SolidParameters unit_rock(double nu, Plane plane, double hourglass = 0.0) {
-    SolidParameters s;
-    s.density = 1.0;
-    s.young = 1.0;
-    s.law = LinearElastic::from_young(1.0, nu, 2, plane);
-    s.viscosity.alpha = s.viscosity.beta = 0.0;
-    s.hourglass = hourglass;
-    s.kernel_at_zero = CubicSpline<2>(3.015).value(0.0);
-    return s;
-}
 
 // omega^2 = -f / (rho u) at interior particles for u = a sin(k x) e: c = omega / k.
 double plane_wave_speed(const Vec<2>& polarisation) {
@@ -176,47 +167,21 @@ TEST(SolidDynamics, UniaxialCompressionRecoversModulusAndPoissonRatio) {
 // (3 S at the edge). Checked at 3, 6 and 10 spacings from the edge; the plate is 12.5 hole
 // diameters wide, where the finite-width correction is below 2 %.
 TEST(SolidDynamics, KirschStressConcentrationAtACircularHole) {
-    const int n = 100, layers = 4;
-    const double a = 4.0;
-    Box<2> box;
-    box.lo = Vec<2>(0, -layers);
-    box.hi = Vec<2>(n, n + layers);
-    FlawSpec hole;
-    hole.circle = true;
-    hole.radius = a;
-    hole.center = {50, 50, 0};
-    const std::vector<Slot<2>> slots{make_slot<2>(hole, box)};
-    Particles<2> p = fill_lattice(make_lattice(box, 1.0), slots);
-    LinkList<2> links = build_links(p, 3.015, slots, box);
-    auto params = unit_rock(0.25, Plane::Strain, 0.1);
-    params.damping = 0.03;
-    SolidModel<2> solid(p, links, params);
-    const double v = 1e-5;
-    std::vector<Index> top;
-    for (Index i = 0; i < p.owned; ++i) {
-        if (p.position[i].y() > n) solid.prescribe(i, 0b10, Vec<2>(0, v)), top.push_back(i);
-        if (p.position[i].y() < 0) solid.prescribe(i, 0b10, Vec<2>(0, -v));
-    }
-    const double dt = 0.5 * solid.stable_step();
-    const int steps = static_cast<int>(1500.0 / dt);
-    for (int s = 0; s < steps; ++s) solid.step(dt);
-    double reaction = 0;
-    for (Index i : top) reaction += p.volume[i] * solid.force()[i].y();
-    const double far = -reaction / n; // tension: the sample pulls the top platen down
-    ASSERT_GT(far, 0);
+    const ehm::testing::KirschPlate plate;
+    ASSERT_GT(plate.far, 0);
+    const auto& p = plate.particles;
     for (double gap : {3.0, 6.0, 10.0}) {
-        const double x = a + gap;
-        const double kirsch = 1 + a * a / (2 * x * x) + 3 * std::pow(a, 4) / (2 * std::pow(x, 4));
+        const double x = plate.radius + gap;
+        const double kirsch = ehm::testing::KirschPlate::analytic(x);
         // The two particle rows either side of the centre line, on both sides of the hole.
         double sum = 0;
         int count = 0;
         for (Index i = 0; i < p.owned; ++i) {
             const auto& q = p.position[i];
             const double dx = std::abs(std::abs(q.x() - 50) - x), dy = std::abs(q.y() - 50);
-            if (dx < 0.51 && dy < 0.51) sum += solid.cauchy()[i](1, 1), ++count;
+            if (dx < 0.51 && dy < 0.51) sum += plate.solid->cauchy()[i](1, 1), ++count;
         }
-        // Particle centres sit at half spacings: interpolate the Kirsch curve the same way.
-        const double measured = sum / count / far;
+        const double measured = sum / count / plate.far;
         std::printf("Kirsch, %.0f spacings from the edge: sigma_yy / S = %.3f (Kirsch %.3f), %d particles\n", gap,
                     measured, kirsch, count);
         EXPECT_NEAR(measured, kirsch, 0.10 * kirsch);

@@ -5,6 +5,7 @@
 #include "ehm/geom/lattice.hpp"
 #include "ehm/links/kernel.hpp"
 #include "ehm/mechanics/solid_model.hpp"
+#include "solid_fixtures.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -12,19 +13,9 @@
 #include <string>
 
 using namespace ehm;
+using ehm::testing::unit_rock;
 
 namespace {
-
-SolidParameters unit_rock(double nu, double hourglass) {
-    SolidParameters s;
-    s.density = 1.0;
-    s.young = 1.0;
-    s.law = LinearElastic::from_young(1.0, nu, 2, Plane::Strain);
-    s.viscosity.alpha = s.viscosity.beta = 0.0;
-    s.hourglass = hourglass;
-    s.kernel_at_zero = CubicSpline<2>(3.015).value(0.0);
-    return s;
-}
 
 void dispersion(const std::string& dir) {
     FILE* out = std::fopen((dir + "/dispersion.csv").c_str(), "w");
@@ -37,7 +28,7 @@ void dispersion(const std::string& dir) {
     for (double wavelength : {6.0, 8.0, 12.0, 16.0, 24.0, 32.0, 48.0, 64.0, 96.0}) {
         double c[2];
         for (int pol = 0; pol < 2; ++pol) {
-            SolidModel<2> solid(p, links, unit_rock(0.25, 0.0));
+            SolidModel<2> solid(p, links, unit_rock(0.25, Plane::Strain));
             const double k = 2 * M_PI / wavelength, a = 1e-7;
             const Vec<2> e = pol == 0 ? Vec<2>(1, 0) : Vec<2>(0, 1);
             for (Index i = 0; i < p.owned; ++i) solid.position()[i] = p.position[i] + a * std::sin(k * p.position[i].x()) * e;
@@ -63,7 +54,7 @@ void energy(const std::string& dir) {
     box.hi = Vec<2>(16, 16);
     const auto p = fill_lattice(make_lattice(box, 1.0), {});
     const auto links = build_links(p, 3.015, {}, box);
-    SolidModel<2> quarter(p, links, unit_rock(0.25, 0.0)), half(p, links, unit_rock(0.25, 0.0));
+    SolidModel<2> quarter(p, links, unit_rock(0.25, Plane::Strain)), half(p, links, unit_rock(0.25, Plane::Strain));
     const double dt = quarter.stable_step();
     for (auto* s : {&quarter, &half})
         for (Index i = 0; i < p.owned; ++i)
@@ -81,38 +72,15 @@ void energy(const std::string& dir) {
 }
 
 void kirsch(const std::string& dir) {
-    const int n = 100, layers = 4;
-    const double a = 4.0;
-    Box<2> box;
-    box.lo = Vec<2>(0, -layers);
-    box.hi = Vec<2>(n, n + layers);
-    FlawSpec hole;
-    hole.circle = true;
-    hole.radius = a;
-    hole.center = {50, 50, 0};
-    const std::vector<Slot<2>> slots{make_slot<2>(hole, box)};
-    const auto p = fill_lattice(make_lattice(box, 1.0), slots);
-    const auto links = build_links(p, 3.015, slots, box);
-    auto params = unit_rock(0.25, 0.1);
-    params.damping = 0.03;
-    SolidModel<2> solid(p, links, params);
-    std::vector<Index> top;
-    for (Index i = 0; i < p.owned; ++i) {
-        if (p.position[i].y() > n) solid.prescribe(i, 0b10, Vec<2>(0, 1e-5)), top.push_back(i);
-        if (p.position[i].y() < 0) solid.prescribe(i, 0b10, Vec<2>(0, -1e-5));
-    }
-    const double dt = 0.5 * solid.stable_step();
-    for (int s = 0; s < static_cast<int>(1500.0 / dt); ++s) solid.step(dt);
-    double reaction = 0;
-    for (Index i : top) reaction += p.volume[i] * solid.force()[i].y();
-    const double far = -reaction / n;
+    const ehm::testing::KirschPlate plate;
     FILE* out = std::fopen((dir + "/kirsch.csv").c_str(), "w");
     std::fprintf(out, "x_over_a,sigma_yy_over_S,kirsch\n");
-    for (Index i = 0; i < p.owned; ++i) {
-        const auto& q = p.position[i];
+    for (Index i = 0; i < plate.particles.owned; ++i) {
+        const auto& q = plate.particles.position[i];
         if (std::abs(q.y() - 50.5) > 1e-9 || q.x() < 50) continue;
-        const double x = q.x() - 50, r = x / a;
-        std::fprintf(out, "%.4f,%.6f,%.6f\n", r, solid.cauchy()[i](1, 1) / far, 1 + 0.5 / (r * r) + 1.5 / std::pow(r, 4));
+        const double x = q.x() - 50;
+        std::fprintf(out, "%.4f,%.6f,%.6f\n", x / plate.radius, plate.solid->cauchy()[i](1, 1) / plate.far,
+                     ehm::testing::KirschPlate::analytic(x));
     }
     std::fclose(out);
 }
