@@ -187,3 +187,34 @@ TEST(SolidDynamics, KirschStressConcentrationAtACircularHole) {
         EXPECT_NEAR(measured, kirsch, 0.10 * kirsch);
     }
 }
+
+// A free-free bar (200 x 4 spacings, plane strain) started in its fundamental longitudinal
+// mode v = v0 cos(pi x / L): the kinetic energy oscillates at twice the mode frequency
+// f = c_bar / (2 L), with c_bar = sqrt(E / ((1 - nu^2) rho0)) for a thin plane-strain bar.
+TEST(SolidDynamics, BarVibratesAtTheBarWaveSpeed) {
+    const int length = 200, thick = 4;
+    Lattice2 l(length, thick);
+    const double nu = 0.25;
+    SolidModel<2> solid(l.p, l.links, unit_rock(nu, Plane::Strain, 0.1));
+    for (Index i = 0; i < l.p.owned; ++i)
+        solid.velocity()[i] = Vec<2>(1e-6 * std::cos(M_PI * l.p.position[i].x() / length), 0.0);
+    solid.evaluate_forces();
+    const double dt = 0.5 * solid.stable_step();
+    const double c_bar = std::sqrt(1.0 / (1 - nu * nu));
+    const double period = 2.0 * length / c_bar; // of the mode; the kinetic energy has half of it
+    std::vector<double> minima;
+    double e_prev2 = -1, e_prev = -1;
+    for (int s = 0; s * dt < 2.2 * period; ++s) {
+        const double e = solid.kinetic_energy();
+        if (e_prev2 >= 0 && e_prev < e_prev2 && e_prev < e) minima.push_back((s - 1) * dt);
+        e_prev2 = e_prev, e_prev = e;
+        solid.step(dt);
+    }
+    ASSERT_GE(minima.size(), 4u);
+    // Minima of the kinetic energy come every half period of the mode.
+    const double measured = 2.0 * (minima.back() - minima.front()) / static_cast<double>(minima.size() - 1);
+    const double speed = 2.0 * length / measured;
+    std::printf("free-free bar: wave speed %.5f (c_bar %.5f), from %zu kinetic-energy minima\n", speed, c_bar,
+                minima.size());
+    EXPECT_NEAR(speed, c_bar, 0.02 * c_bar);
+}
