@@ -1,7 +1,7 @@
 // ehmsph: the command line. It parses arguments, loads the scenario and hands over to the
 // library; exit codes: 0 success, 2 bad input, 1 a run that failed.
-#include "ehm/config/schema.hpp"
 #include "ehm/config/scenario.hpp"
+#include "ehm/config/schema.hpp"
 #include "ehm/core/error.hpp"
 #include "ehm/sim/driver.hpp"
 
@@ -11,15 +11,16 @@
 
 namespace {
 
-int report_input_error(const ehm::InputError& e) {
+int report_input_error(const ehm::InputError &e) {
     fmt::print(stderr, "error: {}\n", e.formatted());
     return 2;
 }
 
 } // namespace
 
-int main(int argc, char** argv) {
-    CLI::App app{"ehmsph: hydro-mechanical fracture of rock with total-Lagrangian SPH (EHM-TLF-SPH)"};
+int main(int argc, char **argv) {
+    CLI::App app{
+        "ehmsph: hydro-mechanical fracture of rock with total-Lagrangian SPH (EHM-TLF-SPH)"};
     app.set_version_flag("--version", std::string("ehmsph ") + EHM_VERSION);
     app.require_subcommand(1);
 
@@ -29,14 +30,17 @@ int main(int argc, char** argv) {
     int threads = 0;
     bool quiet = false;
 
-    auto* run = app.add_subcommand("run", "Run a scenario and write its output folder");
+    auto *run = app.add_subcommand("run", "Run a scenario and write its output folder");
     run->add_option("FILE", file, "Scenario file (TOML)")->required();
     run->add_option("--out", out, "Output folder (default: out/<scenario name>)");
-    run->add_option("--set", sets, "Override a value: key.path=value (TOML, or a string)")->take_all();
-    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
+    run->add_option("--set", sets, "Override a value: key.path=value (TOML, or a string)")
+        ->take_all();
+    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")
+        ->check(CLI::Range(1, 4096));
     run->add_flag("--quiet", quiet, "No progress line or warnings");
 
-    auto* check = app.add_subcommand("check", "Validate a scenario and print counts, steps and memory");
+    auto *check =
+        app.add_subcommand("check", "Validate a scenario and print counts, steps and memory");
     check->add_option("FILE", file, "Scenario file (TOML)")->required();
     check->add_option("--set", sets, "Override a value: key.path=value")->take_all();
 
@@ -44,7 +48,7 @@ int main(int argc, char** argv) {
 
     try {
         app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
+    } catch (const CLI::ParseError &e) {
         const int code = app.exit(e);
         return code == 0 ? 0 : 2;
     }
@@ -65,18 +69,19 @@ int main(int argc, char** argv) {
         opt.threads = threads;
         const auto summary = ehm::run_scenario(sc, opt);
         if (!quiet)
-            fmt::print("{}: {} particles, {} steps to t = {:.6g} s in {:.2f} s ({:.3g} particle-steps/s); "
-                       "output in {}\n",
-                       sc.name, summary["particles"].get<long>(), summary["steps"].get<long>(),
-                       summary["simulated_time_s"].get<double>(), summary["wall_seconds"].get<double>(),
-                       summary["particle_steps_per_second"].get<double>(), opt.out.string());
+            fmt::print(
+                "{}: {} particles, {} steps to t = {:.6g} s in {:.2f} s ({:.3g} particle-steps/s); "
+                "output in {}\n",
+                sc.name, summary["particles"].get<long>(), summary["steps"].get<long>(),
+                summary["simulated_time_s"].get<double>(), summary["wall_seconds"].get<double>(),
+                summary["particle_steps_per_second"].get<double>(), opt.out.string());
         return 0;
-    } catch (const ehm::InputError& e) {
+    } catch (const ehm::InputError &e) {
         return report_input_error(e);
-    } catch (const ehm::RunError& e) {
+    } catch (const ehm::RunError &e) {
         fmt::print(stderr, "error: run failed: {}\n", e.what());
         return 1;
-    } catch (const std::exception& e) {
+    } catch (const std::exception &e) {
         fmt::print(stderr, "error: {}\n", e.what());
         return 1;
     }

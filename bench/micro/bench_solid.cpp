@@ -12,7 +12,7 @@ using namespace ehm;
 
 namespace {
 
-template <int Dim> void solid_step(benchmark::State& state) {
+template <int Dim> void solid_step(benchmark::State &state) {
     const int n = static_cast<int>(state.range(0));
     omp_set_num_threads(static_cast<int>(state.range(1)));
     Box<Dim> box;
@@ -23,25 +23,39 @@ template <int Dim> void solid_step(benchmark::State& state) {
     params.density = 2260;
     params.young = 10.2e9;
     params.law = LinearElastic::from_young(10.2e9, 0.14, Dim, Plane::Strain);
-    params.viscosity = {1.0, 1.0, 0.01, 1.5075, std::sqrt(4 * params.law.shear / (3 * 2260.0)), 2260};
+    params.viscosity = {1.0, 1.0, 0.01, 1.5075, std::sqrt(4 * params.law.shear / (3 * 2260.0)),
+                        2260};
     params.hourglass = 0.1;
     params.kernel_at_zero = CubicSpline<Dim>(3.015).value(0);
     SolidModel<Dim> solid(p, links, params);
-    for (Index i = 0; i < p.owned; ++i) solid.velocity()[i] = Vec<Dim>::Constant(1e-3 * std::sin(0.1 * i));
+    for (Index i = 0; i < p.owned; ++i)
+        solid.velocity()[i] = Vec<Dim>::Constant(1e-3 * std::sin(0.1 * i));
     solid.evaluate_forces();
     const double dt = 0.5 * solid.stable_step(30);
-    for (auto _ : state) solid.step(dt);
+    for (auto _ : state)
+        solid.step(dt);
     const double particles = static_cast<double>(p.owned);
     state.counters["particles"] = particles;
-    state.counters["particle_steps_per_s"] = benchmark::Counter(particles, benchmark::Counter::kIsIterationInvariantRate);
-    state.counters["link_updates_per_s"] =
-        benchmark::Counter(static_cast<double>(links.size()), benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["particle_steps_per_s"] =
+        benchmark::Counter(particles, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["link_updates_per_s"] = benchmark::Counter(
+        static_cast<double>(links.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void solid_2d(benchmark::State& s) { solid_step<2>(s); }
-void solid_3d(benchmark::State& s) { solid_step<3>(s); }
+void solid_2d(benchmark::State &s) {
+    solid_step<2>(s);
+}
+void solid_3d(benchmark::State &s) {
+    solid_step<3>(s);
+}
 
 } // namespace
 
-BENCHMARK(solid_2d)->Args({141, 1})->Args({141, 2})->Args({1000, 1})->Args({1000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(solid_2d)
+    ->Args({141, 1})
+    ->Args({141, 2})
+    ->Args({1000, 1})
+    ->Args({1000, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(solid_3d)->Args({46, 2})->Unit(benchmark::kMillisecond)->UseRealTime();

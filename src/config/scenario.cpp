@@ -12,71 +12,90 @@
 namespace ehm {
 namespace {
 
-SourcePlace place_of(const toml::node& n) {
-    const auto& src = n.source();
+SourcePlace place_of(const toml::node &n) {
+    const auto &src = n.source();
     return {src.path ? *src.path : std::string(), static_cast<int>(src.begin.line),
             static_cast<int>(src.begin.column)};
 }
 
 // After validate_document() every value has the right type and unit, so these only convert.
-double si(const toml::node& n) {
-    if (auto i = n.as_integer()) return static_cast<double>(i->get());
-    if (auto f = n.as_floating_point()) return f->get();
+double si(const toml::node &n) {
+    if (auto i = n.as_integer())
+        return static_cast<double>(i->get());
+    if (auto f = n.as_floating_point())
+        return f->get();
     return parse_quantity(n.as_string()->get())->si;
 }
 
-Point3 point(const toml::node& n) {
+Point3 point(const toml::node &n) {
     Point3 p{};
-    const auto& a = *n.as_array();
-    for (std::size_t k = 0; k < a.size() && k < 3; ++k) p[k] = si(*a.get(k));
+    const auto &a = *n.as_array();
+    for (std::size_t k = 0; k < a.size() && k < 3; ++k)
+        p[k] = si(*a.get(k));
     return p;
 }
 
-const toml::node* at(const toml::table& t, std::string_view key) { return t.get(key); }
+const toml::node *at(const toml::table &t, std::string_view key) {
+    return t.get(key);
+}
 
-double get_or(const toml::table& t, std::string_view key, double fallback) {
-    const auto* n = at(t, key);
+double get_or(const toml::table &t, std::string_view key, double fallback) {
+    const auto *n = at(t, key);
     return n ? si(*n) : fallback;
 }
 
-const toml::table& sub(const toml::table& t, std::string_view key) {
+const toml::table &sub(const toml::table &t, std::string_view key) {
     static const toml::table empty;
-    const auto* n = t.get(key);
+    const auto *n = t.get(key);
     return n && n->is_table() ? *n->as_table() : empty;
 }
 
 Edge parse_edge(std::string_view s) {
-    if (s == "left") return Edge::Left;
-    if (s == "right") return Edge::Right;
-    if (s == "bottom") return Edge::Bottom;
-    if (s == "top") return Edge::Top;
-    if (s == "front") return Edge::Front;
+    if (s == "left")
+        return Edge::Left;
+    if (s == "right")
+        return Edge::Right;
+    if (s == "bottom")
+        return Edge::Bottom;
+    if (s == "top")
+        return Edge::Top;
+    if (s == "front")
+        return Edge::Front;
     return Edge::Back;
 }
 
-void check_box_inside(const Scenario& sc, const Point3& lo, const Point3& hi, const toml::node& node,
-                      const std::string& key) {
+void check_box_inside(const Scenario &sc, const Point3 &lo, const Point3 &hi,
+                      const toml::node &node, const std::string &key) {
     const double tol = 1e-9 * sc.spacing;
     for (int d = 0; d < sc.dimension; ++d) {
         if (lo[d] >= hi[d])
-            throw InputError(place_of(node), fmt::format("key '{}': lower corner must be below the upper corner on axis {}", key, d));
+            throw InputError(
+                place_of(node),
+                fmt::format("key '{}': lower corner must be below the upper corner on axis {}", key,
+                            d));
         if (lo[d] < sc.box_lo[d] - tol || hi[d] > sc.box_hi[d] + tol)
-            throw InputError(place_of(node), fmt::format("key '{}': the region [{}, {}] m on axis {} lies outside the sample [{}, {}] m",
-                                                         key, lo[d], hi[d], d, sc.box_lo[d], sc.box_hi[d]));
+            throw InputError(
+                place_of(node),
+                fmt::format(
+                    "key '{}': the region [{}, {}] m on axis {} lies outside the sample [{}, {}] m",
+                    key, lo[d], hi[d], d, sc.box_lo[d], sc.box_hi[d]));
     }
 }
 
-void check_point_inside(const Scenario& sc, const Point3& p, const toml::node& node, const std::string& key) {
+void check_point_inside(const Scenario &sc, const Point3 &p, const toml::node &node,
+                        const std::string &key) {
     const double tol = 1e-9 * sc.spacing;
     for (int d = 0; d < sc.dimension; ++d)
         if (p[d] < sc.box_lo[d] - tol || p[d] > sc.box_hi[d] + tol)
-            throw InputError(place_of(node), fmt::format("key '{}': the point lies outside the sample on axis {} ({} m not in [{}, {}] m)",
-                                                         key, d, p[d], sc.box_lo[d], sc.box_hi[d]));
+            throw InputError(place_of(node),
+                             fmt::format("key '{}': the point lies outside the sample on axis {} "
+                                         "({} m not in [{}, {}] m)",
+                                         key, d, p[d], sc.box_lo[d], sc.box_hi[d]));
 }
 
-void read_domain(Scenario& sc, const toml::table& doc) {
-    const auto& dom = sub(doc, "domain");
-    const auto& box = *dom.get("box")->as_array();
+void read_domain(Scenario &sc, const toml::table &doc) {
+    const auto &dom = sub(doc, "domain");
+    const auto &box = *dom.get("box")->as_array();
     sc.box_lo = point(*box.get(0));
     sc.box_hi = point(*box.get(1));
     sc.spacing = si(*dom.get("spacing"));
@@ -84,20 +103,28 @@ void read_domain(Scenario& sc, const toml::table& doc) {
     for (int d = 0; d < sc.dimension; ++d)
         if (sc.box_hi[d] - sc.box_lo[d] < sc.spacing)
             throw InputError(place_of(*dom.get("box")),
-                             fmt::format("key 'domain.box': the sample is thinner than one spacing on axis {} (empty domain)", d));
+                             fmt::format("key 'domain.box': the sample is thinner than one spacing "
+                                         "on axis {} (empty domain)",
+                                         d));
     if (sc.horizon <= 1.0)
-        throw InputError(place_of(*dom.get("horizon")),
-                         fmt::format("key 'domain.horizon': must exceed 1 spacing (got {}); 3.015 is the paper's value", sc.horizon));
+        throw InputError(
+            place_of(*dom.get("horizon")),
+            fmt::format(
+                "key 'domain.horizon': must exceed 1 spacing (got {}); 3.015 is the paper's value",
+                sc.horizon));
     if (sc.horizon > 10.0)
-        throw InputError(place_of(*dom.get("horizon")),
-                         fmt::format("key 'domain.horizon': {} spacings is more than the supported 10", sc.horizon));
+        throw InputError(
+            place_of(*dom.get("horizon")),
+            fmt::format("key 'domain.horizon': {} spacings is more than the supported 10",
+                        sc.horizon));
 }
 
-void read_hydraulics(Scenario& sc, const toml::table& doc) {
-    if (!doc.contains("hydraulics")) return;
+void read_hydraulics(Scenario &sc, const toml::table &doc) {
+    if (!doc.contains("hydraulics"))
+        return;
     sc.has_hydraulics = true;
-    const auto& hy = sub(doc, "hydraulics");
-    auto& h = sc.hydraulics;
+    const auto &hy = sub(doc, "hydraulics");
+    auto &h = sc.hydraulics;
     h.rock_compressibility = get_or(hy, "rock_compressibility", 2.1e-10);
     h.water_compressibility = get_or(hy, "water_compressibility", 4.76e-10);
     h.porosity = get_or(hy, "porosity", 0.05);
@@ -105,52 +132,63 @@ void read_hydraulics(Scenario& sc, const toml::table& doc) {
     h.aperture = get_or(hy, "aperture", 2.5e-5);
     h.viscosity = get_or(hy, "viscosity", 1e-3);
 
-    const auto* storage = hy.get("specific_storage");
+    const auto *storage = hy.get("specific_storage");
     if (storage && !(storage->is_string() && storage->as_string()->get() == "auto")) {
         h.specific_storage = si(*storage);
     } else {
-        h.specific_storage = water_unit_weight * (h.rock_compressibility + h.porosity * h.water_compressibility);
+        h.specific_storage =
+            water_unit_weight * (h.rock_compressibility + h.porosity * h.water_compressibility);
         if (h.specific_storage <= 0)
-            throw InputError(place_of(storage ? *storage : static_cast<const toml::node&>(hy)),
-                             "key 'hydraulics.specific_storage': \"auto\" gives S = 0; give compressibilities or a value");
+            throw InputError(place_of(storage ? *storage : static_cast<const toml::node &>(hy)),
+                             "key 'hydraulics.specific_storage': \"auto\" gives S = 0; give "
+                             "compressibilities or a value");
     }
-    const auto* perm = hy.get("permeability");
+    const auto *perm = hy.get("permeability");
     if (perm->is_string() && perm->as_string()->get() == "auto") {
         // Eq 5: kappa_s = gamma_w lambda b0^3 / (24 eta)
         const double lambda = get_or(hy, "flaw_density", 0.0);
-        h.permeability = water_unit_weight * lambda * std::pow(h.aperture, 3) / (24.0 * h.viscosity);
+        h.permeability =
+            water_unit_weight * lambda * std::pow(h.aperture, 3) / (24.0 * h.viscosity);
         if (h.permeability <= 0)
-            throw InputError(place_of(*perm), "key 'hydraulics.permeability': \"auto\" needs flaw_density > 0 and aperture > 0");
+            throw InputError(
+                place_of(*perm),
+                "key 'hydraulics.permeability': \"auto\" needs flaw_density > 0 and aperture > 0");
     } else {
         h.permeability = si(*perm);
     }
-    if (const auto* th = hy.get("damage_thresholds")) {
-        const auto& a = *th->as_array();
-        if (a.size() != 2 || si(*a.get(0)) < 0 || si(*a.get(1)) <= si(*a.get(0)) || si(*a.get(1)) > 1)
-            throw InputError(place_of(*th), "key 'hydraulics.damage_thresholds': expected [c1, c2] with 0 <= c1 < c2 <= 1");
+    if (const auto *th = hy.get("damage_thresholds")) {
+        const auto &a = *th->as_array();
+        if (a.size() != 2 || si(*a.get(0)) < 0 || si(*a.get(1)) <= si(*a.get(0)) ||
+            si(*a.get(1)) > 1)
+            throw InputError(
+                place_of(*th),
+                "key 'hydraulics.damage_thresholds': expected [c1, c2] with 0 <= c1 < c2 <= 1");
         h.c1 = si(*a.get(0));
         h.c2 = si(*a.get(1));
     }
-    if (const auto* bs = hy.get("boundaries")) {
-        const auto& arr = *bs->as_array();
+    if (const auto *bs = hy.get("boundaries")) {
+        const auto &arr = *bs->as_array();
         for (std::size_t k = 0; k < arr.size(); ++k) {
-            const auto& b = *arr.get(k)->as_table();
-            const auto& where = *b.get("where")->as_table();
+            const auto &b = *arr.get(k)->as_table();
+            const auto &where = *b.get("where")->as_table();
             const std::string key = fmt::format("hydraulics.boundaries.{}.where", k);
             PressureBoundary pb;
             pb.place = place_of(b);
             pb.pressure = si(*b.get("pressure"));
             const bool has_box = where.contains("box"), has_edge = where.contains("edge");
             if (has_box == has_edge)
-                throw InputError(place_of(where), fmt::format("key '{}': give exactly one of 'box' or 'edge'", key));
+                throw InputError(place_of(where),
+                                 fmt::format("key '{}': give exactly one of 'box' or 'edge'", key));
             if (has_edge) {
                 pb.is_edge = true;
                 const auto name = where.get("edge")->as_string()->get();
                 pb.edge = parse_edge(name);
                 if (sc.dimension == 2 && (pb.edge == Edge::Front || pb.edge == Edge::Back))
-                    throw InputError(place_of(*where.get("edge")), fmt::format("key '{}.edge': '{}' exists only in 3D", key, name));
+                    throw InputError(
+                        place_of(*where.get("edge")),
+                        fmt::format("key '{}.edge': '{}' exists only in 3D", key, name));
             } else {
-                const auto& box = *where.get("box")->as_array();
+                const auto &box = *where.get("box")->as_array();
                 pb.box_lo = point(*box.get(0));
                 pb.box_hi = point(*box.get(1));
                 check_box_inside(sc, pb.box_lo, pb.box_hi, *where.get("box"), key + ".box");
@@ -160,96 +198,124 @@ void read_hydraulics(Scenario& sc, const toml::table& doc) {
     }
 }
 
-void read_solid(Scenario& sc, const toml::table& doc) {
+void read_solid(Scenario &sc, const toml::table &doc) {
     if (!doc.contains("material")) {
-        for (const char* key : {"mechanics", "loading"})
-            if (const auto* t = doc.get(key))
-                throw InputError(place_of(*t), fmt::format("table '{}' needs a [material] table", key));
+        for (const char *key : {"mechanics", "loading"})
+            if (const auto *t = doc.get(key))
+                throw InputError(place_of(*t),
+                                 fmt::format("table '{}' needs a [material] table", key));
         return;
     }
     sc.has_material = true;
-    const auto& mat = sub(doc, "material");
+    const auto &mat = sub(doc, "material");
     sc.material.density = si(*mat.get("density"));
     sc.material.young = si(*mat.get("young_modulus"));
     sc.material.poisson = si(*mat.get("poisson_ratio"));
     if (!(sc.material.poisson > -1.0 && sc.material.poisson < 0.5))
         throw InputError(place_of(*mat.get("poisson_ratio")),
-                         fmt::format("key 'material.poisson_ratio': must lie in (-1, 0.5), got {}", sc.material.poisson));
-    const auto& mech = sub(doc, "mechanics");
-    if (const auto* plane = mech.get("plane")) {
+                         fmt::format("key 'material.poisson_ratio': must lie in (-1, 0.5), got {}",
+                                     sc.material.poisson));
+    const auto &mech = sub(doc, "mechanics");
+    if (const auto *plane = mech.get("plane")) {
         sc.mechanics.plane_stress = plane->as_string()->get() == "stress";
-        if (sc.dimension == 3) throw InputError(place_of(*plane), "key 'mechanics.plane': only for dimension = 2");
+        if (sc.dimension == 3)
+            throw InputError(place_of(*plane), "key 'mechanics.plane': only for dimension = 2");
     }
-    const auto& av = sub(mech, "artificial_viscosity");
+    const auto &av = sub(mech, "artificial_viscosity");
     sc.mechanics.alpha = get_or(av, "alpha", 1.0);
     sc.mechanics.beta = get_or(av, "beta", 1.0);
     sc.mechanics.hourglass = get_or(mech, "hourglass", 0.1);
     sc.mechanics.damping = get_or(mech, "damping", 0.0);
-    if (const auto* dt = mech.get("dt")) sc.mechanics.dt = si(*dt), sc.mechanics.dt_place = place_of(*dt);
-    const auto& loading = sub(doc, "loading");
-    if (const auto* v = loading.get("initial_velocity")) sc.initial_velocity = point(*v);
-    if (const auto* b = loading.get("body_force")) sc.body_force = point(*b);
-    if (const auto* fx = loading.get("fixed")) {
-        const auto& arr = *fx->as_array();
+    if (const auto *dt = mech.get("dt"))
+        sc.mechanics.dt = si(*dt), sc.mechanics.dt_place = place_of(*dt);
+    const auto &loading = sub(doc, "loading");
+    if (const auto *v = loading.get("initial_velocity"))
+        sc.initial_velocity = point(*v);
+    if (const auto *b = loading.get("body_force"))
+        sc.body_force = point(*b);
+    if (const auto *fx = loading.get("fixed")) {
+        const auto &arr = *fx->as_array();
         for (std::size_t k = 0; k < arr.size(); ++k) {
-            const auto& t = *arr.get(k)->as_table();
+            const auto &t = *arr.get(k)->as_table();
             Scenario::Support support;
             support.place = place_of(t);
-            const auto& box = *t.get("box")->as_array();
+            const auto &box = *t.get("box")->as_array();
             support.lo = point(*box.get(0));
             support.hi = point(*box.get(1));
-            check_box_inside(sc, support.lo, support.hi, *t.get("box"), fmt::format("loading.fixed.{}.box", k));
-            const std::string which = t.contains("components") ? t.get("components")->as_string()->get() : "all";
+            check_box_inside(sc, support.lo, support.hi, *t.get("box"),
+                             fmt::format("loading.fixed.{}.box", k));
+            const std::string which =
+                t.contains("components") ? t.get("components")->as_string()->get() : "all";
             if (which == "z" && sc.dimension == 2)
-                throw InputError(place_of(*t.get("components")), fmt::format("key 'loading.fixed.{}.components': no z in 2D", k));
+                throw InputError(place_of(*t.get("components")),
+                                 fmt::format("key 'loading.fixed.{}.components': no z in 2D", k));
             support.mask = which == "all" ? static_cast<std::uint8_t>((1u << sc.dimension) - 1)
-                         : static_cast<std::uint8_t>(1u << (which == "x" ? 0 : which == "y" ? 1 : 2));
+                                          : static_cast<std::uint8_t>(1u << (which == "x"   ? 0
+                                                                             : which == "y" ? 1
+                                                                                            : 2));
             sc.supports.push_back(support);
         }
     }
-    const auto& pl = sub(loading, "platens");
-    if (const auto* t = pl.get("top")) sc.platens.top = si(*t);
-    if (const auto* b = pl.get("bottom")) sc.platens.bottom = si(*b);
-    if (const auto* l = pl.get("lateral")) sc.platens.lateral_fixed = l->as_string()->get() == "fixed";
+    const auto &pl = sub(loading, "platens");
+    if (const auto *t = pl.get("top"))
+        sc.platens.top = si(*t);
+    if (const auto *b = pl.get("bottom"))
+        sc.platens.bottom = si(*b);
+    if (const auto *l = pl.get("lateral"))
+        sc.platens.lateral_fixed = l->as_string()->get() == "fixed";
     if (sc.platens.any()) {
         // A platen that is named without a velocity does not exist; one without the other is held.
-        if (!sc.platens.top) sc.platens.top = 0.0;
-        if (!sc.platens.bottom) sc.platens.bottom = 0.0;
+        if (!sc.platens.top)
+            sc.platens.top = 0.0;
+        if (!sc.platens.bottom)
+            sc.platens.bottom = 0.0;
     }
 }
 
-void read_flaws(Scenario& sc, const toml::table& doc) {
-    const auto* fs = doc.get("flaws");
-    if (!fs) return;
-    const auto& arr = *fs->as_array();
+void read_flaws(Scenario &sc, const toml::table &doc) {
+    const auto *fs = doc.get("flaws");
+    if (!fs)
+        return;
+    const auto &arr = *fs->as_array();
     for (std::size_t k = 0; k < arr.size(); ++k) {
-        const auto& f = *arr.get(k)->as_table();
+        const auto &f = *arr.get(k)->as_table();
         FlawSpec flaw;
         flaw.place = place_of(f);
         flaw.center = point(*f.get("center"));
         flaw.circle = f.contains("shape") && f.get("shape")->as_string()->get() == "circle";
         if (flaw.circle) {
-            if (!f.contains("radius")) throw InputError(place_of(f), fmt::format("flaws.{}: a circle needs 'radius'", k));
-            for (const char* key : {"length", "width", "angle"})
-                if (const auto* n = f.get(key))
-                    throw InputError(place_of(*n), fmt::format("key 'flaws.{}.{}': not used by a circle (give radius)", k, key));
+            if (!f.contains("radius"))
+                throw InputError(place_of(f), fmt::format("flaws.{}: a circle needs 'radius'", k));
+            for (const char *key : {"length", "width", "angle"})
+                if (const auto *n = f.get(key))
+                    throw InputError(
+                        place_of(*n),
+                        fmt::format("key 'flaws.{}.{}': not used by a circle (give radius)", k,
+                                    key));
             flaw.radius = si(*f.get("radius"));
         } else {
-            if (!f.contains("length")) throw InputError(place_of(f), fmt::format("missing required key 'flaws.{}.length'", k));
-            if (const auto* r = f.get("radius"))
-                throw InputError(place_of(*r), fmt::format("key 'flaws.{}.radius': only for shape = \"circle\"", k));
+            if (!f.contains("length"))
+                throw InputError(place_of(f),
+                                 fmt::format("missing required key 'flaws.{}.length'", k));
+            if (const auto *r = f.get("radius"))
+                throw InputError(
+                    place_of(*r),
+                    fmt::format("key 'flaws.{}.radius': only for shape = \"circle\"", k));
             flaw.length = si(*f.get("length"));
         }
         flaw.width = get_or(f, "width", 0.0);
         flaw.angle = get_or(f, "angle", 0.0);
-        if (const auto* d = f.get("depth")) {
+        if (const auto *d = f.get("depth")) {
             if (sc.dimension == 2)
-                throw InputError(place_of(*d), fmt::format("key 'flaws.{}.depth': only for dimension = 3", k));
+                throw InputError(place_of(*d),
+                                 fmt::format("key 'flaws.{}.depth': only for dimension = 3", k));
             flaw.depth = si(*d);
         }
-        if (const auto* wp = f.get("water_pressure")) {
+        if (const auto *wp = f.get("water_pressure")) {
             if (!doc.contains("hydraulics"))
-                throw InputError(place_of(*wp), fmt::format("key 'flaws.{}.water_pressure': needs a [hydraulics] table", k));
+                throw InputError(
+                    place_of(*wp),
+                    fmt::format("key 'flaws.{}.water_pressure': needs a [hydraulics] table", k));
             flaw.water_pressure = si(*wp);
         }
         check_point_inside(sc, flaw.center, *f.get("center"), fmt::format("flaws.{}.center", k));
@@ -257,106 +323,135 @@ void read_flaws(Scenario& sc, const toml::table& doc) {
     }
 }
 
-void read_seepage_and_time(Scenario& sc, const toml::table& doc) {
-    const auto& sp = sub(doc, "seepage");
-    if (const auto* s = sp.get("scheme"))
-        sc.seepage.scheme = s->as_string()->get() == "brookshaw" ? SeepageScheme::Brookshaw : SeepageScheme::Paper;
-    if (const auto* s = sp.get("integration")) {
-        const auto& v = s->as_string()->get();
+void read_seepage_and_time(Scenario &sc, const toml::table &doc) {
+    const auto &sp = sub(doc, "seepage");
+    if (const auto *s = sp.get("scheme"))
+        sc.seepage.scheme =
+            s->as_string()->get() == "brookshaw" ? SeepageScheme::Brookshaw : SeepageScheme::Paper;
+    if (const auto *s = sp.get("integration")) {
+        const auto &v = s->as_string()->get();
         sc.seepage.integration = v == "implicit" ? Integration::Implicit
-                                 : v == "steady" ? Integration::Steady : Integration::Explicit;
+                                 : v == "steady" ? Integration::Steady
+                                                 : Integration::Explicit;
     }
-    if (const auto* dt = sp.get("dt")) {
+    if (const auto *dt = sp.get("dt")) {
         sc.seepage.dt = si(*dt);
         sc.seepage.dt_place = place_of(*dt);
     }
     sc.seepage.dt_growth = get_or(sp, "dt_growth", 1.0);
     if (sc.seepage.dt_growth < 1.0)
         throw InputError(place_of(*sp.get("dt_growth")), "key 'seepage.dt_growth': must be >= 1");
-    if (const auto* m = sp.get("dt_max")) sc.seepage.dt_max = si(*m);
+    if (const auto *m = sp.get("dt_max"))
+        sc.seepage.dt_max = si(*m);
     sc.seepage.tolerance = get_or(sp, "tolerance", 1e-10);
     if (sc.seepage.integration == Integration::Steady && !sc.has_hydraulics)
-        throw InputError(place_of(*sp.get("integration")), "key 'seepage.integration': \"steady\" needs a [hydraulics] table");
-    if (sc.seepage.integration == Integration::Steady && sc.seepage.scheme == SeepageScheme::Paper)
         throw InputError(place_of(*sp.get("integration")),
-                         "key 'seepage.integration': \"steady\" needs scheme = \"brookshaw\": the two-pass "
-                         "paper operator is singular on the lattice's odd-even modes (docs/model.md), so its "
-                         "steady state is not unique; integrate in time instead (\"implicit\")");
+                         "key 'seepage.integration': \"steady\" needs a [hydraulics] table");
+    if (sc.seepage.integration == Integration::Steady && sc.seepage.scheme == SeepageScheme::Paper)
+        throw InputError(
+            place_of(*sp.get("integration")),
+            "key 'seepage.integration': \"steady\" needs scheme = \"brookshaw\": the two-pass "
+            "paper operator is singular on the lattice's odd-even modes (docs/model.md), so its "
+            "steady state is not unique; integrate in time instead (\"implicit\")");
     if (sc.seepage.integration == Integration::Implicit && !sc.seepage.dt)
-        throw InputError(place_of(sp.empty() ? static_cast<const toml::node&>(doc) : sp),
+        throw InputError(place_of(sp.empty() ? static_cast<const toml::node &>(doc) : sp),
                          "key 'seepage.dt': required with integration = \"implicit\"");
 
-    const auto& tm = sub(doc, "time");
-    if (const auto* e = tm.get("end_time")) sc.end_time = si(*e);
-    if (const auto* s = tm.get("steps")) sc.steps = s->as_integer()->get();
+    const auto &tm = sub(doc, "time");
+    if (const auto *e = tm.get("end_time"))
+        sc.end_time = si(*e);
+    if (const auto *s = tm.get("steps"))
+        sc.steps = s->as_integer()->get();
     if (sc.end_time && sc.steps)
         throw InputError(place_of(tm), "table 'time': give end_time or steps, not both");
     if (!sc.end_time && !sc.steps && sc.seepage.integration != Integration::Steady)
-        throw InputError(place_of(tm.empty() ? static_cast<const toml::node&>(doc) : tm),
+        throw InputError(place_of(tm.empty() ? static_cast<const toml::node &>(doc) : tm),
                          "missing key 'time.end_time' or 'time.steps'");
 }
 
-void read_output(Scenario& sc, const toml::table& doc) {
-    const auto& out = sub(doc, "output");
-    if (const auto* t = out.get("times")) {
-        for (auto& e : *t->as_array()) {
+void read_output(Scenario &sc, const toml::table &doc) {
+    const auto &out = sub(doc, "output");
+    if (const auto *t = out.get("times")) {
+        for (auto &e : *t->as_array()) {
             const double v = si(e);
-            if (v <= 0) throw InputError(place_of(e), "key 'output.times': times must be > 0");
+            if (v <= 0)
+                throw InputError(place_of(e), "key 'output.times': times must be > 0");
             if (sc.end_time && v > *sc.end_time * (1 + 1e-12))
-                throw InputError(place_of(e), fmt::format("key 'output.times': {} s is after time.end_time = {} s", v, *sc.end_time));
+                throw InputError(
+                    place_of(e),
+                    fmt::format("key 'output.times': {} s is after time.end_time = {} s", v,
+                                *sc.end_time));
             if (!sc.output.times.empty() && v <= sc.output.times.back())
                 throw InputError(place_of(e), "key 'output.times': times must increase");
             sc.output.times.push_back(v);
         }
     }
-    if (const auto* e = out.get("every")) {
-        if (e->is_integer()) sc.output.every_steps = e->as_integer()->get();
-        else sc.output.every_time = si(*e);
+    if (const auto *e = out.get("every")) {
+        if (e->is_integer())
+            sc.output.every_steps = e->as_integer()->get();
+        else
+            sc.output.every_time = si(*e);
     }
-    if (sc.has_hydraulics) sc.output.fields = {"pressure", "darcy_velocity", "damage"};
-    else sc.output.fields = {"displacement", "stress", "max_principal_stress", "von_mises"};
-    if (const auto* f = out.get("fields")) {
+    if (sc.has_hydraulics)
+        sc.output.fields = {"pressure", "darcy_velocity", "damage"};
+    else
+        sc.output.fields = {"displacement", "stress", "max_principal_stress", "von_mises"};
+    if (const auto *f = out.get("fields")) {
         sc.output.fields.clear();
-        for (auto& e : *f->as_array()) sc.output.fields.push_back(e.as_string()->get());
+        for (auto &e : *f->as_array())
+            sc.output.fields.push_back(e.as_string()->get());
     }
-    static constexpr std::array seepage_fields{"pressure", "head", "darcy_velocity", "damage", "permeability"};
-    if (const auto* f = out.get("fields"))
-        for (auto& e : *f->as_array()) {
-            const auto& name = e.as_string()->get();
-            const bool is_seepage = std::find(seepage_fields.begin(), seepage_fields.end(), name) != seepage_fields.end();
+    static constexpr std::array seepage_fields{"pressure", "head", "darcy_velocity", "damage",
+                                               "permeability"};
+    if (const auto *f = out.get("fields"))
+        for (auto &e : *f->as_array()) {
+            const auto &name = e.as_string()->get();
+            const bool is_seepage = std::find(seepage_fields.begin(), seepage_fields.end(), name) !=
+                                    seepage_fields.end();
             if (is_seepage != sc.has_hydraulics && name != "damage")
-                throw InputError(place_of(e), fmt::format("key 'output.fields': '{}' is a {} field and this scenario has no [{}] table",
-                                                          name, is_seepage ? "seepage" : "solid", is_seepage ? "hydraulics" : "material"));
+                throw InputError(place_of(e), fmt::format("key 'output.fields': '{}' is a {} field "
+                                                          "and this scenario has no [{}] table",
+                                                          name, is_seepage ? "seepage" : "solid",
+                                                          is_seepage ? "hydraulics" : "material"));
         }
-    if (const auto* im = out.get("images")) sc.output.images = im->as_boolean()->get();
-    if (const auto* ps = out.get("probes")) {
-        const auto& arr = *ps->as_array();
+    if (const auto *im = out.get("images"))
+        sc.output.images = im->as_boolean()->get();
+    if (const auto *ps = out.get("probes")) {
+        const auto &arr = *ps->as_array();
         for (std::size_t k = 0; k < arr.size(); ++k) {
-            const auto& t = *arr.get(k)->as_table();
+            const auto &t = *arr.get(k)->as_table();
             ProbeSpec probe;
             probe.name = t.get("name")->as_string()->get();
             if (probe.name.empty() || probe.name.find_first_of("/\\. ") != std::string::npos)
-                throw InputError(place_of(*t.get("name")), fmt::format("key 'output.probes.{}.name': use letters, digits, '-' or '_'", k));
+                throw InputError(
+                    place_of(*t.get("name")),
+                    fmt::format("key 'output.probes.{}.name': use letters, digits, '-' or '_'", k));
             probe.at = point(*t.get("at"));
             check_point_inside(sc, probe.at, *t.get("at"), fmt::format("output.probes.{}.at", k));
             sc.output.probes.push_back(probe);
         }
     }
-    if (const auto* ls = out.get("lines")) {
-        const auto& arr = *ls->as_array();
+    if (const auto *ls = out.get("lines")) {
+        const auto &arr = *ls->as_array();
         for (std::size_t k = 0; k < arr.size(); ++k) {
-            const auto& l = *arr.get(k)->as_table();
+            const auto &l = *arr.get(k)->as_table();
             LineSpec line;
             line.name = l.get("name")->as_string()->get();
             if (line.name.empty() || line.name.find_first_of("/\\. ") != std::string::npos)
-                throw InputError(place_of(*l.get("name")), fmt::format("key 'output.lines.{}.name': use letters, digits, '-' or '_'", k));
+                throw InputError(
+                    place_of(*l.get("name")),
+                    fmt::format("key 'output.lines.{}.name': use letters, digits, '-' or '_'", k));
             line.from = point(*l.get("from"));
             line.to = point(*l.get("to"));
-            check_point_inside(sc, line.from, *l.get("from"), fmt::format("output.lines.{}.from", k));
+            check_point_inside(sc, line.from, *l.get("from"),
+                               fmt::format("output.lines.{}.from", k));
             check_point_inside(sc, line.to, *l.get("to"), fmt::format("output.lines.{}.to", k));
-            if (const auto* p = l.get("points")) {
+            if (const auto *p = l.get("points")) {
                 line.points = static_cast<int>(p->as_integer()->get());
-                if (line.points < 2) throw InputError(place_of(*p), fmt::format("key 'output.lines.{}.points': need at least 2", k));
+                if (line.points < 2)
+                    throw InputError(
+                        place_of(*p),
+                        fmt::format("key 'output.lines.{}.points': need at least 2", k));
             }
             sc.output.lines.push_back(line);
         }
@@ -367,83 +462,104 @@ void read_output(Scenario& sc, const toml::table& doc) {
 
 int edge_axis(Edge e, int dimension) {
     switch (e) {
-    case Edge::Left: case Edge::Right: return 0;
-    case Edge::Front: case Edge::Back: return 1;
-    case Edge::Bottom: case Edge::Top: return dimension == 3 ? 2 : 1;
+    case Edge::Left:
+    case Edge::Right:
+        return 0;
+    case Edge::Front:
+    case Edge::Back:
+        return 1;
+    case Edge::Bottom:
+    case Edge::Top:
+        return dimension == 3 ? 2 : 1;
     }
     return 0;
 }
-bool edge_is_high(Edge e) { return e == Edge::Right || e == Edge::Top || e == Edge::Back; }
-const char* edge_name(Edge e) {
-    static constexpr const char* names[] = {"left", "right", "bottom", "top", "front", "back"};
+bool edge_is_high(Edge e) {
+    return e == Edge::Right || e == Edge::Top || e == Edge::Back;
+}
+const char *edge_name(Edge e) {
+    static constexpr const char *names[] = {"left", "right", "bottom", "top", "front", "back"};
     return names[static_cast<int>(e)];
 }
 
-double damaged_permeability(const Scenario::Hydraulics& h) {
+double damaged_permeability(const Scenario::Hydraulics &h) {
     return water_unit_weight * h.aperture * h.aperture / (12.0 * h.viscosity);
 }
 
-Scenario read_scenario(const toml::table& doc, const std::string& source) {
+Scenario read_scenario(const toml::table &doc, const std::string &source) {
     Scenario sc;
     sc.source = source;
     int dimension = 2;
-    if (const auto* d = doc.get("dimension")) {
+    if (const auto *d = doc.get("dimension")) {
         if (!d->is_integer() || (d->as_integer()->get() != 2 && d->as_integer()->get() != 3))
-            throw InputError(place_of(*d), "key 'dimension': must be the integer 2 or 3 (no quotes)");
+            throw InputError(place_of(*d),
+                             "key 'dimension': must be the integer 2 or 3 (no quotes)");
         dimension = static_cast<int>(d->as_integer()->get());
     }
     validate_document(doc, dimension);
     sc.dimension = dimension;
     sc.name = doc.get("name")->as_string()->get();
-    if (sc.name.empty() || sc.name.find_first_of("/\\") != std::string::npos || sc.name == "." || sc.name == "..")
-        throw InputError(place_of(*doc.get("name")), "key 'name': must be a non-empty name without '/' (it names the output folder)");
-    if (const auto* s = doc.get("seed")) sc.seed = static_cast<unsigned long>(s->as_integer()->get());
+    if (sc.name.empty() || sc.name.find_first_of("/\\") != std::string::npos || sc.name == "." ||
+        sc.name == "..")
+        throw InputError(
+            place_of(*doc.get("name")),
+            "key 'name': must be a non-empty name without '/' (it names the output folder)");
+    if (const auto *s = doc.get("seed"))
+        sc.seed = static_cast<unsigned long>(s->as_integer()->get());
     read_domain(sc, doc);
     read_hydraulics(sc, doc);
     read_solid(sc, doc);
     if (sc.has_hydraulics == sc.has_material)
-        throw InputError(place_of(sc.has_material ? *doc.get("material") : static_cast<const toml::node&>(doc)),
-                         sc.has_material ? "a scenario with both [hydraulics] and [material] needs the hydro-mechanical "
-                                           "coupling, which is not implemented yet"
-                                         : "the scenario needs a [hydraulics] table (seepage) or a [material] table (solid)");
+        throw InputError(
+            place_of(sc.has_material ? *doc.get("material") : static_cast<const toml::node &>(doc)),
+            sc.has_material
+                ? "a scenario with both [hydraulics] and [material] needs the hydro-mechanical "
+                  "coupling, which is not implemented yet"
+                : "the scenario needs a [hydraulics] table (seepage) or a [material] table "
+                  "(solid)");
     read_flaws(sc, doc);
     read_seepage_and_time(sc, doc);
     read_output(sc, doc);
 
     sc.resolved = resolved_document(doc);
-    if (auto* out = sc.resolved.get("output"); out && out->is_table()) {
+    if (auto *out = sc.resolved.get("output"); out && out->is_table()) {
         toml::array fields;
-        for (const auto& f : sc.output.fields) fields.push_back(f);
+        for (const auto &f : sc.output.fields)
+            fields.push_back(f);
         out->as_table()->insert_or_assign("fields", std::move(fields));
     }
-    if (auto* hy = sc.has_hydraulics ? sc.resolved.get("hydraulics")->as_table() : nullptr) {
+    if (auto *hy = sc.has_hydraulics ? sc.resolved.get("hydraulics")->as_table() : nullptr) {
         hy->insert_or_assign("specific_storage", sc.hydraulics.specific_storage);
         hy->insert_or_assign("permeability", sc.hydraulics.permeability);
     }
     return sc;
 }
 
-InputError locate_override_error(const InputError& e, const std::string& source,
-                                 const std::vector<std::string>& overrides) {
-    if (!e.place().file.empty()) return e;
+InputError locate_override_error(const InputError &e, const std::string &source,
+                                 const std::vector<std::string> &overrides) {
+    if (!e.place().file.empty())
+        return e;
     const std::string message = e.what();
-    for (const auto& o : overrides) {
+    for (const auto &o : overrides) {
         const auto key = o.substr(0, o.find('='));
-        for (const char* end : {"'", ".", ":"})
-            if (message.find(key + end) != std::string::npos) return InputError({"--set " + o, 0, 0}, message);
+        for (const char *end : {"'", ".", ":"})
+            if (message.find(key + end) != std::string::npos)
+                return InputError({"--set " + o, 0, 0}, message);
     }
-    if (overrides.size() == 1) return InputError({"--set " + overrides.front(), 0, 0}, message);
+    if (overrides.size() == 1)
+        return InputError({"--set " + overrides.front(), 0, 0}, message);
     return InputError({source, 0, 0}, message);
 }
 
-Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+Scenario load_scenario(const std::string &path, const std::vector<std::string> &overrides) {
     auto doc = load_document(path);
-    for (const auto& o : overrides) apply_override(doc, o);
+    for (const auto &o : overrides)
+        apply_override(doc, o);
     try {
         auto sc = read_scenario(doc, path);
         sc.overrides = overrides;
         return sc;
-    } catch (const InputError& e) {
+    } catch (const InputError &e) {
         throw locate_override_error(e, path, overrides);
     }
 }

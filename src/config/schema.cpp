@@ -19,7 +19,7 @@ std::string_view leaf_of(std::string_view path) {
     return dot == std::string_view::npos ? path : path.substr(dot + 1);
 }
 
-SourcePlace place_of(const toml::source_region& src) {
+SourcePlace place_of(const toml::source_region &src) {
     SourcePlace p;
     p.file = src.path ? *src.path : std::string(); // empty: a --set value (see load_scenario)
     p.line = static_cast<int>(src.begin.line);
@@ -27,26 +27,42 @@ SourcePlace place_of(const toml::source_region& src) {
     return p;
 }
 
-[[noreturn]] void fail(const toml::node& node, const std::string& message) {
+[[noreturn]] void fail(const toml::node &node, const std::string &message) {
     throw InputError(place_of(node.source()), message);
 }
 
-std::string kind_text(const KeySpec& s) {
+std::string kind_text(const KeySpec &s) {
     switch (s.kind) {
-    case KeyKind::Table: return "a table";
-    case KeyKind::TableArray: return "an array of tables ([[...]])";
-    case KeyKind::Quantity: return fmt::format("a quantity in {} (a number in SI or a string such as \"1 {}\")", s.unit, s.unit);
-    case KeyKind::QuantityAuto: return fmt::format("\"auto\" or a quantity in {}", s.unit);
-    case KeyKind::Number: return "a number";
-    case KeyKind::Integer: return "an integer";
-    case KeyKind::Boolean: return "true or false";
-    case KeyKind::String: return s.choices.empty() ? "a string" : fmt::format("one of {}", s.choices);
-    case KeyKind::Point: return fmt::format("a point [x, y(, z)] of lengths in {}", s.unit);
-    case KeyKind::Box: return fmt::format("a box [[lo...], [hi...]] of lengths in {}", s.unit);
-    case KeyKind::QuantityList: return fmt::format("an array of quantities in {}", s.unit);
-    case KeyKind::NumberList: return "an array of numbers";
-    case KeyKind::StringList: return s.choices.empty() ? "an array of strings" : fmt::format("an array with entries from {}", s.choices);
-    case KeyKind::StepsOrTime: return "an integer step count or a time such as \"1 d\"";
+    case KeyKind::Table:
+        return "a table";
+    case KeyKind::TableArray:
+        return "an array of tables ([[...]])";
+    case KeyKind::Quantity:
+        return fmt::format("a quantity in {} (a number in SI or a string such as \"1 {}\")", s.unit,
+                           s.unit);
+    case KeyKind::QuantityAuto:
+        return fmt::format("\"auto\" or a quantity in {}", s.unit);
+    case KeyKind::Number:
+        return "a number";
+    case KeyKind::Integer:
+        return "an integer";
+    case KeyKind::Boolean:
+        return "true or false";
+    case KeyKind::String:
+        return s.choices.empty() ? "a string" : fmt::format("one of {}", s.choices);
+    case KeyKind::Point:
+        return fmt::format("a point [x, y(, z)] of lengths in {}", s.unit);
+    case KeyKind::Box:
+        return fmt::format("a box [[lo...], [hi...]] of lengths in {}", s.unit);
+    case KeyKind::QuantityList:
+        return fmt::format("an array of quantities in {}", s.unit);
+    case KeyKind::NumberList:
+        return "an array of numbers";
+    case KeyKind::StringList:
+        return s.choices.empty() ? "an array of strings"
+                                 : fmt::format("an array with entries from {}", s.choices);
+    case KeyKind::StepsOrTime:
+        return "an integer step count or a time such as \"1 d\"";
     }
     return "?";
 }
@@ -55,46 +71,66 @@ bool in_choices(std::string_view value, std::string_view choices) {
     std::size_t pos = 0;
     while (pos <= choices.size()) {
         auto bar = choices.find('|', pos);
-        if (choices.substr(pos, bar == std::string_view::npos ? bar : bar - pos) == value) return true;
-        if (bar == std::string_view::npos) break;
+        if (choices.substr(pos, bar == std::string_view::npos ? bar : bar - pos) == value)
+            return true;
+        if (bar == std::string_view::npos)
+            break;
         pos = bar + 1;
     }
     return false;
 }
 
-void check_range(const toml::node& node, double v, const KeySpec& s, const std::string& key) {
+void check_range(const toml::node &node, double v, const KeySpec &s, const std::string &key) {
     bool ok = true;
-    const char* want = "";
+    const char *want = "";
     switch (s.range) {
-    case Range::Any: break;
-    case Range::Positive: ok = v > 0; want = "> 0"; break;
-    case Range::NonNegative: ok = v >= 0; want = ">= 0"; break;
-    case Range::Fraction: ok = v >= 0 && v <= 1; want = "in [0, 1]"; break;
-    case Range::OpenFraction: ok = v > 0 && v < 1; want = "in (0, 1)"; break;
+    case Range::Any:
+        break;
+    case Range::Positive:
+        ok = v > 0;
+        want = "> 0";
+        break;
+    case Range::NonNegative:
+        ok = v >= 0;
+        want = ">= 0";
+        break;
+    case Range::Fraction:
+        ok = v >= 0 && v <= 1;
+        want = "in [0, 1]";
+        break;
+    case Range::OpenFraction:
+        ok = v > 0 && v < 1;
+        want = "in (0, 1)";
+        break;
     }
-    if (!ok) fail(node, fmt::format("key '{}': must be {}, got {}", key, want, v));
+    if (!ok)
+        fail(node, fmt::format("key '{}': must be {}, got {}", key, want, v));
 }
 
-double number_of(const toml::node& node) {
-    if (auto i = node.as_integer()) return static_cast<double>(i->get());
+double number_of(const toml::node &node) {
+    if (auto i = node.as_integer())
+        return static_cast<double>(i->get());
     return node.as_floating_point()->get();
 }
 
-double check_quantity(const toml::node& node, const KeySpec& s, const std::string& key) {
+double check_quantity(const toml::node &node, const KeySpec &s, const std::string &key) {
     double v = 0;
     if (node.is_number()) {
         v = number_of(node);
-        if (!std::isfinite(v)) fail(node, fmt::format("key '{}': value is not finite", key));
+        if (!std::isfinite(v))
+            fail(node, fmt::format("key '{}': value is not finite", key));
     } else if (auto str = node.as_string()) {
         std::string why;
         auto q = parse_quantity(str->get(), &why);
-        if (!q) fail(node, fmt::format("key '{}': {}; expected {}", key, why, kind_text(s)));
+        if (!q)
+            fail(node, fmt::format("key '{}': {}; expected {}", key, why, kind_text(s)));
         const auto want = parse_unit(s.unit);
         if (q->dim != want->dim)
             fail(node, want->dim.str() == s.unit
-                           ? fmt::format("key '{}': '{}' has dimension {}, expected {}", key, str->get(), q->dim.str(), s.unit)
-                           : fmt::format("key '{}': '{}' has dimension {}, expected {} ({})", key, str->get(),
-                                         q->dim.str(), s.unit, want->dim.str()));
+                           ? fmt::format("key '{}': '{}' has dimension {}, expected {}", key,
+                                         str->get(), q->dim.str(), s.unit)
+                           : fmt::format("key '{}': '{}' has dimension {}, expected {} ({})", key,
+                                         str->get(), q->dim.str(), s.unit, want->dim.str()));
         v = q->si;
     } else {
         fail(node, fmt::format("key '{}': expected {}", key, kind_text(s)));
@@ -103,7 +139,7 @@ double check_quantity(const toml::node& node, const KeySpec& s, const std::strin
     return v;
 }
 
-void check_point(const toml::node& node, const KeySpec& s, const std::string& key, int dim) {
+void check_point(const toml::node &node, const KeySpec &s, const std::string &key, int dim) {
     auto arr = node.as_array();
     if (!arr || static_cast<int>(arr->size()) != dim)
         fail(node, fmt::format("key '{}': expected {} with {} entries (dimension = {})", key,
@@ -115,59 +151,74 @@ void check_point(const toml::node& node, const KeySpec& s, const std::string& ke
         check_quantity(*arr->get(k), plain, fmt::format("{}[{}]", key, k));
 }
 
-void check_table(const toml::table& t, const std::string& pattern, const std::string& display, int dim);
+void check_table(const toml::table &t, const std::string &pattern, const std::string &display,
+                 int dim);
 
-void check_value(const toml::node& node, const KeySpec& s, const std::string& pattern,
-                 const std::string& key, int dim) {
+void check_value(const toml::node &node, const KeySpec &s, const std::string &pattern,
+                 const std::string &key, int dim) {
     auto wrong = [&] { fail(node, fmt::format("key '{}': expected {}", key, kind_text(s))); };
     switch (s.kind) {
     case KeyKind::Table:
-        if (!node.is_table()) wrong();
+        if (!node.is_table())
+            wrong();
         check_table(*node.as_table(), pattern, key, dim);
         return;
     case KeyKind::TableArray: {
         auto arr = node.as_array();
-        if (!arr || !arr->is_array_of_tables()) wrong();
+        if (!arr || !arr->is_array_of_tables())
+            wrong();
         for (std::size_t k = 0; k < arr->size(); ++k)
-            check_table(*arr->get(k)->as_table(), pattern + "[]", fmt::format("{}.{}", key, k), dim);
+            check_table(*arr->get(k)->as_table(), pattern + "[]", fmt::format("{}.{}", key, k),
+                        dim);
         return;
     }
-    case KeyKind::Quantity: check_quantity(node, s, key); return;
+    case KeyKind::Quantity:
+        check_quantity(node, s, key);
+        return;
     case KeyKind::QuantityAuto:
-        if (auto str = node.as_string(); str && str->get() == "auto") return;
+        if (auto str = node.as_string(); str && str->get() == "auto")
+            return;
         check_quantity(node, s, key);
         return;
     case KeyKind::Number:
-        if (!node.is_number()) wrong();
+        if (!node.is_number())
+            wrong();
         check_range(node, number_of(node), s, key);
         return;
     case KeyKind::Integer:
-        if (!node.is_integer()) wrong();
+        if (!node.is_integer())
+            wrong();
         check_range(node, number_of(node), s, key);
         if (!s.choices.empty() && !in_choices(std::to_string(node.as_integer()->get()), s.choices))
             fail(node, fmt::format("key '{}': must be one of {}, got {}", key, s.choices,
                                    node.as_integer()->get()));
         return;
     case KeyKind::Boolean:
-        if (!node.is_boolean()) wrong();
+        if (!node.is_boolean())
+            wrong();
         return;
     case KeyKind::String:
-        if (!node.is_string()) wrong();
+        if (!node.is_string())
+            wrong();
         if (!s.choices.empty() && !in_choices(node.as_string()->get(), s.choices))
             fail(node, fmt::format("key '{}': '{}' is not one of {}", key, node.as_string()->get(),
                                    s.choices));
         return;
-    case KeyKind::Point: check_point(node, s, key, dim); return;
+    case KeyKind::Point:
+        check_point(node, s, key, dim);
+        return;
     case KeyKind::Box: {
         auto arr = node.as_array();
-        if (!arr || arr->size() != 2) wrong();
+        if (!arr || arr->size() != 2)
+            wrong();
         check_point(*arr->get(0), s, key + ".lo", dim);
         check_point(*arr->get(1), s, key + ".hi", dim);
         return;
     }
     case KeyKind::QuantityList: {
         auto arr = node.as_array();
-        if (!arr) wrong();
+        if (!arr)
+            wrong();
         KeySpec plain = s;
         plain.kind = KeyKind::Quantity;
         for (std::size_t k = 0; k < arr->size(); ++k)
@@ -176,16 +227,20 @@ void check_value(const toml::node& node, const KeySpec& s, const std::string& pa
     }
     case KeyKind::NumberList: {
         auto arr = node.as_array();
-        if (!arr) wrong();
-        for (auto& e : *arr)
-            if (!e.is_number()) fail(e, fmt::format("key '{}': expected {}", key, kind_text(s)));
+        if (!arr)
+            wrong();
+        for (auto &e : *arr)
+            if (!e.is_number())
+                fail(e, fmt::format("key '{}': expected {}", key, kind_text(s)));
         return;
     }
     case KeyKind::StringList: {
         auto arr = node.as_array();
-        if (!arr) wrong();
-        for (auto& e : *arr) {
-            if (!e.is_string()) fail(e, fmt::format("key '{}': expected {}", key, kind_text(s)));
+        if (!arr)
+            wrong();
+        for (auto &e : *arr) {
+            if (!e.is_string())
+                fail(e, fmt::format("key '{}': expected {}", key, kind_text(s)));
             if (!s.choices.empty() && !in_choices(e.as_string()->get(), s.choices))
                 fail(e, fmt::format("key '{}': '{}' is not one of {}", key, e.as_string()->get(),
                                     s.choices));
@@ -194,7 +249,8 @@ void check_value(const toml::node& node, const KeySpec& s, const std::string& pa
     }
     case KeyKind::StepsOrTime: {
         if (auto i = node.as_integer()) {
-            if (i->get() <= 0) fail(node, fmt::format("key '{}': a step count must be > 0", key));
+            if (i->get() <= 0)
+                fail(node, fmt::format("key '{}': a step count must be > 0", key));
             return;
         }
         KeySpec as_time = s;
@@ -207,46 +263,52 @@ void check_value(const toml::node& node, const KeySpec& s, const std::string& pa
     }
 }
 
-void check_table(const toml::table& t, const std::string& pattern, const std::string& display, int dim) {
-    for (auto&& [k, node] : t) {
+void check_table(const toml::table &t, const std::string &pattern, const std::string &display,
+                 int dim) {
+    for (auto &&[k, node] : t) {
         const std::string name(k.str());
         const std::string child = pattern.empty() ? name : pattern + "." + name;
         const std::string key = display.empty() ? name : display + "." + name;
-        const KeySpec* spec = find_key(child);
+        const KeySpec *spec = find_key(child);
         if (!spec) {
             std::string best;
             std::size_t best_d = 4;
-            for (const auto& s : scenario_keys()) {
-                if (parent_of(s.path) != pattern) continue;
+            for (const auto &s : scenario_keys()) {
+                if (parent_of(s.path) != pattern)
+                    continue;
                 const auto d = edit_distance(name, leaf_of(s.path));
-                if (d < best_d) best_d = d, best = std::string(leaf_of(s.path));
+                if (d < best_d)
+                    best_d = d, best = std::string(leaf_of(s.path));
             }
             auto msg = fmt::format("unknown key '{}'", key);
-            if (!best.empty()) msg += fmt::format("; did you mean '{}'?", best);
+            if (!best.empty())
+                msg += fmt::format("; did you mean '{}'?", best);
             throw InputError(place_of(k.source()), msg);
         }
         check_value(node, *spec, child, key, dim);
     }
-    for (const auto& s : scenario_keys()) {
-        if (!s.required || parent_of(s.path) != pattern) continue;
+    for (const auto &s : scenario_keys()) {
+        if (!s.required || parent_of(s.path) != pattern)
+            continue;
         if (!t.contains(leaf_of(s.path))) {
             const std::string key = display.empty() ? std::string(s.path)
                                                     : display + "." + std::string(leaf_of(s.path));
-            throw InputError(place_of(t.source()),
-                             fmt::format("missing required key '{}': {} ({})", key, kind_text(s), s.doc));
+            throw InputError(place_of(t.source()), fmt::format("missing required key '{}': {} ({})",
+                                                               key, kind_text(s), s.doc));
         }
     }
 }
 
 // Converts one validated value to its SI form for the resolved echo.
-void resolve_into(toml::table& out, std::string_view leaf, const toml::node& node, const KeySpec& s,
-                  const std::string& pattern);
+void resolve_into(toml::table &out, std::string_view leaf, const toml::node &node, const KeySpec &s,
+                  const std::string &pattern);
 
-void resolve_table(toml::table& out, const toml::table& in, const std::string& pattern) {
-    for (const auto& s : scenario_keys()) {
-        if (parent_of(s.path) != pattern) continue;
+void resolve_table(toml::table &out, const toml::table &in, const std::string &pattern) {
+    for (const auto &s : scenario_keys()) {
+        if (parent_of(s.path) != pattern)
+            continue;
         const auto leaf = leaf_of(s.path);
-        if (const auto* node = in.get(leaf)) {
+        if (const auto *node = in.get(leaf)) {
             resolve_into(out, leaf, *node, s, std::string(s.path));
         } else if (!s.fallback.empty()) {
             auto parsed = toml::parse(fmt::format("v = {}", s.fallback));
@@ -256,19 +318,21 @@ void resolve_table(toml::table& out, const toml::table& in, const std::string& p
 }
 
 // Only called on validated nodes, so the parse cannot fail here.
-double si_of(const toml::node& n) {
-    if (n.is_number()) return number_of(n);
+double si_of(const toml::node &n) {
+    if (n.is_number())
+        return number_of(n);
     return parse_quantity(n.as_string()->get())->si;
 }
 
-toml::array si_array(const toml::array& a) {
+toml::array si_array(const toml::array &a) {
     toml::array out;
-    for (auto& e : a) out.push_back(si_of(e));
+    for (auto &e : a)
+        out.push_back(si_of(e));
     return out;
 }
 
-void resolve_into(toml::table& out, std::string_view leaf, const toml::node& node, const KeySpec& s,
-                  const std::string& pattern) {
+void resolve_into(toml::table &out, std::string_view leaf, const toml::node &node, const KeySpec &s,
+                  const std::string &pattern) {
     switch (s.kind) {
     case KeyKind::Table: {
         toml::table sub;
@@ -278,7 +342,7 @@ void resolve_into(toml::table& out, std::string_view leaf, const toml::node& nod
     }
     case KeyKind::TableArray: {
         toml::array arr;
-        for (auto& e : *node.as_array()) {
+        for (auto &e : *node.as_array()) {
             toml::table sub;
             resolve_table(sub, *e.as_table(), pattern + "[]");
             arr.push_back(std::move(sub));
@@ -286,7 +350,9 @@ void resolve_into(toml::table& out, std::string_view leaf, const toml::node& nod
         out.insert_or_assign(leaf, std::move(arr));
         return;
     }
-    case KeyKind::Quantity: out.insert_or_assign(leaf, si_of(node)); return;
+    case KeyKind::Quantity:
+        out.insert_or_assign(leaf, si_of(node));
+        return;
     case KeyKind::QuantityAuto:
         if (node.is_string() && node.as_string()->get() == "auto")
             out.insert_or_assign(leaf, "auto");
@@ -300,10 +366,13 @@ void resolve_into(toml::table& out, std::string_view leaf, const toml::node& nod
             out.insert_or_assign(leaf, si_of(node));
         return;
     case KeyKind::Point:
-    case KeyKind::QuantityList: out.insert_or_assign(leaf, si_array(*node.as_array())); return;
+    case KeyKind::QuantityList:
+        out.insert_or_assign(leaf, si_array(*node.as_array()));
+        return;
     case KeyKind::Box: {
         toml::array box;
-        for (auto& corner : *node.as_array()) box.push_back(si_array(*corner.as_array()));
+        for (auto &corner : *node.as_array())
+            box.push_back(si_array(*corner.as_array()));
         out.insert_or_assign(leaf, std::move(box));
         return;
     }
@@ -317,15 +386,17 @@ void resolve_into(toml::table& out, std::string_view leaf, const toml::node& nod
 
 } // namespace
 
-const KeySpec* find_key(std::string_view pattern) {
-    for (const auto& s : scenario_keys())
-        if (s.path == pattern) return &s;
+const KeySpec *find_key(std::string_view pattern) {
+    for (const auto &s : scenario_keys())
+        if (s.path == pattern)
+            return &s;
     return nullptr;
 }
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
     std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t j = 0; j <= b.size(); ++j)
+        row[j] = j;
     for (std::size_t i = 1; i <= a.size(); ++i) {
         std::size_t diag = row[0];
         row[0] = i;
@@ -338,17 +409,17 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
     return row[b.size()];
 }
 
-void validate_document(const toml::table& doc, int dimension) {
+void validate_document(const toml::table &doc, int dimension) {
     check_table(doc, "", "", dimension);
 }
 
-toml::table resolved_document(const toml::table& doc) {
+toml::table resolved_document(const toml::table &doc) {
     toml::table out;
     resolve_table(out, doc, "");
     return out;
 }
 
-double quantity_si(const toml::node& node, std::string_view unit, std::string_view key) {
+double quantity_si(const toml::node &node, std::string_view unit, std::string_view key) {
     KeySpec s{"", KeyKind::Quantity, unit, "", ""};
     return check_quantity(node, s, std::string(key));
 }
@@ -363,14 +434,16 @@ std::string schema_markdown() {
         "n u m c k M G and integer powers (`m3`, `1/Pa`, `kg/m3`, `m/d`, `Pa*s`).\n"
         "Array-of-table entries are addressed by index in `--set` (`flaws.0.angle=30 deg`).\n";
     std::string_view section = "-";
-    for (const auto& s : scenario_keys()) {
+    for (const auto &s : scenario_keys()) {
         const auto top = s.path.substr(0, s.path.find_first_of(".["));
         if (top != section) {
             section = top;
             out += fmt::format("\n## `{}`\n\n| key | type | unit | default | description |\n"
-                               "|---|---|---|---|---|\n", top);
+                               "|---|---|---|---|---|\n",
+                               top);
         }
-        std::string fallback = s.required ? "required" : (s.fallback.empty() ? "-" : std::string(s.fallback));
+        std::string fallback =
+            s.required ? "required" : (s.fallback.empty() ? "-" : std::string(s.fallback));
         out += fmt::format("| `{}` | {} | {} | {} | {} |\n", s.path, kind_text(s),
                            s.unit.empty() ? "-" : std::string(s.unit), fallback, s.doc);
     }

@@ -23,38 +23,39 @@ namespace {
 class TempFile {
 public:
     explicit TempFile(std::filesystem::path path) : path_(std::move(path)) {}
-    TempFile(const TempFile&) = delete;
-    TempFile& operator=(const TempFile&) = delete;
+    TempFile(const TempFile &) = delete;
+    TempFile &operator=(const TempFile &) = delete;
     ~TempFile() {
-        if (file_ != nullptr) std::fclose(file_);
+        if (file_ != nullptr)
+            std::fclose(file_);
         if (!committed_) {
             std::error_code ignored;
             std::filesystem::remove(path_, ignored);
         }
     }
 
-    [[nodiscard]] const std::filesystem::path& path() const { return path_; }
-    std::FILE*& file() { return file_; }
+    [[nodiscard]] const std::filesystem::path &path() const { return path_; }
+    std::FILE *&file() { return file_; }
     void commit() { committed_ = true; }
 
 private:
     std::filesystem::path path_;
-    std::FILE* file_ = nullptr;
+    std::FILE *file_ = nullptr;
     bool committed_ = false;
 };
 
-[[noreturn]] void fail(const std::filesystem::path& path, const char* what,
-                       const std::string& reason) {
+[[noreturn]] void fail(const std::filesystem::path &path, const char *what,
+                       const std::string &reason) {
     throw RunError(fmt::format("cannot write '{}': {} failed: {}", path.string(), what, reason));
 }
 
-[[noreturn]] void fail(const std::filesystem::path& path, const char* what, int err) {
+[[noreturn]] void fail(const std::filesystem::path &path, const char *what, int err) {
     fail(path, what, std::string(std::strerror(err)));
 }
 
 } // namespace
 
-void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
+void write_file_atomic(const std::filesystem::path &path, std::string_view bytes) {
     // The pid keeps two runs writing the same output folder from clobbering each other's
     // temporaries; the same folder keeps the final rename on one file system.
     std::filesystem::path tmp = path;
@@ -62,24 +63,28 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
 
     TempFile temp(tmp);
     temp.file() = std::fopen(tmp.c_str(), "wb");
-    if (temp.file() == nullptr) fail(path, "open", errno);
+    if (temp.file() == nullptr)
+        fail(path, "open", errno);
 
-    if (!bytes.empty() &&
-        std::fwrite(bytes.data(), 1, bytes.size(), temp.file()) != bytes.size()) {
+    if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), temp.file()) != bytes.size()) {
         fail(path, "write", errno != 0 ? errno : EIO);
     }
-    if (std::fflush(temp.file()) != 0) fail(path, "flush", errno);
+    if (std::fflush(temp.file()) != 0)
+        fail(path, "flush", errno);
     // fsync before rename: otherwise a crash after the rename could leave an empty file
     // under the final name on file systems that reorder metadata and data.
-    if (::fsync(::fileno(temp.file())) != 0) fail(path, "fsync", errno);
+    if (::fsync(::fileno(temp.file())) != 0)
+        fail(path, "fsync", errno);
 
-    std::FILE* f = temp.file();
+    std::FILE *f = temp.file();
     temp.file() = nullptr;
-    if (std::fclose(f) != 0) fail(path, "close", errno);
+    if (std::fclose(f) != 0)
+        fail(path, "close", errno);
 
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);
-    if (ec) fail(path, "rename", ec.message());
+    if (ec)
+        fail(path, "rename", ec.message());
     temp.commit();
 }
 

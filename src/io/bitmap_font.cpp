@@ -21,8 +21,7 @@ constexpr char last_glyph = 126;
 // One glyph per printable ASCII character, 32..126. Each entry is 7 rows, top first; in a row
 // 0x10 is the leftmost dot and 0x01 the rightmost. Lower-case descenders (g, j, p, q, y) are
 // raised into the 7 rows because the cell has no room below the baseline.
-constexpr std::array<std::array<std::uint8_t, glyph_height>, last_glyph - first_glyph + 1>
-    glyphs{{
+constexpr std::array<std::array<std::uint8_t, glyph_height>, last_glyph - first_glyph + 1> glyphs{{
     {{0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00}}, // ' '
     {{0x04, 0x04, 0x04, 0x04, 0x04, 0x00, 0x04}}, // '!'
     {{0x0A, 0x0A, 0x0A, 0x00, 0x00, 0x00, 0x00}}, // '"'
@@ -118,16 +117,17 @@ constexpr std::array<std::array<std::uint8_t, glyph_height>, last_glyph - first_
     {{0x04, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04}}, // '|'
     {{0x08, 0x04, 0x04, 0x02, 0x04, 0x04, 0x08}}, // '}'
     {{0x00, 0x00, 0x08, 0x15, 0x02, 0x00, 0x00}}, // '~'
-    }};
+}};
 
-const std::array<std::uint8_t, glyph_height>& glyph_for(char c) {
+const std::array<std::uint8_t, glyph_height> &glyph_for(char c) {
     // Anything outside the table (tabs, UTF-8 bytes) is shown as '?' rather than dropped, so
     // a label never silently loses a character.
-    if (c < first_glyph || c > last_glyph) c = '?';
+    if (c < first_glyph || c > last_glyph)
+        c = '?';
     return glyphs[static_cast<std::size_t>(c - first_glyph)];
 }
 
-void fill_square(std::vector<unsigned char>& rgb, int width, int height, int x0, int y0, int size,
+void fill_square(std::vector<unsigned char> &rgb, int width, int height, int x0, int y0, int size,
                  unsigned char r, unsigned char g, unsigned char b) {
     const int xa = std::max(x0, 0);
     const int ya = std::max(y0, 0);
@@ -145,10 +145,11 @@ void fill_square(std::vector<unsigned char>& rgb, int width, int height, int x0,
 
 } // namespace
 
-void draw_text(std::vector<unsigned char>& rgb, int width, int height, int x, int y,
-               const std::string& text, int scale, unsigned char r, unsigned char g,
+void draw_text(std::vector<unsigned char> &rgb, int width, int height, int x, int y,
+               const std::string &text, int scale, unsigned char r, unsigned char g,
                unsigned char b) {
-    if (width <= 0 || height <= 0) return;
+    if (width <= 0 || height <= 0)
+        return;
     if (rgb.size() < 3 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
         throw std::invalid_argument("draw_text: RGB buffer is smaller than width x height");
     }
@@ -162,12 +163,13 @@ void draw_text(std::vector<unsigned char>& rgb, int width, int height, int x, in
             pen_y += line_advance * scale;
             continue;
         }
-        const auto& rows = glyph_for(c);
+        const auto &rows = glyph_for(c);
         for (int row = 0; row < glyph_height; ++row) {
             for (int col = 0; col < glyph_width; ++col) {
-                if ((rows[row] >> (glyph_width - 1 - col) & 1U) == 0) continue;
-                fill_square(rgb, width, height, pen_x + col * scale, pen_y + row * scale, scale,
-                            r, g, b);
+                if ((rows[row] >> (glyph_width - 1 - col) & 1U) == 0)
+                    continue;
+                fill_square(rgb, width, height, pen_x + col * scale, pen_y + row * scale, scale, r,
+                            g, b);
             }
         }
         pen_x += glyph_advance * scale;

@@ -29,22 +29,23 @@ struct PngSink {
 };
 
 void sink_write(png_structp png, png_bytep data, png_size_t length) {
-    auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
+    auto *sink = static_cast<PngSink *>(png_get_io_ptr(png));
     // libpng is C: an exception must not unwind through it, so report failure with png_error
     // (a longjmp) once the catch block is left.
     bool failed = false;
     try {
-        sink->bytes.append(reinterpret_cast<const char*>(data), length);
+        sink->bytes.append(reinterpret_cast<const char *>(data), length);
     } catch (...) {
         failed = true;
     }
-    if (failed) png_error(png, "out of memory");
+    if (failed)
+        png_error(png, "out of memory");
 }
 
 void sink_flush(png_structp /*png*/) {}
 
 void sink_error(png_structp png, png_const_charp message) {
-    auto* sink = static_cast<PngSink*>(png_get_error_ptr(png));
+    auto *sink = static_cast<PngSink *>(png_get_error_ptr(png));
     if (sink != nullptr && sink->error.empty()) {
         try {
             sink->error = message;
@@ -58,8 +59,9 @@ void sink_warning(png_structp /*png*/, png_const_charp /*message*/) {}
 
 // Holds only trivially destructible locals, because a longjmp out of it skips destructors.
 bool run_encoder(png_structp png, png_infop info, int width, int height, png_bytepp rows,
-                 PngSink* sink) {
-    if (setjmp(png_jmpbuf(png))) return false;
+                 PngSink *sink) {
+    if (setjmp(png_jmpbuf(png)))
+        return false;
     png_set_write_fn(png, sink, sink_write, sink_flush);
     png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
                  PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
@@ -70,16 +72,16 @@ bool run_encoder(png_structp png, png_infop info, int width, int height, png_byt
     return true;
 }
 
-std::string encode_png(const std::filesystem::path& path, int width, int height,
-                       const std::vector<unsigned char>& rgb) {
+std::string encode_png(const std::filesystem::path &path, int width, int height,
+                       const std::vector<unsigned char> &rgb) {
     PngSink sink;
     png_structp png =
         png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, sink_error, sink_warning);
     png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
     if (info == nullptr) {
         png_destroy_write_struct(&png, nullptr);
-        throw RunError(fmt::format("cannot write '{}': libpng initialisation failed",
-                                   path.string()));
+        throw RunError(
+            fmt::format("cannot write '{}': libpng initialisation failed", path.string()));
     }
     std::vector<png_bytep> rows(static_cast<std::size_t>(height));
     const std::size_t stride = 3 * static_cast<std::size_t>(width);
@@ -122,8 +124,8 @@ Rgb viridis(double t) {
     const double x = t * static_cast<double>(viridis_anchors.size() - 1);
     const auto k = std::min(static_cast<std::size_t>(x), viridis_anchors.size() - 2);
     const double f = x - static_cast<double>(k);
-    const Rgb& a = viridis_anchors[k];
-    const Rgb& b = viridis_anchors[k + 1];
+    const Rgb &a = viridis_anchors[k];
+    const Rgb &b = viridis_anchors[k + 1];
     auto mix = [f](unsigned char u, unsigned char v) {
         return static_cast<unsigned char>(std::lround(u + f * (v - u)));
     };
@@ -140,7 +142,8 @@ struct Canvas {
     Canvas(int w, int h) : width(w), height(h), rgb(3 * static_cast<std::size_t>(w) * h, 255) {}
 
     void put(int x, int y, Rgb c) {
-        if (x < 0 || y < 0 || x >= width || y >= height) return;
+        if (x < 0 || y < 0 || x >= width || y >= height)
+            return;
         const std::size_t k = 3 * (static_cast<std::size_t>(y) * width + x);
         rgb[k] = c.r;
         rgb[k + 1] = c.g;
@@ -148,7 +151,8 @@ struct Canvas {
     }
     void fill(int x0, int y0, int w, int h, Rgb c) {
         for (int y = y0; y < y0 + h; ++y) {
-            for (int x = x0; x < x0 + w; ++x) put(x, y, c);
+            for (int x = x0; x < x0 + w; ++x)
+                put(x, y, c);
         }
     }
     // A one-pixel frame just outside the rectangle, so it never hides data.
@@ -158,7 +162,7 @@ struct Canvas {
         fill(x0 - 1, y0, 1, h, c);
         fill(x0 + w, y0, 1, h, c);
     }
-    void text(int x, int y, const std::string& s, int scale, Rgb c) {
+    void text(int x, int y, const std::string &s, int scale, Rgb c) {
         draw_text(rgb, width, height, x, y, s, scale, c.r, c.g, c.b);
     }
 };
@@ -177,25 +181,25 @@ std::vector<std::string> tick_labels(double lo, double hi, int count, double uni
             const double v = lo + (hi - lo) * k / (count - 1);
             labels[static_cast<std::size_t>(k)] = format_g(v * unit_scale, precision);
         }
-        if (std::adjacent_find(labels.begin(), labels.end()) == labels.end()) break;
+        if (std::adjacent_find(labels.begin(), labels.end()) == labels.end())
+            break;
     }
     return labels;
 }
 
 } // namespace
 
-void write_png_rgb(const std::filesystem::path& path, int width, int height,
-                   const std::vector<unsigned char>& rgb) {
+void write_png_rgb(const std::filesystem::path &path, int width, int height,
+                   const std::vector<unsigned char> &rgb) {
     if (width <= 0 || height <= 0 ||
         rgb.size() < 3 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
-        throw std::invalid_argument(fmt::format(
-            "write_png_rgb '{}': bad size {} x {} for {} bytes", path.string(), width, height,
-            rgb.size()));
+        throw std::invalid_argument(fmt::format("write_png_rgb '{}': bad size {} x {} for {} bytes",
+                                                path.string(), width, height, rgb.size()));
     }
     write_file_atomic(path, encode_png(path, width, height, rgb));
 }
 
-void write_png_map(const std::filesystem::path& path, const GridImage& image, int target_width) {
+void write_png_map(const std::filesystem::path &path, const GridImage &image, int target_width) {
     const int nx = image.nx;
     const int ny = image.ny;
     if (nx <= 0 || ny <= 0 || image.values.size() != static_cast<std::size_t>(nx) * ny) {
@@ -208,14 +212,18 @@ void write_png_map(const std::filesystem::path& path, const GridImage& image, in
     double lo = 0.0, hi = 0.0;
     bool any_finite = false;
     for (double v : image.values) {
-        if (!std::isfinite(v)) continue;
+        if (!std::isfinite(v))
+            continue;
         lo = any_finite ? std::min(lo, v) : v;
         hi = any_finite ? std::max(hi, v) : v;
         any_finite = true;
     }
-    if (image.min) lo = *image.min;
-    if (image.max) hi = *image.max;
-    if (lo > hi) std::swap(lo, hi);
+    if (image.min)
+        lo = *image.min;
+    if (image.max)
+        hi = *image.max;
+    if (lo > hi)
+        std::swap(lo, hi);
     if (!(hi > lo)) { // a uniform field: still a valid picture, no division by zero
         lo -= 1.0;
         hi += 1.0;
@@ -236,7 +244,8 @@ void write_png_map(const std::filesystem::path& path, const GridImage& image, in
     constexpr int tick_count = 5;
     const std::vector<std::string> labels = tick_labels(lo, hi, tick_count, image.unit_scale);
     std::size_t label_chars = 0;
-    for (const auto& s : labels) label_chars = std::max(label_chars, s.size());
+    for (const auto &s : labels)
+        label_chars = std::max(label_chars, s.size());
 
     const int map_x = margin;
     const int map_y = margin + char_h + 2 * margin;

@@ -21,22 +21,26 @@ namespace ehm::io {
 namespace {
 
 // Appends the bytes of trivially copyable values in little-endian order, whatever the host.
-template <typename T> void append_le(std::string& out, const T* values, std::size_t count) {
+template <typename T> void append_le(std::string &out, const T *values, std::size_t count) {
     static_assert(std::is_trivially_copyable_v<T>);
     const std::size_t bytes = count * sizeof(T);
     const std::size_t start = out.size();
     out.resize(start + bytes);
-    if (bytes == 0) return;
+    if (bytes == 0)
+        return;
     std::memcpy(out.data() + start, values, bytes);
     if constexpr (std::endian::native == std::endian::big && sizeof(T) > 1) {
         for (std::size_t k = 0; k < count; ++k) {
-            char* p = out.data() + start + k * sizeof(T);
-            for (std::size_t a = 0, b = sizeof(T) - 1; a < b; ++a, --b) std::swap(p[a], p[b]);
+            char *p = out.data() + start + k * sizeof(T);
+            for (std::size_t a = 0, b = sizeof(T) - 1; a < b; ++a, --b)
+                std::swap(p[a], p[b]);
         }
     }
 }
 
-template <typename T> void append_le(std::string& out, T value) { append_le(out, &value, 1); }
+template <typename T> void append_le(std::string &out, T value) {
+    append_le(out, &value, 1);
+}
 
 // Attribute values come from user-chosen names and file names, so they must not break the XML.
 std::string xml_escape(std::string_view text) {
@@ -44,12 +48,23 @@ std::string xml_escape(std::string_view text) {
     out.reserve(text.size());
     for (char c : text) {
         switch (c) {
-        case '&': out += "&amp;"; break;
-        case '<': out += "&lt;"; break;
-        case '>': out += "&gt;"; break;
-        case '"': out += "&quot;"; break;
-        case '\'': out += "&apos;"; break;
-        default: out += c;
+        case '&':
+            out += "&amp;";
+            break;
+        case '<':
+            out += "&lt;";
+            break;
+        case '>':
+            out += "&gt;";
+            break;
+        case '"':
+            out += "&quot;";
+            break;
+        case '\'':
+            out += "&apos;";
+            break;
+        default:
+            out += c;
         }
     }
     return out;
@@ -59,31 +74,32 @@ std::string xml_escape(std::string_view text) {
 // the position its block will have.
 class AppendedBlock {
 public:
-    template <typename T> std::uint64_t add(const T* values, std::size_t count) {
+    template <typename T> std::uint64_t add(const T *values, std::size_t count) {
         const std::uint64_t offset = data_.size();
         append_le(data_, static_cast<std::uint64_t>(count * sizeof(T)));
         append_le(data_, values, count);
         return offset;
     }
-    [[nodiscard]] const std::string& bytes() const { return data_; }
+    [[nodiscard]] const std::string &bytes() const { return data_; }
 
 private:
     std::string data_;
 };
 
-void data_array(std::string& xml, std::string_view type, std::string_view name, int components,
+void data_array(std::string &xml, std::string_view type, std::string_view name, int components,
                 std::uint64_t offset) {
     xml += fmt::format("        <DataArray type=\"{}\" Name=\"{}\"", type, xml_escape(name));
-    if (components > 0) xml += fmt::format(" NumberOfComponents=\"{}\"", components);
+    if (components > 0)
+        xml += fmt::format(" NumberOfComponents=\"{}\"", components);
     xml += fmt::format(" format=\"appended\" offset=\"{}\"/>\n", offset);
 }
 
 } // namespace
 
-void write_vtu(const std::filesystem::path& path, std::span<const std::array<double, 3>> points,
+void write_vtu(const std::filesystem::path &path, std::span<const std::array<double, 3>> points,
                std::span<const PointArray> arrays) {
     const std::size_t n = points.size();
-    for (const PointArray& a : arrays) {
+    for (const PointArray &a : arrays) {
         if (a.components < 1 || a.values.size() != n * static_cast<std::size_t>(a.components)) {
             throw std::invalid_argument(fmt::format(
                 "write_vtu: array '{}' has {} values, expected {} points x {} components", a.name,
@@ -100,7 +116,7 @@ void write_vtu(const std::filesystem::path& path, std::span<const std::array<dou
     xml += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", n, n);
 
     xml += "      <PointData>\n";
-    for (const PointArray& a : arrays) {
+    for (const PointArray &a : arrays) {
         data_array(xml, "Float64", a.name, a.components,
                    block.add(a.values.data(), a.values.size()));
     }
@@ -110,7 +126,7 @@ void write_vtu(const std::filesystem::path& path, std::span<const std::array<dou
     static_assert(sizeof(std::array<double, 3>) == 3 * sizeof(double));
     xml += "      <Points>\n";
     data_array(xml, "Float64", "Points", 3,
-               block.add(reinterpret_cast<const double*>(points.data()), 3 * n));
+               block.add(reinterpret_cast<const double *>(points.data()), 3 * n));
     xml += "      </Points>\n";
 
     // One VTK_VERTEX per particle, so ParaView draws the points without a Glyph filter.
@@ -137,12 +153,12 @@ void write_vtu(const std::filesystem::path& path, std::span<const std::array<dou
     write_file_atomic(path, xml);
 }
 
-void write_pvd(const std::filesystem::path& path, std::span<const PvdEntry> entries) {
+void write_pvd(const std::filesystem::path &path, std::span<const PvdEntry> entries) {
     std::string xml;
     xml += "<?xml version=\"1.0\"?>\n";
     xml += "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
     xml += "  <Collection>\n";
-    for (const PvdEntry& e : entries) {
+    for (const PvdEntry &e : entries) {
         // "{}" prints the shortest decimal that reads back to the same double.
         xml += fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n",
                            e.time, xml_escape(e.file));

@@ -13,20 +13,24 @@ namespace {
 // The slots as seen from a ghost: mirrored across every wall the ghost was reflected over,
 // and across every subset of them (a link to a corner ghost can cross either image).
 template <int Dim>
-bool link_is_cut(const std::vector<Slot<Dim>>& slots, const Vec<Dim>& a, const Vec<Dim>& b,
-                 std::uint8_t flip, const Box<Dim>& walls) {
-    for (const auto& slot : slots) {
+bool link_is_cut(const std::vector<Slot<Dim>> &slots, const Vec<Dim> &a, const Vec<Dim> &b,
+                 std::uint8_t flip, const Box<Dim> &walls) {
+    for (const auto &slot : slots) {
         for (unsigned subset = 0; subset < (1u << Dim); ++subset) {
-            if ((subset & ~flip) != 0) continue;
+            if ((subset & ~flip) != 0)
+                continue;
             Slot<Dim> s = slot;
             for (int d = 0; d < Dim; ++d) {
-                if (!(subset & (1u << d))) continue;
+                if (!(subset & (1u << d)))
+                    continue;
                 // The ghost lies beyond the wall nearer to it.
                 const double wall = b[d] < walls.lo[d] ? walls.lo[d] : walls.hi[d];
                 s = s.mirrored(d, wall);
             }
-            if (!s.crosses(a, b)) continue;
-            if (s.has_water && s.contains(a) && s.contains(b)) continue; // inside one reservoir
+            if (!s.crosses(a, b))
+                continue;
+            if (s.has_water && s.contains(a) && s.contains(b))
+                continue; // inside one reservoir
             return true;
         }
     }
@@ -36,8 +40,8 @@ bool link_is_cut(const std::vector<Slot<Dim>>& slots, const Vec<Dim>& a, const V
 } // namespace
 
 template <int Dim>
-LinkList<Dim> build_links(const Particles<Dim>& p, double radius, const std::vector<Slot<Dim>>& slots,
-                          const Box<Dim>& walls) {
+LinkList<Dim> build_links(const Particles<Dim> &p, double radius,
+                          const std::vector<Slot<Dim>> &slots, const Box<Dim> &walls) {
     const CellList<Dim> cells(p.position, radius);
     const CubicSpline<Dim> kernel(radius);
     LinkList<Dim> links;
@@ -50,7 +54,8 @@ LinkList<Dim> build_links(const Particles<Dim>& p, double radius, const std::vec
         cells.for_each_near(p.position[i], [&](Index j, double) { n += (j != i); });
         count[i] = n;
     }
-    for (Index i = 0; i < p.owned; ++i) links.offset[i + 1] = links.offset[i] + count[i];
+    for (Index i = 0; i < p.owned; ++i)
+        links.offset[i + 1] = links.offset[i] + count[i];
     const auto total = static_cast<std::size_t>(links.offset[p.owned]);
     links.partner.resize(total);
     links.reverse.assign(total, -1);
@@ -63,7 +68,8 @@ LinkList<Dim> build_links(const Particles<Dim>& p, double radius, const std::vec
     for (Index i = 0; i < p.owned; ++i) {
         LinkIndex k = links.offset[i];
         cells.for_each_near(p.position[i], [&](Index j, double r) {
-            if (j == i) return;
+            if (j == i)
+                return;
             links.partner[k] = static_cast<std::int32_t>(j);
             links.r0[k] = p.position[j] - p.position[i];
             links.w[k] = kernel.value(r);
@@ -79,7 +85,8 @@ LinkList<Dim> build_links(const Particles<Dim>& p, double radius, const std::vec
     for (Index i = 0; i < p.owned; ++i) {
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
-            if (j >= p.owned) continue;
+            if (j >= p.owned)
+                continue;
             const auto first = links.partner.begin() + links.offset[j];
             const auto last = links.partner.begin() + links.offset[j + 1];
             const auto it = std::lower_bound(first, last, static_cast<std::int32_t>(i));
@@ -89,7 +96,7 @@ LinkList<Dim> build_links(const Particles<Dim>& p, double radius, const std::vec
     return links;
 }
 
-template <int Dim> Index correct_gradients(const Particles<Dim>& p, LinkList<Dim>& links) {
+template <int Dim> Index correct_gradients(const Particles<Dim> &p, LinkList<Dim> &links) {
     Index singular = 0;
 #pragma omp parallel for schedule(static) reduction(+ : singular)
     for (Index i = 0; i < p.owned; ++i) {
@@ -118,7 +125,7 @@ template <int Dim> Index correct_gradients(const Particles<Dim>& p, LinkList<Dim
 }
 
 template <int Dim>
-void link_damage(const Particles<Dim>& p, const LinkList<Dim>& links, std::span<double> damage) {
+void link_damage(const Particles<Dim> &p, const LinkList<Dim> &links, std::span<double> damage) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < p.owned; ++i) {
         double all = 0.0, intact = 0.0;
@@ -131,11 +138,11 @@ void link_damage(const Particles<Dim>& p, const LinkList<Dim>& links, std::span<
     }
 }
 
-#define EHM_INSTANTIATE(D)                                                                          \
-    template LinkList<D> build_links(const Particles<D>&, double, const std::vector<Slot<D>>&,       \
-                                     const Box<D>&);                                                \
-    template Index correct_gradients(const Particles<D>&, LinkList<D>&);                            \
-    template void link_damage(const Particles<D>&, const LinkList<D>&, std::span<double>);
+#define EHM_INSTANTIATE(D)                                                                         \
+    template LinkList<D> build_links(const Particles<D> &, double, const std::vector<Slot<D>> &,   \
+                                     const Box<D> &);                                              \
+    template Index correct_gradients(const Particles<D> &, LinkList<D> &);                         \
+    template void link_damage(const Particles<D> &, const LinkList<D> &, std::span<double>);
 EHM_INSTANTIATE(2)
 EHM_INSTANTIATE(3)
 #undef EHM_INSTANTIATE

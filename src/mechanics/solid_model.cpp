@@ -9,30 +9,36 @@
 namespace ehm {
 
 template <int Dim>
-SolidModel<Dim>::SolidModel(const Particles<Dim>& p, const LinkList<Dim>& links, SolidParameters params)
-    : particles_(p), links_(links), params_(params), grad_(links.size()), x_(p.position.begin(), p.position.begin() + p.owned),
-      v_(p.owned, Vec<Dim>::Zero()), force_(p.owned, Vec<Dim>::Zero()), f_(p.owned, Mat<Dim>::Identity()),
-      sigma_(p.owned, Mat<Dim>::Zero()), piola_(p.owned, Mat<Dim>::Zero()), cofactor_(p.owned, Mat<Dim>::Identity()),
-      held_(p.owned, 0),
+SolidModel<Dim>::SolidModel(const Particles<Dim> &p, const LinkList<Dim> &links,
+                            SolidParameters params)
+    : particles_(p), links_(links), params_(params), grad_(links.size()),
+      x_(p.position.begin(), p.position.begin() + p.owned), v_(p.owned, Vec<Dim>::Zero()),
+      force_(p.owned, Vec<Dim>::Zero()), f_(p.owned, Mat<Dim>::Identity()),
+      sigma_(p.owned, Mat<Dim>::Zero()), piola_(p.owned, Mat<Dim>::Zero()),
+      cofactor_(p.owned, Mat<Dim>::Identity()), held_(p.owned, 0),
       held_value_(p.owned, Vec<Dim>::Zero()) {
     mechanical_gradients(p, links, std::span<Vec<Dim>>(grad_));
     reverse_grad_.resize(links.size());
-    gather_reverse_gradients(links, std::span<const Vec<Dim>>(grad_), std::span<Vec<Dim>>(reverse_grad_));
+    gather_reverse_gradients(links, std::span<const Vec<Dim>>(grad_),
+                             std::span<Vec<Dim>>(reverse_grad_));
     hourglass_weight_.resize(links.size());
-    hourglass_weights(p, links, params_.hourglass, params_.young, params_.kernel_at_zero, std::span<double>(hourglass_weight_));
+    hourglass_weights(p, links, params_.hourglass, params_.young, params_.kernel_at_zero,
+                      std::span<double>(hourglass_weight_));
 }
 
-template <int Dim> void SolidModel<Dim>::prescribe(Index i, std::uint8_t mask, const Vec<Dim>& value) {
+template <int Dim>
+void SolidModel<Dim>::prescribe(Index i, std::uint8_t mask, const Vec<Dim> &value) {
     held_[i] = mask;
     held_value_[i] = value;
     for (int d = 0; d < Dim; ++d)
-        if (mask & (1u << d)) v_[i][d] = value[d];
+        if (mask & (1u << d))
+            v_[i][d] = value[d];
 }
 
 template <int Dim> void SolidModel<Dim>::evaluate_forces() {
     const Index n = particles_.owned;
-    deformation_gradient(particles_, links_, std::span<const Vec<Dim>>(grad_), std::span<const Vec<Dim>>(x_),
-                         std::span<Mat<Dim>>(f_));
+    deformation_gradient(particles_, links_, std::span<const Vec<Dim>>(grad_),
+                         std::span<const Vec<Dim>>(x_), std::span<Mat<Dim>>(f_));
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         // A particle without a gradient (all links broken) carries no stress.
@@ -45,9 +51,9 @@ template <int Dim> void SolidModel<Dim>::evaluate_forces() {
         }
         const Mat<Dim> f_inv = f_[i].inverse();
         const Mat<Dim> e = f_inv.transpose() * green_lagrange<Dim>(f_[i]) * f_inv; // Eq 12
-        sigma_[i] = params_.law.cauchy<Dim>(e, 0.0);                           // Eq 13 (p = 0 until coupling)
+        sigma_[i] = params_.law.cauchy<Dim>(e, 0.0); // Eq 13 (p = 0 until coupling)
         cofactor_[i] = j * f_inv.transpose();
-        piola_[i] = sigma_[i] * cofactor_[i];                                   // Eq 14: J sigma F^-T
+        piola_[i] = sigma_[i] * cofactor_[i]; // Eq 14: J sigma F^-T
     }
     LinkForceInputs<Dim> in;
     in.gradient = grad_;
@@ -73,22 +79,26 @@ template <int Dim> void SolidModel<Dim>::apply_prescribed() {
     for (Index i = 0; i < n; ++i)
         if (held_[i])
             for (int d = 0; d < Dim; ++d)
-                if (held_[i] & (1u << d)) v_[i][d] = held_value_[i][d];
+                if (held_[i] & (1u << d))
+                    v_[i][d] = held_value_[i][d];
 }
 
 template <int Dim> void SolidModel<Dim>::step(double dt) {
     const Index n = particles_.owned;
     const double inv_rho = 1.0 / params_.density;
     const double c = params_.damping;
-    // Kick-drift-kick; damping is applied implicitly in each half kick, v <- (v + dt/2 a) / (1 + c dt/2).
+    // Kick-drift-kick; damping is applied implicitly in each half kick, v <- (v + dt/2 a) / (1 + c
+    // dt/2).
     auto kick = [&] {
 #pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) v_[i] = (v_[i] + 0.5 * dt * inv_rho * (force_[i] + body_)) / (1.0 + 0.5 * c * dt);
+        for (Index i = 0; i < n; ++i)
+            v_[i] = (v_[i] + 0.5 * dt * inv_rho * (force_[i] + body_)) / (1.0 + 0.5 * c * dt);
         apply_prescribed();
     };
     kick();
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) x_[i] += dt * v_[i];
+    for (Index i = 0; i < n; ++i)
+        x_[i] += dt * v_[i];
     evaluate_forces();
     kick();
 }
@@ -102,16 +112,19 @@ template <int Dim> double SolidModel<Dim>::stable_step(int iterations) const {
     std::vector<Vec<Dim>> u(n);
     for (Index i = 0; i < n; ++i)
         for (int d = 0; d < Dim; ++d) {
-            const auto h = (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) ^ (0xBF58476D1CE4E5B9ull * (d + 1));
+            const auto h = (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) ^
+                           (0xBF58476D1CE4E5B9ull * (d + 1));
             u[i][d] = static_cast<double>((h >> 11) % 1000003) / 1000003.0 - 0.5;
         }
     double omega2 = 0.0;
     const double amplitude = 1e-9 * std::sqrt(particles_.volume[0]);
     for (int it = 0; it < iterations; ++it) {
         double norm = 0.0;
-        for (const auto& ui : u) norm += ui.squaredNorm();
+        for (const auto &ui : u)
+            norm += ui.squaredNorm();
         norm = std::sqrt(norm);
-        for (Index i = 0; i < n; ++i) probe.x_[i] = particles_.position[i] + amplitude * u[i] / norm;
+        for (Index i = 0; i < n; ++i)
+            probe.x_[i] = particles_.position[i] + amplitude * u[i] / norm;
         probe.evaluate_forces();
         double out = 0.0;
         for (Index i = 0; i < n; ++i) {
@@ -120,7 +133,8 @@ template <int Dim> double SolidModel<Dim>::stable_step(int iterations) const {
         }
         omega2 = std::sqrt(out);
     }
-    if (omega2 <= 0) return std::numeric_limits<double>::infinity();
+    if (omega2 <= 0)
+        return std::numeric_limits<double>::infinity();
     // Velocity Verlet of a damped oscillator is stable for dt <= (2/omega)(sqrt(1 + z^2) - z).
     // z from mass damping is c / (2 omega); from the linear artificial viscosity, whose stress
     // at the highest mode is about alpha c h omega / c_p^2 of the elastic one and acts only
@@ -129,21 +143,24 @@ template <int Dim> double SolidModel<Dim>::stable_step(int iterations) const {
     // diverged).
     const double omega = std::sqrt(omega2);
     const double cp2 = params_.law.p_wave_modulus() / params_.density;
-    const auto& av = params_.viscosity;
-    const double z = params_.damping / (2.0 * omega) + av.alpha * av.sound_speed * av.smoothing * omega / (4.0 * cp2);
+    const auto &av = params_.viscosity;
+    const double z = params_.damping / (2.0 * omega) +
+                     av.alpha * av.sound_speed * av.smoothing * omega / (4.0 * cp2);
     return 2.0 / omega * (std::sqrt(1.0 + z * z) - z);
 }
 
 template <int Dim> double SolidModel<Dim>::kinetic_energy() const {
     double e = 0.0;
-    for (Index i = 0; i < particles_.owned; ++i) e += 0.5 * params_.density * particles_.volume[i] * v_[i].squaredNorm();
+    for (Index i = 0; i < particles_.owned; ++i)
+        e += 0.5 * params_.density * particles_.volume[i] * v_[i].squaredNorm();
     return e;
 }
 
 template <int Dim> double SolidModel<Dim>::strain_energy() const {
     double e = 0.0;
     for (Index i = 0; i < particles_.owned; ++i) {
-        if (f_[i].determinant() <= 0.0) continue;
+        if (f_[i].determinant() <= 0.0)
+            continue;
         e += 0.5 * particles_.volume[i] * (sigma_[i].cwiseProduct(almansi<Dim>(f_[i]))).sum();
     }
     return e;
@@ -153,7 +170,8 @@ template <int Dim> double SolidModel<Dim>::external_power() const {
     double power = 0.0;
     for (Index i = 0; i < particles_.owned; ++i)
         for (int d = 0; d < Dim; ++d)
-            if (held_[i] & (1u << d)) power -= particles_.volume[i] * force_[i][d] * v_[i][d];
+            if (held_[i] & (1u << d))
+                power -= particles_.volume[i] * force_[i][d] * v_[i][d];
     return power;
 }
 

@@ -16,12 +16,14 @@ struct RowAccumulator {
 
     explicit RowAccumulator(Index n) : value(n, 0.0), used(n, 0) {}
     void add(Index col, double v) {
-        if (!used[col]) used[col] = 1, touched.push_back(col);
+        if (!used[col])
+            used[col] = 1, touched.push_back(col);
         value[col] += v;
     }
-    template <class Emit> void flush(Emit&& emit) {
+    template <class Emit> void flush(Emit &&emit) {
         std::sort(touched.begin(), touched.end());
-        for (auto c : touched) emit(c, value[c]), value[c] = 0.0, used[c] = 0;
+        for (auto c : touched)
+            emit(c, value[c]), value[c] = 0.0, used[c] = 0;
         touched.clear();
     }
 };
@@ -33,9 +35,10 @@ struct Source {
     double offset;
     std::uint8_t flip;
 };
-template <int Dim> Source source_of(const Particles<Dim>& p, Index j) {
-    if (j < p.owned) return {j, 1.0, 0.0, 0};
-    const auto& g = p.ghost[j - p.owned];
+template <int Dim> Source source_of(const Particles<Dim> &p, Index j) {
+    if (j < p.owned)
+        return {j, 1.0, 0.0, 0};
+    const auto &g = p.ghost[j - p.owned];
     return {g.source, g.sign, g.offset, g.flip};
 }
 
@@ -47,13 +50,14 @@ template <int Dim> struct DarcyRows {
     std::vector<Vec<Dim>> constant;
 };
 
-template <int Dim> DarcyRows<Dim> darcy_rows(const SeepageModel<Dim>& m) {
-    const auto& p = m.particles();
-    const auto& L = m.links();
-    const auto& kappa = m.permeability();
+template <int Dim> DarcyRows<Dim> darcy_rows(const SeepageModel<Dim> &m) {
+    const auto &p = m.particles();
+    const auto &L = m.links();
+    const auto &kappa = m.permeability();
     DarcyRows<Dim> d;
     d.offset.assign(p.owned + 1, 0);
-    for (Index i = 0; i < p.owned; ++i) d.offset[i + 1] = d.offset[i] + (L.offset[i + 1] - L.offset[i]) + 1;
+    for (Index i = 0; i < p.owned; ++i)
+        d.offset[i + 1] = d.offset[i] + (L.offset[i + 1] - L.offset[i]) + 1;
     d.col.resize(d.offset[p.owned]);
     d.coef.resize(d.offset[p.owned]);
     d.constant.assign(p.owned, Vec<Dim>::Zero());
@@ -78,23 +82,25 @@ template <int Dim> DarcyRows<Dim> darcy_rows(const SeepageModel<Dim>& m) {
 
 template <int Dim> Vec<Dim> reflect(Vec<Dim> v, std::uint8_t flip) {
     for (int d = 0; d < Dim; ++d)
-        if (flip & (1u << d)) v[d] = -v[d];
+        if (flip & (1u << d))
+            v[d] = -v[d];
     return v;
 }
 
 } // namespace
 
-template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim>& m) {
-    const auto& p = m.particles();
-    const auto& L = m.links();
-    const auto& kappa = m.permeability();
+template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim> &m) {
+    const auto &p = m.particles();
+    const auto &L = m.links();
+    const auto &kappa = m.permeability();
     const Index n = p.owned;
     AffineOperator<Dim> op;
     std::vector<std::vector<std::int32_t>> row_cols(n);
     std::vector<std::vector<double>> row_vals(n);
     std::vector<double> shift(n, 0.0);
     DarcyRows<Dim> darcy;
-    if (m.scheme() == SeepageScheme::Paper) darcy = darcy_rows(m);
+    if (m.scheme() == SeepageScheme::Paper)
+        darcy = darcy_rows(m);
 
 #pragma omp parallel
     {
@@ -105,8 +111,9 @@ template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim>
             if (!m.fixed()[i]) {
                 const double inv_s = 1.0 / m.storage()[i];
                 if (m.scheme() == SeepageScheme::Paper) {
-                    // rate_i = (1/S_i) [ a_i . v_i - sum_j V_j grad_ij . v_j ], v_ghost = s R v_source
-                    auto add_velocity = [&](Index k, const Vec<Dim>& w) {
+                    // rate_i = (1/S_i) [ a_i . v_i - sum_j V_j grad_ij . v_j ], v_ghost = s R
+                    // v_source
+                    auto add_velocity = [&](Index k, const Vec<Dim> &w) {
                         for (LinkIndex e = darcy.offset[k]; e < darcy.offset[k + 1]; ++e)
                             acc.add(darcy.col[e], inv_s * w.dot(darcy.coef[e]));
                         shift[i] += inv_s * w.dot(darcy.constant[k]);
@@ -123,7 +130,8 @@ template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim>
                 } else {
                     for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
                         const Index j = L.partner[k];
-                        const double c = inv_s * 0.5 * (kappa[i] + kappa[j]) * m.laplacian_weight()[k];
+                        const double c =
+                            inv_s * 0.5 * (kappa[i] + kappa[j]) * m.laplacian_weight()[k];
                         const Source s = source_of(p, j);
                         acc.add(i, c);
                         acc.add(s.col, -c * s.sign);
@@ -136,13 +144,17 @@ template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim>
             });
         }
     }
-    if (n >= std::numeric_limits<std::int32_t>::max()) throw RunError("seepage: too many particles for one implicit matrix");
+    if (n >= std::numeric_limits<std::int32_t>::max())
+        throw RunError("seepage: too many particles for one implicit matrix");
     std::vector<std::int32_t> row_start(n + 1, 0);
     std::int64_t total = 0;
-    for (Index i = 0; i < n; ++i) total += static_cast<std::int64_t>(row_cols[i].size());
+    for (Index i = 0; i < n; ++i)
+        total += static_cast<std::int64_t>(row_cols[i].size());
     if (total >= std::numeric_limits<std::int32_t>::max())
-        throw RunError("seepage: the implicit matrix has more than 2^31 entries; use more ranks or explicit steps");
-    for (Index i = 0; i < n; ++i) row_start[i + 1] = row_start[i] + static_cast<std::int32_t>(row_cols[i].size());
+        throw RunError("seepage: the implicit matrix has more than 2^31 entries; use more ranks or "
+                       "explicit steps");
+    for (Index i = 0; i < n; ++i)
+        row_start[i + 1] = row_start[i] + static_cast<std::int32_t>(row_cols[i].size());
     op.shift = Eigen::Map<Eigen::VectorXd>(shift.data(), n);
     std::vector<std::int32_t> cols(row_start[n]);
     std::vector<double> vals(row_start[n]);
@@ -160,11 +172,11 @@ template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim>
 }
 
 template <int Dim>
-ImplicitSeepage<Dim>::ImplicitSeepage(const SeepageModel<Dim>& model, double tolerance)
+ImplicitSeepage<Dim>::ImplicitSeepage(const SeepageModel<Dim> &model, double tolerance)
     : model_(model), op_(assemble_operator(model)), tolerance_(tolerance), system_(op_.matrix) {}
 
 template <int Dim>
-SolveReport ImplicitSeepage<Dim>::solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
+SolveReport ImplicitSeepage<Dim>::solve(const Eigen::VectorXd &rhs, const Eigen::VectorXd &guess,
                                         std::span<double> head) {
     Eigen::BiCGSTAB<SparseMatrix, Eigen::DiagonalPreconditioner<double>> solver;
     solver.setTolerance(tolerance_);
@@ -174,15 +186,16 @@ SolveReport ImplicitSeepage<Dim>::solve(const Eigen::VectorXd& rhs, const Eigen:
     Eigen::Map<Eigen::VectorXd> x(head.data(), n);
     const Eigen::VectorXd sol = solver.solveWithGuess(rhs, guess);
     if (solver.info() != Eigen::Success || !sol.allFinite())
-        throw RunError(fmt::format("seepage: linear solve did not converge ({} iterations, residual {:.3g})",
-                                   solver.iterations(), solver.error()));
+        throw RunError(
+            fmt::format("seepage: linear solve did not converge ({} iterations, residual {:.3g})",
+                        solver.iterations(), solver.error()));
     x = sol;
     return {static_cast<int>(solver.iterations()), solver.error()};
 }
 
 template <int Dim> SolveReport ImplicitSeepage<Dim>::step(std::span<double> head, double dt) {
     const Index n = model_.particles().owned;
-    const auto& fixed = model_.fixed();
+    const auto &fixed = model_.fixed();
     // system = I - dt L on free rows, identity on reservoir rows; same pattern as L.
     for (Index i = 0; i < n; ++i) {
         for (auto e = op_.matrix.outerIndexPtr()[i]; e < op_.matrix.outerIndexPtr()[i + 1]; ++e) {
@@ -192,10 +205,12 @@ template <int Dim> SolveReport ImplicitSeepage<Dim>::step(std::span<double> head
         }
     }
     Eigen::VectorXd rhs(n);
-    for (Index i = 0; i < n; ++i) rhs[i] = fixed[i] ? model_.fixed_head()[i] : head[i] + dt * op_.shift[i];
+    for (Index i = 0; i < n; ++i)
+        rhs[i] = fixed[i] ? model_.fixed_head()[i] : head[i] + dt * op_.shift[i];
     const Eigen::Map<const Eigen::VectorXd> now(head.data(), n);
     Eigen::VectorXd guess = now;
-    if (previous_dt_ > 0) guess += (dt / previous_dt_) * (now - previous_);
+    if (previous_dt_ > 0)
+        guess += (dt / previous_dt_) * (now - previous_);
     previous_ = now;
     previous_dt_ = dt;
     return solve(rhs, guess, head);
@@ -203,7 +218,7 @@ template <int Dim> SolveReport ImplicitSeepage<Dim>::step(std::span<double> head
 
 template <int Dim> SolveReport ImplicitSeepage<Dim>::steady(std::span<double> head) {
     const Index n = model_.particles().owned;
-    const auto& fixed = model_.fixed();
+    const auto &fixed = model_.fixed();
     for (Index i = 0; i < n; ++i) {
         for (auto e = op_.matrix.outerIndexPtr()[i]; e < op_.matrix.outerIndexPtr()[i + 1]; ++e) {
             const auto c = op_.matrix.innerIndexPtr()[e];
@@ -211,13 +226,14 @@ template <int Dim> SolveReport ImplicitSeepage<Dim>::steady(std::span<double> he
         }
     }
     Eigen::VectorXd rhs(n);
-    for (Index i = 0; i < n; ++i) rhs[i] = fixed[i] ? model_.fixed_head()[i] : op_.shift[i];
+    for (Index i = 0; i < n; ++i)
+        rhs[i] = fixed[i] ? model_.fixed_head()[i] : op_.shift[i];
     const Eigen::VectorXd guess = Eigen::Map<const Eigen::VectorXd>(head.data(), n);
     return solve(rhs, guess, head);
 }
 
-template AffineOperator<2> assemble_operator(const SeepageModel<2>&);
-template AffineOperator<3> assemble_operator(const SeepageModel<3>&);
+template AffineOperator<2> assemble_operator(const SeepageModel<2> &);
+template AffineOperator<3> assemble_operator(const SeepageModel<3> &);
 template class ImplicitSeepage<2>;
 template class ImplicitSeepage<3>;
 

@@ -8,14 +8,16 @@ namespace ehm {
 
 double PermeabilityLaw::operator()(double damage) const {
     const double psi_d = std::clamp((damage - c1) / (c2 - c1), 0.0, 1.0); // Eq 6, guide: clamped
-    return psi_d * damaged + (1.0 - psi_d) * intact;                     // Eq 7
+    return psi_d * damaged + (1.0 - psi_d) * intact;                      // Eq 7
 }
 
 template <int Dim>
-SeepageModel<Dim>::SeepageModel(const Particles<Dim>& p, const LinkList<Dim>& links, SeepageScheme scheme)
+SeepageModel<Dim>::SeepageModel(const Particles<Dim> &p, const LinkList<Dim> &links,
+                                SeepageScheme scheme)
     : particles_(p), links_(links), scheme_(scheme), permeability_(p.size(), 0.0),
       storage_(p.owned, 1.0), fixed_(p.owned, 0), fixed_head_(p.owned, 0.0) {
-    if (scheme != SeepageScheme::Brookshaw) return;
+    if (scheme != SeepageScheme::Brookshaw)
+        return;
     std::vector<double> n(p.size(), 1.0);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < p.owned; ++i) {
@@ -30,7 +32,8 @@ SeepageModel<Dim>::SeepageModel(const Particles<Dim>& p, const LinkList<Dim>& li
     for (Index i = 0; i < p.owned; ++i)
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
-            laplacian_weight_[k] = 2.0 * 0.5 * (n[i] + n[j]) * p.volume[j] * links.dwdr[k] / links.r0[k].norm();
+            laplacian_weight_[k] =
+                2.0 * 0.5 * (n[i] + n[j]) * p.volume[j] * links.dwdr[k] / links.r0[k].norm();
         }
 }
 
@@ -50,26 +53,26 @@ template <int Dim> void SeepageModel<Dim>::hold(Index i, double head) {
 
 template <int Dim>
 void SeepageModel<Dim>::refresh_ghost_heads(std::span<double> head, bool homogeneous) const {
-    const auto& p = particles_;
+    const auto &p = particles_;
     const Index n = p.ghosts();
 #pragma omp parallel for schedule(static)
     for (Index k = 0; k < n; ++k) {
-        const auto& g = p.ghost[k];
+        const auto &g = p.ghost[k];
         head[p.owned + k] = g.sign * head[g.source] + (homogeneous ? 0.0 : g.offset);
     }
 }
 
 template <int Dim>
 void SeepageModel<Dim>::darcy_pass(std::span<const double> head, std::span<Vec<Dim>> darcy) const {
-    const auto& L = links_;
-    const auto& V = particles_.volume;
-    const auto& kappa = permeability_;
+    const auto &L = links_;
+    const auto &V = particles_.volume;
+    const auto &kappa = permeability_;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < particles_.owned; ++i) {
         Vec<Dim> v = Vec<Dim>::Zero();
         for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
             const Index j = L.partner[k];
-            const double kappa_ij = 0.5 * (kappa[i] + kappa[j]); // Eq 8, inside the sum (guide)
+            const double kappa_ij = 0.5 * (kappa[i] + kappa[j]);    // Eq 8, inside the sum (guide)
             v += kappa_ij * V[j] * (head[i] - head[j]) * L.grad[k]; // Eq 4 first line
         }
         darcy[i] = v;
@@ -86,10 +89,10 @@ void SeepageModel<Dim>::darcy_velocity(std::span<double> head, std::span<Vec<Dim
 template <int Dim>
 void SeepageModel<Dim>::head_rate(std::span<double> head, std::span<Vec<Dim>> darcy,
                                   std::span<double> rate, bool homogeneous) const {
-    const auto& L = links_;
-    const auto& V = particles_.volume;
-    const auto& kappa = permeability_;
-    const auto& weight = laplacian_weight_;
+    const auto &L = links_;
+    const auto &V = particles_.volume;
+    const auto &kappa = permeability_;
+    const auto &weight = laplacian_weight_;
     refresh_ghost_heads(head, homogeneous);
     if (scheme_ == SeepageScheme::Paper) {
         darcy_pass(head, darcy);

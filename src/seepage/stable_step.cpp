@@ -4,8 +4,9 @@
 
 namespace ehm {
 
-template <int Dim> StableStep explicit_stable_step(const SeepageModel<Dim>& model, int max_iterations) {
-    const auto& p = model.particles();
+template <int Dim>
+StableStep explicit_stable_step(const SeepageModel<Dim> &model, int max_iterations) {
+    const auto &p = model.particles();
     const Index n = p.owned;
     std::vector<double> x(p.size(), 0.0), y(n, 0.0);
     std::vector<Vec<Dim>> darcy(p.size(), Vec<Dim>::Zero());
@@ -14,32 +15,37 @@ template <int Dim> StableStep explicit_stable_step(const SeepageModel<Dim>& mode
         const auto u = static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull;
         x[i] = static_cast<double>((u >> 11) % 1000003) / 1000003.0 - 0.5;
     }
-    auto norm = [&](const std::vector<double>& v) {
+    auto norm = [&](const std::vector<double> &v) {
         double s = 0.0;
-        for (Index i = 0; i < n; ++i) s += v[i] * v[i];
+        for (Index i = 0; i < n; ++i)
+            s += v[i] * v[i];
         return std::sqrt(s);
     };
     StableStep out;
     double lambda = 0.0;
     double nx = norm(x);
     for (int it = 0; it < max_iterations; ++it) {
-        for (Index i = 0; i < n; ++i) x[i] /= nx;
+        for (Index i = 0; i < n; ++i)
+            x[i] /= nx;
         model.head_rate(x, darcy, y, true);
         const double ny = norm(y);
         out.iterations = it + 1;
-        if (ny == 0.0) break;
+        if (ny == 0.0)
+            break;
         const double prev = lambda;
         lambda = ny;
-        for (Index i = 0; i < n; ++i) x[i] = y[i];
+        for (Index i = 0; i < n; ++i)
+            x[i] = y[i];
         nx = ny;
-        if (it > 20 && std::abs(lambda - prev) < 1e-4 * lambda) break;
+        if (it > 20 && std::abs(lambda - prev) < 1e-4 * lambda)
+            break;
     }
     out.lambda_max = lambda;
     out.dt = lambda > 0 ? 2.0 / lambda : std::numeric_limits<double>::infinity();
     return out;
 }
 
-template StableStep explicit_stable_step(const SeepageModel<2>&, int);
-template StableStep explicit_stable_step(const SeepageModel<3>&, int);
+template StableStep explicit_stable_step(const SeepageModel<2> &, int);
+template StableStep explicit_stable_step(const SeepageModel<3> &, int);
 
 } // namespace ehm

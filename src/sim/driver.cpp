@@ -14,38 +14,47 @@
 namespace ehm {
 namespace {
 
-const char* scheme_name(SeepageScheme s) { return s == SeepageScheme::Paper ? "paper" : "brookshaw"; }
-const char* integration_name(Integration i) {
-    return i == Integration::Explicit ? "explicit" : i == Integration::Implicit ? "implicit" : "steady";
+const char *scheme_name(SeepageScheme s) {
+    return s == SeepageScheme::Paper ? "paper" : "brookshaw";
+}
+const char *integration_name(Integration i) {
+    return i == Integration::Explicit   ? "explicit"
+           : i == Integration::Implicit ? "implicit"
+                                        : "steady";
 }
 
 // Times at which the run stops to write output, ending with end_time.
-std::vector<double> output_times(const Scenario& sc) {
+std::vector<double> output_times(const Scenario &sc) {
     std::vector<double> t = sc.output.times;
     if (sc.output.every_time && sc.end_time)
-        for (double s = *sc.output.every_time; s < *sc.end_time * (1 - 1e-12); s += *sc.output.every_time)
+        for (double s = *sc.output.every_time; s < *sc.end_time * (1 - 1e-12);
+             s += *sc.output.every_time)
             t.push_back(s);
-    if (sc.end_time) t.push_back(*sc.end_time);
+    if (sc.end_time)
+        t.push_back(*sc.end_time);
     std::sort(t.begin(), t.end());
-    t.erase(std::unique(t.begin(), t.end(), [](double a, double b) { return std::abs(a - b) <= 1e-12 * b; }),
+    t.erase(std::unique(t.begin(), t.end(),
+                        [](double a, double b) { return std::abs(a - b) <= 1e-12 * b; }),
             t.end());
     return t;
 }
 
 // Checked at every output, so that no NaN field is ever written.
-template <int Dim> void check_finite(const SeepageRun<Dim>& run, Index owned) {
+template <int Dim> void check_finite(const SeepageRun<Dim> &run, Index owned) {
     const auto head = run.head();
     for (Index i = 0; i < owned; ++i)
         if (!std::isfinite(head[i]))
-            throw RunError(fmt::format("seepage diverged: head of particle {} is {} at step {} (t = {} s)", i,
-                                       head[i], run.steps(), run.time()));
+            throw RunError(
+                fmt::format("seepage diverged: head of particle {} is {} at step {} (t = {} s)", i,
+                            head[i], run.steps(), run.time()));
 }
 
-template <int Dim> nlohmann::json run_dim(const Scenario& sc, const RunOptions& opt) {
+template <int Dim> nlohmann::json run_dim(const Scenario &sc, const RunOptions &opt) {
     auto model = build_model<Dim>(sc);
     SeepageRun<Dim> run(sc, *model); // refuses an unstable dt before anything is written
-    for (const auto& w : model->warnings)
-        if (!opt.quiet) fmt::print(stderr, "warning: {}\n", w);
+    for (const auto &w : model->warnings)
+        if (!opt.quiet)
+            fmt::print(stderr, "warning: {}\n", w);
 
     OutputWriter<Dim> writer(sc, *model, opt.out);
     writer.start();
@@ -58,36 +67,50 @@ template <int Dim> nlohmann::json run_dim(const Scenario& sc, const RunOptions& 
     if (sc.seepage.integration == Integration::Steady) {
         run.solve_steady();
         check_finite(run, n);
-        loop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        loop_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         writer.frame(run);
     } else {
         const auto stops = output_times(sc);
         std::size_t next = 0;
         const double end = sc.end_time.value_or(std::numeric_limits<double>::infinity());
         while (true) {
-            if (sc.steps && run.steps() >= *sc.steps) break;
-            if (!sc.steps && run.time() >= end) break;
+            if (sc.steps && run.steps() >= *sc.steps)
+                break;
+            if (!sc.steps && run.time() >= end)
+                break;
             const double limit = next < stops.size() ? stops[next] : end;
             run.step(limit);
             bool write = false;
-            if (next < stops.size() && run.time() >= stops[next]) write = true, ++next;
-            if (sc.output.every_steps && run.steps() % *sc.output.every_steps == 0) write = true;
+            if (next < stops.size() && run.time() >= stops[next])
+                write = true, ++next;
+            if (sc.output.every_steps && run.steps() % *sc.output.every_steps == 0)
+                write = true;
             const bool last = sc.steps ? run.steps() >= *sc.steps : run.time() >= end;
-            const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            const double fraction = sc.steps ? double(run.steps()) / double(*sc.steps) : run.time() / end;
-            progress.update(run.steps(), run.time(), fraction, elapsed > 0 ? double(n) * run.steps() / elapsed : 0.0);
+            const double elapsed =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const double fraction =
+                sc.steps ? double(run.steps()) / double(*sc.steps) : run.time() / end;
+            progress.update(run.steps(), run.time(), fraction,
+                            elapsed > 0 ? double(n) * run.steps() / elapsed : 0.0);
             if (write || last) {
                 check_finite(run, n);
                 const auto before = std::chrono::steady_clock::now();
                 writer.frame(run);
-                output_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - before).count();
+                output_seconds +=
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - before)
+                        .count();
             }
-            if (last) break;
+            if (last)
+                break;
         }
         progress.finish();
-        loop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - output_seconds;
+        loop_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() -
+            output_seconds;
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     nlohmann::json s;
     s["status"] = "completed";
@@ -103,7 +126,8 @@ template <int Dim> nlohmann::json run_dim(const Scenario& sc, const RunOptions& 
     s["simulated_time_s"] = run.time();
     s["wall_seconds"] = wall;
     s["time_loop_seconds"] = loop_seconds;
-    s["particle_steps_per_second"] = loop_seconds > 0 ? double(n) * run.steps() / loop_seconds : 0.0;
+    s["particle_steps_per_second"] =
+        loop_seconds > 0 ? double(n) * run.steps() / loop_seconds : 0.0;
     s["threads"] = omp_get_max_threads();
     s["seepage"] = {{"scheme", scheme_name(sc.seepage.scheme)},
                     {"integration", integration_name(sc.seepage.integration)},
@@ -118,47 +142,56 @@ template <int Dim> nlohmann::json run_dim(const Scenario& sc, const RunOptions& 
     return s;
 }
 
-template <int Dim> std::string check_dim(const Scenario& sc) {
+template <int Dim> std::string check_dim(const Scenario &sc) {
     auto model = build_model<Dim>(sc);
     SeepageRun<Dim> run(sc, *model);
-    const double gib = double(model_bytes(*model, sc.seepage.integration != Integration::Explicit)) / (1 << 20);
+    const double gib =
+        double(model_bytes(*model, sc.seepage.integration != Integration::Explicit)) / (1 << 20);
     std::string out = fmt::format("scenario '{}' ({}D) is valid\n", sc.name, Dim);
-    for (const auto& w : model->warnings) out += fmt::format("  warning: {}\n", w);
-    out += fmt::format("  particles          {} owned, {} ghosts, {} reservoirs\n", model->particles.owned,
-                       model->particles.ghosts(), model->reservoirs);
-    out += fmt::format("  links              {} ({:.1f} per particle), {} cut by flaws\n", model->links.size(),
-                       double(model->links.size()) / model->particles.owned,
+    for (const auto &w : model->warnings)
+        out += fmt::format("  warning: {}\n", w);
+    out += fmt::format("  particles          {} owned, {} ghosts, {} reservoirs\n",
+                       model->particles.owned, model->particles.ghosts(), model->reservoirs);
+    out += fmt::format("  links              {} ({:.1f} per particle), {} cut by flaws\n",
+                       model->links.size(), double(model->links.size()) / model->particles.owned,
                        std::count(model->links.factor.begin(), model->links.factor.end(), 0.0));
-    const double k_max = *std::max_element(model->seepage->permeability().begin(), model->seepage->permeability().end());
-    out += fmt::format("  seepage            scheme {}, integration {}\n", scheme_name(sc.seepage.scheme),
-                       integration_name(sc.seepage.integration));
-    out += fmt::format("  stable explicit dt {:.4g} s  (= {:.3g} dx^2 S / kappa_max)\n", run.stable_dt(),
-                       run.stable_dt() * k_max / (sc.spacing * sc.spacing * sc.hydraulics.specific_storage));
-    if (sc.seepage.integration != Integration::Steady) out += fmt::format("  step used          {:.4g} s\n", run.planned_dt());
+    const double k_max = *std::max_element(model->seepage->permeability().begin(),
+                                           model->seepage->permeability().end());
+    out += fmt::format("  seepage            scheme {}, integration {}\n",
+                       scheme_name(sc.seepage.scheme), integration_name(sc.seepage.integration));
+    out += fmt::format(
+        "  stable explicit dt {:.4g} s  (= {:.3g} dx^2 S / kappa_max)\n", run.stable_dt(),
+        run.stable_dt() * k_max / (sc.spacing * sc.spacing * sc.hydraulics.specific_storage));
+    if (sc.seepage.integration != Integration::Steady)
+        out += fmt::format("  step used          {:.4g} s\n", run.planned_dt());
     out += fmt::format("  memory estimate    {:.1f} MiB\n", gib);
     if (model->singular_corrections > 0)
-        out += fmt::format("  note               {} particles have too few links for a gradient correction\n",
-                           model->singular_corrections);
+        out += fmt::format(
+            "  note               {} particles have too few links for a gradient correction\n",
+            model->singular_corrections);
     return out;
 }
 
 } // namespace
 
-nlohmann::json run_scenario(const Scenario& sc, const RunOptions& opt) {
-    if (opt.threads > 0) omp_set_num_threads(opt.threads);
+nlohmann::json run_scenario(const Scenario &sc, const RunOptions &opt) {
+    if (opt.threads > 0)
+        omp_set_num_threads(opt.threads);
     try {
-        if (sc.has_material) return sc.dimension == 3 ? run_solid<3>(sc, opt) : run_solid<2>(sc, opt);
+        if (sc.has_material)
+            return sc.dimension == 3 ? run_solid<3>(sc, opt) : run_solid<2>(sc, opt);
         return sc.dimension == 3 ? run_dim<3>(sc, opt) : run_dim<2>(sc, opt);
-    } catch (const InputError& e) {
+    } catch (const InputError &e) {
         throw locate_override_error(e, sc.source, sc.overrides);
     }
 }
 
-std::string check_scenario(const Scenario& sc) {
+std::string check_scenario(const Scenario &sc) {
     try {
-        if (sc.has_material) return sc.dimension == 3 ? check_solid<3>(sc) : check_solid<2>(sc);
+        if (sc.has_material)
+            return sc.dimension == 3 ? check_solid<3>(sc) : check_solid<2>(sc);
         return sc.dimension == 3 ? check_dim<3>(sc) : check_dim<2>(sc);
-    } catch (const InputError& e) {
+    } catch (const InputError &e) {
         throw locate_override_error(e, sc.source, sc.overrides);
     }
 }

@@ -7,8 +7,9 @@
 namespace ehm {
 
 template <int Dim>
-void write_field_image(const std::filesystem::path& path, const Lattice<Dim>& lat, const Particles<Dim>& p,
-                       const std::string& title, double unit_scale, const std::function<double(Index)>& value) {
+void write_field_image(const std::filesystem::path &path, const Lattice<Dim> &lat,
+                       const Particles<Dim> &p, const std::string &title, double unit_scale,
+                       const std::function<double(Index)> &value) {
     const int up = Dim == 3 ? 2 : 1;
     const int slice = Dim == 3 ? lat.count[1] / 2 : 0;
     io::GridImage img;
@@ -18,24 +19,29 @@ void write_field_image(const std::filesystem::path& path, const Lattice<Dim>& la
     img.unit_scale = unit_scale;
     img.title = title;
     for (Index i = 0; i < p.owned; ++i) {
-        const auto& c = p.cell[i];
-        if (Dim == 3 && c[1] != slice) continue;
+        const auto &c = p.cell[i];
+        if (Dim == 3 && c[1] != slice)
+            continue;
         img.values[static_cast<std::size_t>(c[up]) * img.nx + c[0]] = value(i);
     }
     io::write_png_map(path, img);
 }
 
-template <int Dim> std::vector<std::array<double, 3>> vtu_points(std::span<const Vec<Dim>> x, Index count) {
+template <int Dim>
+std::vector<std::array<double, 3>> vtu_points(std::span<const Vec<Dim>> x, Index count) {
     std::vector<std::array<double, 3>> points(static_cast<std::size_t>(count));
     for (Index i = 0; i < count; ++i)
-        for (int d = 0; d < 3; ++d) points[i][d] = d < Dim ? x[i][d] : 0.0;
+        for (int d = 0; d < 3; ++d)
+            points[i][d] = d < Dim ? x[i][d] : 0.0;
     return points;
 }
 
-template void write_field_image(const std::filesystem::path&, const Lattice<2>&, const Particles<2>&,
-                                const std::string&, double, const std::function<double(Index)>&);
-template void write_field_image(const std::filesystem::path&, const Lattice<3>&, const Particles<3>&,
-                                const std::string&, double, const std::function<double(Index)>&);
+template void write_field_image(const std::filesystem::path &, const Lattice<2> &,
+                                const Particles<2> &, const std::string &, double,
+                                const std::function<double(Index)> &);
+template void write_field_image(const std::filesystem::path &, const Lattice<3> &,
+                                const Particles<3> &, const std::string &, double,
+                                const std::function<double(Index)> &);
 template std::vector<std::array<double, 3>> vtu_points(std::span<const Vec<2>>, Index);
 template std::vector<std::array<double, 3>> vtu_points(std::span<const Vec<3>>, Index);
 

@@ -6,20 +6,25 @@
 
 namespace ehm {
 
-template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario& sc) {
+template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario &sc) {
     auto owner = std::make_unique<Model<Dim>>();
-    Model<Dim>& m = *owner;
+    Model<Dim> &m = *owner;
     Box<Dim> box;
-    for (int d = 0; d < Dim; ++d) box.lo[d] = sc.box_lo[d], box.hi[d] = sc.box_hi[d];
+    for (int d = 0; d < Dim; ++d)
+        box.lo[d] = sc.box_lo[d], box.hi[d] = sc.box_hi[d];
     bool trimmed = false;
     m.lattice = make_lattice(box, sc.spacing, &trimmed);
     if (trimmed) {
         std::string hi;
-        for (int d = 0; d < Dim; ++d) hi += fmt::format("{}{:.6g}", d ? ", " : "", m.lattice.box.hi[d]);
-        m.warnings.push_back(fmt::format("domain.box is not a whole number of spacings: the sample is "
-                                         "trimmed to the last whole cell, upper corner [{}] m", hi));
+        for (int d = 0; d < Dim; ++d)
+            hi += fmt::format("{}{:.6g}", d ? ", " : "", m.lattice.box.hi[d]);
+        m.warnings.push_back(
+            fmt::format("domain.box is not a whole number of spacings: the sample is "
+                        "trimmed to the last whole cell, upper corner [{}] m",
+                        hi));
     }
-    for (const auto& f : sc.flaws) m.slots.push_back(make_slot<Dim>(f, m.lattice.box));
+    for (const auto &f : sc.flaws)
+        m.slots.push_back(make_slot<Dim>(f, m.lattice.box));
     m.particles = fill_lattice(m.lattice, m.slots);
     if (m.particles.owned == 0)
         throw InputError(sc.flaws.empty() ? SourcePlace{sc.source, 1, 1} : sc.flaws.front().place,
@@ -28,12 +33,16 @@ template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario& sc) {
     // Walls: fixed-pressure edges get antisymmetric ghosts, the rest symmetric (no flow).
     WallConditions<Dim> walls;
     for (std::size_t k = 0; k < sc.hydraulics.boundaries.size(); ++k) {
-        const auto& b = sc.hydraulics.boundaries[k];
-        if (!b.is_edge) continue;
-        auto& slot = walls.head[edge_axis(b.edge, Dim)][edge_is_high(b.edge) ? 1 : 0];
+        const auto &b = sc.hydraulics.boundaries[k];
+        if (!b.is_edge)
+            continue;
+        auto &slot = walls.head[edge_axis(b.edge, Dim)][edge_is_high(b.edge) ? 1 : 0];
         if (slot)
-            throw InputError(b.place, fmt::format("hydraulics.boundaries.{}: edge '{}' is already held by an earlier entry",
-                                                  k, edge_name(b.edge)));
+            throw InputError(
+                b.place,
+                fmt::format(
+                    "hydraulics.boundaries.{}: edge '{}' is already held by an earlier entry", k,
+                    edge_name(b.edge)));
         slot = b.pressure / water_unit_weight;
     }
     const double radius = sc.horizon * sc.spacing;
@@ -48,51 +57,63 @@ template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario& sc) {
     const PermeabilityLaw law{sc.hydraulics.permeability, damaged_permeability(sc.hydraulics),
                               sc.hydraulics.c1, sc.hydraulics.c2};
     std::vector<double> kappa(m.particles.owned);
-    for (Index i = 0; i < m.particles.owned; ++i) kappa[i] = law(m.damage[i]);
+    for (Index i = 0; i < m.particles.owned; ++i)
+        kappa[i] = law(m.damage[i]);
     m.seepage->set_permeability(kappa);
     m.seepage->set_storage(std::vector<double>(m.particles.owned, sc.hydraulics.specific_storage));
 
     m.initial_head.assign(m.particles.size(), sc.hydraulics.initial_pressure / water_unit_weight);
     // Reservoirs: boundary boxes first, then water-filled slots (a slot wins where they overlap).
     for (std::size_t b = 0; b < sc.hydraulics.boundaries.size(); ++b) {
-        const auto& pb = sc.hydraulics.boundaries[b];
-        if (pb.is_edge) continue;
+        const auto &pb = sc.hydraulics.boundaries[b];
+        if (pb.is_edge)
+            continue;
         Box<Dim> region;
-        for (int d = 0; d < Dim; ++d) region.lo[d] = pb.box_lo[d], region.hi[d] = pb.box_hi[d];
+        for (int d = 0; d < Dim; ++d)
+            region.lo[d] = pb.box_lo[d], region.hi[d] = pb.box_hi[d];
         Index held = 0;
         for (Index i = 0; i < m.particles.owned; ++i) {
-            if (!region.contains(m.particles.position[i], 1e-12 * sc.spacing)) continue;
+            if (!region.contains(m.particles.position[i], 1e-12 * sc.spacing))
+                continue;
             m.seepage->hold(i, pb.pressure / water_unit_weight);
             m.initial_head[i] = pb.pressure / water_unit_weight;
             ++held;
         }
         if (held == 0)
-            throw InputError(pb.place, fmt::format("hydraulics.boundaries.{}: the box holds no particle centre "
-                                                   "(particles sit at lo + (i + 1/2) x spacing)", b));
+            throw InputError(
+                pb.place, fmt::format("hydraulics.boundaries.{}: the box holds no particle centre "
+                                      "(particles sit at lo + (i + 1/2) x spacing)",
+                                      b));
     }
     for (std::size_t f = 0; f < m.slots.size(); ++f) {
-        const auto& s = m.slots[f];
-        if (!s.has_water) continue;
+        const auto &s = m.slots[f];
+        if (!s.has_water)
+            continue;
         Index held = 0;
         for (Index i = 0; i < m.particles.owned; ++i) {
-            if (!s.contains(m.particles.position[i])) continue;
+            if (!s.contains(m.particles.position[i]))
+                continue;
             m.seepage->hold(i, s.head);
             m.initial_head[i] = s.head;
             ++held;
         }
         if (held == 0)
-            throw InputError(sc.flaws[f].place, fmt::format("flaws.{}: a water-filled flaw must contain particles; "
-                                                            "make it at least one spacing wide", f));
+            throw InputError(sc.flaws[f].place,
+                             fmt::format("flaws.{}: a water-filled flaw must contain particles; "
+                                         "make it at least one spacing wide",
+                                         f));
     }
-    for (auto h : m.seepage->fixed()) m.reservoirs += h;
+    for (auto h : m.seepage->fixed())
+        m.reservoirs += h;
     return owner;
 }
 
-template <int Dim> std::size_t model_bytes(const Model<Dim>& m, bool implicit) {
+template <int Dim> std::size_t model_bytes(const Model<Dim> &m, bool implicit) {
     const auto n = static_cast<std::size_t>(m.particles.size());
     const auto links = static_cast<std::size_t>(m.links.size());
     std::size_t per_particle = sizeof(Vec<Dim>) * 2 + sizeof(double) * 6 + sizeof(GhostImage) / 2;
-    std::size_t per_link = sizeof(std::int32_t) + sizeof(LinkIndex) + 2 * sizeof(Vec<Dim>) + 3 * sizeof(double);
+    std::size_t per_link =
+        sizeof(std::int32_t) + sizeof(LinkIndex) + 2 * sizeof(Vec<Dim>) + 3 * sizeof(double);
     std::size_t bytes = n * per_particle + links * per_link;
     if (implicit) {
         // Two-pass stencil: neighbours of neighbours (about 4x the links); plus the ILU factors.
@@ -102,9 +123,9 @@ template <int Dim> std::size_t model_bytes(const Model<Dim>& m, bool implicit) {
     return bytes;
 }
 
-template std::unique_ptr<Model<2>> build_model(const Scenario&);
-template std::unique_ptr<Model<3>> build_model(const Scenario&);
-template std::size_t model_bytes(const Model<2>&, bool);
-template std::size_t model_bytes(const Model<3>&, bool);
+template std::unique_ptr<Model<2>> build_model(const Scenario &);
+template std::unique_ptr<Model<3>> build_model(const Scenario &);
+template std::size_t model_bytes(const Model<2> &, bool);
+template std::size_t model_bytes(const Model<3> &, bool);
 
 } // namespace ehm

@@ -15,121 +15,153 @@ namespace ehm {
 namespace fs = std::filesystem;
 
 std::string human_time(double s) {
-    if (s == 0) return "0 s";
-    if (s >= 86400.0 * 0.1) return fmt::format("{:.4g} d", s / 86400.0);
-    if (s >= 3600.0) return fmt::format("{:.4g} h", s / 3600.0);
-    if (s >= 1.0) return fmt::format("{:.4g} s", s);
-    if (s >= 1e-3) return fmt::format("{:.4g} ms", s * 1e3);
+    if (s == 0)
+        return "0 s";
+    if (s >= 86400.0 * 0.1)
+        return fmt::format("{:.4g} d", s / 86400.0);
+    if (s >= 3600.0)
+        return fmt::format("{:.4g} h", s / 3600.0);
+    if (s >= 1.0)
+        return fmt::format("{:.4g} s", s);
+    if (s >= 1e-3)
+        return fmt::format("{:.4g} ms", s * 1e3);
     return fmt::format("{:.4g} us", s * 1e6);
 }
 
 template <int Dim>
-OutputWriter<Dim>::OutputWriter(const Scenario& sc, const Model<Dim>& model, fs::path folder)
+OutputWriter<Dim>::OutputWriter(const Scenario &sc, const Model<Dim> &model, fs::path folder)
     : sc_(sc), model_(model), folder_(std::move(folder)), frames_(folder_ / "fields.pvd") {
-    for (const auto& line : sc.output.lines)
+    for (const auto &line : sc.output.lines)
         samplers_.emplace_back(line, model.particles, sc.horizon * sc.spacing);
 }
 
 template <int Dim> void OutputWriter<Dim>::start() {
     std::error_code ec;
-    for (const char* sub : {"", "fields", "images", "lines"}) {
+    for (const char *sub : {"", "fields", "images", "lines"}) {
         fs::create_directories(folder_ / sub, ec);
-        if (ec) throw RunError(fmt::format("cannot create {}: {}", (folder_ / sub).string(), ec.message()));
+        if (ec)
+            throw RunError(
+                fmt::format("cannot create {}: {}", (folder_ / sub).string(), ec.message()));
     }
     std::ostringstream toml_text;
-    toml_text << "# Every value of " << sc_.source << " after defaults and --set overrides, in SI units.\n"
+    toml_text << "# Every value of " << sc_.source
+              << " after defaults and --set overrides, in SI units.\n"
               << sc_.resolved << "\n";
     io::write_file_atomic(folder_ / "scenario.resolved.toml", toml_text.str());
-    history_.emplace(folder_ / "history.csv",
-                     "step,time_s,stored_water_m3,mean_pressure_Pa,max_pressure_Pa,max_darcy_speed_m_per_s");
-    for (const auto& line : sc_.output.lines) {
+    history_.emplace(
+        folder_ / "history.csv",
+        "step,time_s,stored_water_m3,mean_pressure_Pa,max_pressure_Pa,max_darcy_speed_m_per_s");
+    for (const auto &line : sc_.output.lines) {
         std::string header = "time_s,distance_m,x_m,y_m";
-        if (Dim == 3) header += ",z_m";
+        if (Dim == 3)
+            header += ",z_m";
         header += ",pressure_Pa,head_m,darcy_x_m_per_s,darcy_y_m_per_s";
-        if (Dim == 3) header += ",darcy_z_m_per_s";
-        lines_.emplace_back(folder_ / "lines" / (line.name + ".csv"), header + ",damage,permeability_m_per_s");
+        if (Dim == 3)
+            header += ",darcy_z_m_per_s";
+        lines_.emplace_back(folder_ / "lines" / (line.name + ".csv"),
+                            header + ",damage,permeability_m_per_s");
     }
 }
 
-template <int Dim> void OutputWriter<Dim>::frame(SeepageRun<Dim>& run) {
+template <int Dim> void OutputWriter<Dim>::frame(SeepageRun<Dim> &run) {
     const auto file = fmt::format("fields/frame_{:06d}.vtu", run.steps());
     write_vtu(run, file);
     frames_.add(run.time(), file);
-    if (sc_.output.images) write_images(run);
+    if (sc_.output.images)
+        write_images(run);
     write_lines(run);
     write_history(run);
 }
 
-template <int Dim> void OutputWriter<Dim>::write_vtu(SeepageRun<Dim>& run, const std::string& file) {
-    const auto& p = model_.particles;
+template <int Dim>
+void OutputWriter<Dim>::write_vtu(SeepageRun<Dim> &run, const std::string &file) {
+    const auto &p = model_.particles;
     const auto n = static_cast<std::size_t>(p.owned);
     const auto points = vtu_points<Dim>(p.position, p.owned);
     const auto head = run.head();
     const auto darcy = run.darcy();
     std::vector<io::PointArray> arrays;
-    auto scalar = [&](std::string name, auto&& value) {
+    auto scalar = [&](std::string name, auto &&value) {
         io::PointArray a{std::move(name), 1, std::vector<double>(n)};
-        for (std::size_t i = 0; i < n; ++i) a.values[i] = value(i);
+        for (std::size_t i = 0; i < n; ++i)
+            a.values[i] = value(i);
         arrays.push_back(std::move(a));
     };
-    for (const auto& f : sc_.output.fields) {
-        if (f == "pressure") scalar("pressure_Pa", [&](std::size_t i) { return water_unit_weight * head[i]; });
-        if (f == "head") scalar("head_m", [&](std::size_t i) { return head[i]; });
-        if (f == "damage") scalar("damage", [&](std::size_t i) { return model_.damage[i]; });
+    for (const auto &f : sc_.output.fields) {
+        if (f == "pressure")
+            scalar("pressure_Pa", [&](std::size_t i) { return water_unit_weight * head[i]; });
+        if (f == "head")
+            scalar("head_m", [&](std::size_t i) { return head[i]; });
+        if (f == "damage")
+            scalar("damage", [&](std::size_t i) { return model_.damage[i]; });
         if (f == "permeability")
-            scalar("permeability_m_per_s", [&](std::size_t i) { return model_.seepage->permeability()[i]; });
+            scalar("permeability_m_per_s",
+                   [&](std::size_t i) { return model_.seepage->permeability()[i]; });
         if (f == "darcy_velocity") {
             io::PointArray a{"darcy_velocity_m_per_s", 3, std::vector<double>(3 * n, 0.0)};
             for (std::size_t i = 0; i < n; ++i)
-                for (int d = 0; d < Dim; ++d) a.values[3 * i + d] = darcy[i][d];
+                for (int d = 0; d < Dim; ++d)
+                    a.values[3 * i + d] = darcy[i][d];
             arrays.push_back(std::move(a));
         }
     }
-    scalar("reservoir", [&](std::size_t i) { return static_cast<double>(model_.seepage->fixed()[i]); });
+    scalar("reservoir",
+           [&](std::size_t i) { return static_cast<double>(model_.seepage->fixed()[i]); });
     io::write_vtu(folder_ / file, points, arrays);
 }
 
-template <int Dim> void OutputWriter<Dim>::write_images(SeepageRun<Dim>& run) {
+template <int Dim> void OutputWriter<Dim>::write_images(SeepageRun<Dim> &run) {
     const int up = Dim == 3 ? 2 : 1;
     const auto head = run.head();
     const auto darcy = run.darcy();
-    auto draw = [&](const std::string& name, const std::string& title, double unit_scale,
-                    const std::function<double(Index)>& value) {
-        write_field_image(folder_ / "images" / fmt::format("{}_{:06d}.png", name, run.steps()), model_.lattice,
-                          model_.particles, fmt::format("{}, t = {}", title, human_time(run.time())), unit_scale, value);
+    auto draw = [&](const std::string &name, const std::string &title, double unit_scale,
+                    const std::function<double(Index)> &value) {
+        write_field_image(folder_ / "images" / fmt::format("{}_{:06d}.png", name, run.steps()),
+                          model_.lattice, model_.particles,
+                          fmt::format("{}, t = {}", title, human_time(run.time())), unit_scale,
+                          value);
     };
-    for (const auto& f : sc_.output.fields) {
-        if (f == "pressure") draw("pressure", "pore pressure (MPa)", 1e-6, [&](Index i) { return water_unit_weight * head[i]; });
-        if (f == "head") draw("head", "head (m)", 1.0, [&](Index i) { return head[i]; });
-        if (f == "damage") draw("damage", "damage D", 1.0, [&](Index i) { return model_.damage[i]; });
+    for (const auto &f : sc_.output.fields) {
+        if (f == "pressure")
+            draw("pressure", "pore pressure (MPa)", 1e-6,
+                 [&](Index i) { return water_unit_weight * head[i]; });
+        if (f == "head")
+            draw("head", "head (m)", 1.0, [&](Index i) { return head[i]; });
+        if (f == "damage")
+            draw("damage", "damage D", 1.0, [&](Index i) { return model_.damage[i]; });
         if (f == "permeability")
-            draw("permeability", "permeability (m/s)", 1.0, [&](Index i) { return model_.seepage->permeability()[i]; });
+            draw("permeability", "permeability (m/s)", 1.0,
+                 [&](Index i) { return model_.seepage->permeability()[i]; });
         if (f == "darcy_velocity") {
             draw("darcy_speed", "Darcy speed (m/s)", 1.0, [&](Index i) { return darcy[i].norm(); });
-            draw("darcy_vertical", "vertical Darcy velocity (m/s)", 1.0, [&](Index i) { return darcy[i][up]; });
+            draw("darcy_vertical", "vertical Darcy velocity (m/s)", 1.0,
+                 [&](Index i) { return darcy[i][up]; });
         }
     }
 }
 
-template <int Dim> void OutputWriter<Dim>::write_lines(SeepageRun<Dim>& run) {
-    if (samplers_.empty()) return;
-    const auto& p = model_.particles;
+template <int Dim> void OutputWriter<Dim>::write_lines(SeepageRun<Dim> &run) {
+    if (samplers_.empty())
+        return;
+    const auto &p = model_.particles;
     const auto head = run.head();
     const auto darcy = run.darcy();
     std::vector<double> damage(p.size()), kappa(model_.seepage->permeability());
     std::copy(model_.damage.begin(), model_.damage.end(), damage.begin());
     update_ghost_scalars(p, std::span<double>(damage));
     for (std::size_t k = 0; k < samplers_.size(); ++k) {
-        const auto& s = samplers_[k];
+        const auto &s = samplers_[k];
         std::string rows;
         for (int q = 0; q < s.points(); ++q) {
             const auto x = s.point(q);
             const double h = s.sample(q, std::span<const double>(head));
             const Vec<Dim> v = s.sample(q, darcy);
             rows += fmt::format("{:.9g},{:.9g}", run.time(), s.distance(q));
-            for (int d = 0; d < Dim; ++d) rows += fmt::format(",{:.9g}", x[d]);
+            for (int d = 0; d < Dim; ++d)
+                rows += fmt::format(",{:.9g}", x[d]);
             rows += fmt::format(",{:.9g},{:.9g}", water_unit_weight * h, h);
-            for (int d = 0; d < Dim; ++d) rows += fmt::format(",{:.9g}", v[d]);
+            for (int d = 0; d < Dim; ++d)
+                rows += fmt::format(",{:.9g}", v[d]);
             rows += fmt::format(",{:.6g},{:.6g}\n", s.sample(q, std::span<const double>(damage)),
                                 s.sample(q, std::span<const double>(kappa)));
         }
@@ -137,7 +169,7 @@ template <int Dim> void OutputWriter<Dim>::write_lines(SeepageRun<Dim>& run) {
     }
 }
 
-template <int Dim> void OutputWriter<Dim>::write_history(SeepageRun<Dim>& run) {
+template <int Dim> void OutputWriter<Dim>::write_history(SeepageRun<Dim> &run) {
     const auto head = run.head();
     const auto darcy = run.darcy();
     const Index n = model_.particles.owned;
@@ -147,11 +179,12 @@ template <int Dim> void OutputWriter<Dim>::write_history(SeepageRun<Dim>& run) {
         max_p = std::max(max_p, head[i]);
         max_v = std::max(max_v, darcy[i].norm());
     }
-    history_->append(fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", run.steps(), run.time(), run.stored_water(),
-                                 water_unit_weight * sum / static_cast<double>(n), water_unit_weight * max_p, max_v));
+    history_->append(fmt::format(
+        "{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", run.steps(), run.time(), run.stored_water(),
+        water_unit_weight * sum / static_cast<double>(n), water_unit_weight * max_p, max_v));
 }
 
-template <int Dim> void OutputWriter<Dim>::finish(const nlohmann::json& summary) {
+template <int Dim> void OutputWriter<Dim>::finish(const nlohmann::json &summary) {
     io::write_file_atomic(folder_ / "summary.json", summary.dump(2) + "\n");
 }
 

@@ -6,7 +6,7 @@
 namespace ehm {
 
 template <int Dim>
-SeepageRun<Dim>::SeepageRun(const Scenario& sc, Model<Dim>& model)
+SeepageRun<Dim>::SeepageRun(const Scenario &sc, Model<Dim> &model)
     : sc_(sc), model_(model), head_(model.initial_head), rate_(model.particles.owned, 0.0),
       darcy_(model.particles.size(), Vec<Dim>::Zero()) {
     const auto integration = sc.seepage.integration;
@@ -14,12 +14,13 @@ SeepageRun<Dim>::SeepageRun(const Scenario& sc, Model<Dim>& model)
         stable_ = explicit_stable_step(*model.seepage);
         if (sc.seepage.dt) {
             if (*sc.seepage.dt > stable_.dt)
-                throw InputError(sc.seepage.dt_place,
-                                 fmt::format("key 'seepage.dt': {:.4g} s is above the stable step of explicit "
-                                             "integration, {:.4g} s (scheme \"{}\"); use a smaller dt, leave it "
-                                             "out, or use integration = \"implicit\"",
-                                             *sc.seepage.dt, stable_.dt,
-                                             sc.seepage.scheme == SeepageScheme::Paper ? "paper" : "brookshaw"));
+                throw InputError(
+                    sc.seepage.dt_place,
+                    fmt::format("key 'seepage.dt': {:.4g} s is above the stable step of explicit "
+                                "integration, {:.4g} s (scheme \"{}\"); use a smaller dt, leave it "
+                                "out, or use integration = \"implicit\"",
+                                *sc.seepage.dt, stable_.dt,
+                                sc.seepage.scheme == SeepageScheme::Paper ? "paper" : "brookshaw"));
             dt_ = *sc.seepage.dt;
         } else {
             dt_ = 0.9 * stable_.dt;
@@ -35,19 +36,22 @@ SeepageRun<Dim>::SeepageRun(const Scenario& sc, Model<Dim>& model)
 template <int Dim> double SeepageRun<Dim>::step(double limit) {
     double dt = std::min(dt_, limit - time_);
     // Do not leave a sliver of a step before the limit.
-    if (limit - time_ - dt < 1e-9 * dt_) dt = limit - time_;
+    if (limit - time_ - dt < 1e-9 * dt_)
+        dt = limit - time_;
     if (implicit_) {
         const auto report = implicit_->step(head_, dt);
         linear_iterations_ += report.iterations;
         if (dt >= 0.999 * dt_) {
             dt_ *= sc_.seepage.dt_growth;
-            if (sc_.seepage.dt_max) dt_ = std::min(dt_, *sc_.seepage.dt_max);
+            if (sc_.seepage.dt_max)
+                dt_ = std::min(dt_, *sc_.seepage.dt_max);
         }
     } else {
         model_.seepage->head_rate(head_, darcy_, rate_);
         const Index n = model_.particles.owned;
 #pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) head_[i] += dt * rate_[i];
+        for (Index i = 0; i < n; ++i)
+            head_[i] += dt * rate_[i];
     }
     darcy_fresh_ = false;
     dt_min_used_ = steps_ == 0 ? dt : std::min(dt_min_used_, dt);
@@ -64,16 +68,18 @@ template <int Dim> void SeepageRun<Dim>::solve_steady() {
 }
 
 template <int Dim> std::span<const Vec<Dim>> SeepageRun<Dim>::darcy() {
-    if (!darcy_fresh_) model_.seepage->darcy_velocity(head_, darcy_);
+    if (!darcy_fresh_)
+        model_.seepage->darcy_velocity(head_, darcy_);
     darcy_fresh_ = true;
     return darcy_;
 }
 
 template <int Dim> double SeepageRun<Dim>::stored_water() const {
-    const auto& p = model_.particles;
-    const auto& s = model_.seepage->storage();
+    const auto &p = model_.particles;
+    const auto &s = model_.seepage->storage();
     double total = 0.0; // serial: the same sum for any thread count
-    for (Index i = 0; i < p.owned; ++i) total += s[i] * p.volume[i] * (head_[i] - model_.initial_head[i]);
+    for (Index i = 0; i < p.owned; ++i)
+        total += s[i] * p.volume[i] * (head_[i] - model_.initial_head[i]);
     return total;
 }
 

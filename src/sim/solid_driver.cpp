@@ -19,53 +19,64 @@ namespace ehm {
 namespace {
 
 // The full 3 x 3 Cauchy stress: in 2D plane strain sigma_zz = lambda tr(e), plane stress 0.
-template <int Dim> Eigen::Matrix3d full_stress(const Mat<Dim>& sigma, const Mat<Dim>& f, const Scenario& sc,
-                                               const LinearElastic& law) {
+template <int Dim>
+Eigen::Matrix3d full_stress(const Mat<Dim> &sigma, const Mat<Dim> &f, const Scenario &sc,
+                            const LinearElastic &law) {
     Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
     s.topLeftCorner<Dim, Dim>() = sigma;
-    if (Dim == 2 && !sc.mechanics.plane_stress && f.determinant() > 0) s(2, 2) = law.lambda * almansi<Dim>(f).trace();
+    if (Dim == 2 && !sc.mechanics.plane_stress && f.determinant() > 0)
+        s(2, 2) = law.lambda * almansi<Dim>(f).trace();
     return s;
 }
 
-double von_mises(const Eigen::Matrix3d& s) {
+double von_mises(const Eigen::Matrix3d &s) {
     const Eigen::Matrix3d dev = s - s.trace() / 3.0 * Eigen::Matrix3d::Identity();
     return std::sqrt(1.5 * dev.cwiseProduct(dev).sum());
 }
 
 template <int Dim> struct Gauges {
     std::vector<Index> top, bottom;
-    double width = 1.0;      // sample width (2D, per unit thickness) or cross-section area (3D)
+    double width = 1.0; // sample width (2D, per unit thickness) or cross-section area (3D)
     double separation0 = 0.0;
 };
 
-template <int Dim> double mean_up(const SolidSetup<Dim>& s, const std::vector<Index>& set) {
+template <int Dim> double mean_up(const SolidSetup<Dim> &s, const std::vector<Index> &set) {
     double sum = 0.0;
-    for (Index i : set) sum += s.solid->position()[i][SolidSetup<Dim>::up()];
+    for (Index i : set)
+        sum += s.solid->position()[i][SolidSetup<Dim>::up()];
     return set.empty() ? 0.0 : sum / static_cast<double>(set.size());
 }
 
 // The first step at or after time t.
-long step_for(double dt, double t) { return static_cast<long>(std::ceil(t / dt - 1e-9)); }
+long step_for(double dt, double t) {
+    return static_cast<long>(std::ceil(t / dt - 1e-9));
+}
 
 // The step to use: mechanics.dt if given (refused above the stable step), else half of it.
-template <int Dim> std::pair<double, double> mechanical_step(const Scenario& sc, const SolidModel<Dim>& solid) {
+template <int Dim>
+std::pair<double, double> mechanical_step(const Scenario &sc, const SolidModel<Dim> &solid) {
     const double stable = solid.stable_step();
     if (sc.mechanics.dt && *sc.mechanics.dt > stable)
-        throw InputError(sc.mechanics.dt_place,
-                         fmt::format("key 'mechanics.dt': {:.4g} s is above the stable step {:.4g} s", *sc.mechanics.dt, stable));
+        throw InputError(
+            sc.mechanics.dt_place,
+            fmt::format("key 'mechanics.dt': {:.4g} s is above the stable step {:.4g} s",
+                        *sc.mechanics.dt, stable));
     return {sc.mechanics.dt.value_or(0.5 * stable), stable};
 }
 
 } // namespace
 
-CurveSummary summarise_curve(const std::vector<double>& strain, const std::vector<double>& stress) {
+CurveSummary summarise_curve(const std::vector<double> &strain, const std::vector<double> &stress) {
     CurveSummary c;
     for (std::size_t k = 0; k < stress.size(); ++k)
-        if (stress[k] > c.peak_stress) c.peak_stress = stress[k], c.peak_strain = strain[k];
+        if (stress[k] > c.peak_stress)
+            c.peak_stress = stress[k], c.peak_strain = strain[k];
     double n = 0, mx = 0, my = 0;
     for (std::size_t k = 0; k < stress.size(); ++k)
-        if (stress[k] >= 0.1 * c.peak_stress && stress[k] <= 0.5 * c.peak_stress) ++n, mx += strain[k], my += stress[k];
-    if (n < 2) return c;
+        if (stress[k] >= 0.1 * c.peak_stress && stress[k] <= 0.5 * c.peak_stress)
+            ++n, mx += strain[k], my += stress[k];
+    if (n < 2)
+        return c;
     mx /= n, my /= n;
     double sxy = 0, sxx = 0;
     for (std::size_t k = 0; k < stress.size(); ++k)
@@ -75,123 +86,168 @@ CurveSummary summarise_curve(const std::vector<double>& strain, const std::vecto
     return c;
 }
 
-template <int Dim> nlohmann::json run_solid(const Scenario& sc, const RunOptions& opt) {
+template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions &opt) {
     constexpr int up = SolidSetup<Dim>::up();
     auto setup = build_solid<Dim>(sc);
-    auto& s = *setup;
-    auto& solid = *s.solid;
+    auto &s = *setup;
+    auto &solid = *s.solid;
     const auto [dt, stable] = mechanical_step(sc, solid);
     const long steps = sc.steps ? *sc.steps : step_for(dt, *sc.end_time);
     std::vector<long> output_steps;
-    for (double t : sc.output.times) output_steps.push_back(step_for(dt, t));
+    for (double t : sc.output.times)
+        output_steps.push_back(step_for(dt, t));
     long every = sc.output.every_steps.value_or(0);
-    if (sc.output.every_time) every = std::max<long>(1, static_cast<long>(std::llround(*sc.output.every_time / dt)));
-    for (const auto& w : s.warnings)
-        if (!opt.quiet) fmt::print(stderr, "warning: {}\n", w);
+    if (sc.output.every_time)
+        every = std::max<long>(1, static_cast<long>(std::llround(*sc.output.every_time / dt)));
+    for (const auto &w : s.warnings)
+        if (!opt.quiet)
+            fmt::print(stderr, "warning: {}\n", w);
 
     // Output folder, only now that the input is known to be good.
     namespace fs = std::filesystem;
     std::error_code ec;
-    for (const char* sub : {"", "fields", "images", "probes"}) {
+    for (const char *sub : {"", "fields", "images", "probes"}) {
         fs::create_directories(opt.out / sub, ec);
-        if (ec) throw RunError(fmt::format("cannot create {}: {}", (opt.out / sub).string(), ec.message()));
+        if (ec)
+            throw RunError(
+                fmt::format("cannot create {}: {}", (opt.out / sub).string(), ec.message()));
     }
     std::ostringstream resolved;
-    resolved << "# Every value of " << sc.source << " after defaults and --set overrides, in SI units.\n" << sc.resolved << "\n";
+    resolved << "# Every value of " << sc.source
+             << " after defaults and --set overrides, in SI units.\n"
+             << sc.resolved << "\n";
     io::write_file_atomic(opt.out / "scenario.resolved.toml", resolved.str());
 
     Gauges<Dim> g;
     for (Index i = 0; i < s.particles.owned; ++i) {
-        if (s.kind[i] == SolidKind::TopPlaten) g.top.push_back(i);
-        if (s.kind[i] == SolidKind::BottomPlaten) g.bottom.push_back(i);
+        if (s.kind[i] == SolidKind::TopPlaten)
+            g.top.push_back(i);
+        if (s.kind[i] == SolidKind::BottomPlaten)
+            g.bottom.push_back(i);
     }
     g.width = 1.0;
     for (int d = 0; d < Dim; ++d)
-        if (d != up) g.width *= s.sample.size()[d];
+        if (d != up)
+            g.width *= s.sample.size()[d];
     g.separation0 = mean_up(s, g.top) - mean_up(s, g.bottom);
     const double height = s.sample.size()[up];
 
-    CsvLog history(opt.out / "history.csv", "step,time_s,strain,stress_Pa,kinetic_energy_J,strain_energy_J,external_work_J");
+    CsvLog history(opt.out / "history.csv",
+                   "step,time_s,strain,stress_Pa,kinetic_energy_J,strain_energy_J,external_work_J");
     FrameList frames(opt.out / "fields.pvd");
     std::vector<LineSampler<Dim>> probes;
     std::vector<CsvLog> probe_logs;
-    for (const auto& pr : sc.output.probes) {
+    for (const auto &pr : sc.output.probes) {
         LineSpec at{pr.name, pr.at, pr.at, 1};
         probes.emplace_back(at, s.particles, sc.horizon * sc.spacing);
-        probe_logs.emplace_back(opt.out / "probes" / (pr.name + ".csv"),
-                                Dim == 2 ? "time_s,sxx_Pa,syy_Pa,sxy_Pa,szz_Pa,s1_Pa,s2_Pa,s3_Pa"
-                                         : "time_s,sxx_Pa,syy_Pa,szz_Pa,sxy_Pa,syz_Pa,sxz_Pa,s1_Pa,s2_Pa,s3_Pa");
+        probe_logs.emplace_back(
+            opt.out / "probes" / (pr.name + ".csv"),
+            Dim == 2 ? "time_s,sxx_Pa,syy_Pa,sxy_Pa,szz_Pa,s1_Pa,s2_Pa,s3_Pa"
+                     : "time_s,sxx_Pa,syy_Pa,szz_Pa,sxy_Pa,syz_Pa,sxz_Pa,s1_Pa,s2_Pa,s3_Pa");
     }
     std::vector<double> curve_strain, curve_stress;
     double external_work = 0.0;
-    const auto& law = solid.parameters().law;
+    const auto &law = solid.parameters().law;
     const Index n = s.particles.owned;
 
     auto nominal = [&] {
         double top = 0.0, bottom = 0.0;
-        for (Index i : g.top) top += s.particles.volume[i] * solid.force()[i][up];
-        for (Index i : g.bottom) bottom += s.particles.volume[i] * solid.force()[i][up];
-        const double stress = g.top.empty() ? 0.0 : 0.5 * (top - bottom) / g.width; // compression positive
-        const double strain = g.top.empty() ? 0.0 : (g.separation0 - (mean_up(s, g.top) - mean_up(s, g.bottom))) / height;
+        for (Index i : g.top)
+            top += s.particles.volume[i] * solid.force()[i][up];
+        for (Index i : g.bottom)
+            bottom += s.particles.volume[i] * solid.force()[i][up];
+        const double stress =
+            g.top.empty() ? 0.0 : 0.5 * (top - bottom) / g.width; // compression positive
+        const double strain =
+            g.top.empty() ? 0.0
+                          : (g.separation0 - (mean_up(s, g.top) - mean_up(s, g.bottom))) / height;
         return std::pair{strain, stress};
     };
     auto write_frame = [&](long step) {
         const double time = step * dt;
         std::vector<Eigen::Matrix3d> sig(n);
-        for (Index i = 0; i < n; ++i) sig[i] = full_stress<Dim>(solid.cauchy()[i], solid.deformation()[i], sc, law);
+        for (Index i = 0; i < n; ++i)
+            sig[i] = full_stress<Dim>(solid.cauchy()[i], solid.deformation()[i], sc, law);
         std::vector<io::PointArray> arrays;
-        auto vector_array = [&](const std::string& name, auto&& value) {
+        auto vector_array = [&](const std::string &name, auto &&value) {
             io::PointArray a{name, 3, std::vector<double>(3 * n, 0.0)};
             for (Index i = 0; i < n; ++i) {
                 const Vec<Dim> v = value(i);
-                for (int d = 0; d < Dim; ++d) a.values[3 * i + d] = v[d];
+                for (int d = 0; d < Dim; ++d)
+                    a.values[3 * i + d] = v[d];
             }
             arrays.push_back(std::move(a));
         };
-        auto tensor_array = [&](const std::string& name, auto&& value) {
+        auto tensor_array = [&](const std::string &name, auto &&value) {
             io::PointArray a{name, 9, std::vector<double>(9 * n, 0.0)};
             for (Index i = 0; i < n; ++i) {
                 const Eigen::Matrix3d m = value(i);
                 for (int r = 0; r < 3; ++r)
-                    for (int c = 0; c < 3; ++c) a.values[9 * i + 3 * r + c] = m(r, c);
+                    for (int c = 0; c < 3; ++c)
+                        a.values[9 * i + 3 * r + c] = m(r, c);
             }
             arrays.push_back(std::move(a));
         };
-        auto scalar_array = [&](const std::string& name, auto&& value) {
+        auto scalar_array = [&](const std::string &name, auto &&value) {
             io::PointArray a{name, 1, std::vector<double>(n)};
-            for (Index i = 0; i < n; ++i) a.values[i] = value(i);
+            for (Index i = 0; i < n; ++i)
+                a.values[i] = value(i);
             arrays.push_back(std::move(a));
         };
-        auto max_principal = [&](Index i) { return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(sig[i], Eigen::EigenvaluesOnly).eigenvalues()[2]; };
-        for (const auto& f : sc.output.fields) {
-            if (f == "displacement") vector_array("displacement_m", [&](Index i) { return Vec<Dim>(solid.position()[i] - s.particles.position[i]); });
-            if (f == "velocity") vector_array("velocity_m_per_s", [&](Index i) { return Vec<Dim>(solid.velocity()[i]); });
-            if (f == "stress") tensor_array("stress_Pa", [&](Index i) { return sig[i]; });
+        auto max_principal = [&](Index i) {
+            return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(sig[i], Eigen::EigenvaluesOnly)
+                .eigenvalues()[2];
+        };
+        for (const auto &f : sc.output.fields) {
+            if (f == "displacement")
+                vector_array("displacement_m", [&](Index i) {
+                    return Vec<Dim>(solid.position()[i] - s.particles.position[i]);
+                });
+            if (f == "velocity")
+                vector_array("velocity_m_per_s",
+                             [&](Index i) { return Vec<Dim>(solid.velocity()[i]); });
+            if (f == "stress")
+                tensor_array("stress_Pa", [&](Index i) { return sig[i]; });
             if (f == "strain")
                 tensor_array("almansi_strain", [&](Index i) {
                     Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-                    if (solid.deformation()[i].determinant() > 0) m.topLeftCorner<Dim, Dim>() = almansi<Dim>(solid.deformation()[i]);
+                    if (solid.deformation()[i].determinant() > 0)
+                        m.topLeftCorner<Dim, Dim>() = almansi<Dim>(solid.deformation()[i]);
                     return m;
                 });
-            if (f == "max_principal_stress") scalar_array("max_principal_stress_Pa", max_principal);
-            if (f == "von_mises") scalar_array("von_mises_stress_Pa", [&](Index i) { return von_mises(sig[i]); });
-            if (f == "damage") scalar_array("damage", [&](Index i) { return s.damage[i]; });
+            if (f == "max_principal_stress")
+                scalar_array("max_principal_stress_Pa", max_principal);
+            if (f == "von_mises")
+                scalar_array("von_mises_stress_Pa", [&](Index i) { return von_mises(sig[i]); });
+            if (f == "damage")
+                scalar_array("damage", [&](Index i) { return s.damage[i]; });
         }
         scalar_array("platen", [&](Index i) { return static_cast<double>(s.kind[i]); });
         const auto file = fmt::format("fields/frame_{:06d}.vtu", step);
-        io::write_vtu(opt.out / file, vtu_points<Dim>(std::span<const Vec<Dim>>(solid.position()), n), arrays);
+        io::write_vtu(opt.out / file,
+                      vtu_points<Dim>(std::span<const Vec<Dim>>(solid.position()), n), arrays);
         frames.add(time, file);
         if (sc.output.images) {
-            auto draw = [&](const std::string& name, const std::string& title, double scale, const std::function<double(Index)>& v) {
-                write_field_image(opt.out / "images" / fmt::format("{}_{:06d}.png", name, step), s.lattice, s.particles,
-                                  fmt::format("{}, step {}, t = {}", title, step, human_time(time)), scale, v);
+            auto draw = [&](const std::string &name, const std::string &title, double scale,
+                            const std::function<double(Index)> &v) {
+                write_field_image(opt.out / "images" / fmt::format("{}_{:06d}.png", name, step),
+                                  s.lattice, s.particles,
+                                  fmt::format("{}, step {}, t = {}", title, step, human_time(time)),
+                                  scale, v);
             };
-            for (const auto& f : sc.output.fields) {
-                if (f == "max_principal_stress") draw("max_principal_stress", "max principal stress (MPa)", 1e-6, max_principal);
-                if (f == "von_mises") draw("von_mises", "von Mises stress (MPa)", 1e-6, [&](Index i) { return von_mises(sig[i]); });
-                if (f == "stress") draw("stress_vertical", "vertical stress (MPa)", 1e-6, [&](Index i) { return sig[i](up, up); });
+            for (const auto &f : sc.output.fields) {
+                if (f == "max_principal_stress")
+                    draw("max_principal_stress", "max principal stress (MPa)", 1e-6, max_principal);
+                if (f == "von_mises")
+                    draw("von_mises", "von Mises stress (MPa)", 1e-6,
+                         [&](Index i) { return von_mises(sig[i]); });
+                if (f == "stress")
+                    draw("stress_vertical", "vertical stress (MPa)", 1e-6,
+                         [&](Index i) { return sig[i](up, up); });
                 if (f == "displacement")
-                    draw("displacement", "displacement (mm)", 1e3, [&](Index i) { return (solid.position()[i] - s.particles.position[i]).norm(); });
+                    draw("displacement", "displacement (mm)", 1e3, [&](Index i) {
+                        return (solid.position()[i] - s.particles.position[i]).norm();
+                    });
             }
         }
         for (std::size_t k = 0; k < probes.size(); ++k) {
@@ -199,22 +255,30 @@ template <int Dim> nlohmann::json run_solid(const Scenario& sc, const RunOptions
             for (int r = 0; r < 3; ++r)
                 for (int c = 0; c < 3; ++c) {
                     std::vector<double> comp(n);
-                    for (Index i = 0; i < n; ++i) comp[i] = sig[i](r, c);
+                    for (Index i = 0; i < n; ++i)
+                        comp[i] = sig[i](r, c);
                     m(r, c) = probes[k].sample(0, std::span<const double>(comp));
                 }
-            const auto ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m, Eigen::EigenvaluesOnly).eigenvalues();
-            probe_logs[k].append(Dim == 2 ? fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", time, m(0, 0), m(1, 1),
-                                                        m(0, 1), m(2, 2), ev[2], ev[1], ev[0])
-                                          : fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", time,
-                                                        m(0, 0), m(1, 1), m(2, 2), m(0, 1), m(1, 2), m(0, 2), ev[2], ev[1], ev[0]));
+            const auto ev =
+                Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m, Eigen::EigenvaluesOnly)
+                    .eigenvalues();
+            probe_logs[k].append(
+                Dim == 2
+                    ? fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", time,
+                                  m(0, 0), m(1, 1), m(0, 1), m(2, 2), ev[2], ev[1], ev[0])
+                    : fmt::format(
+                          "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
+                          time, m(0, 0), m(1, 1), m(2, 2), m(0, 1), m(1, 2), m(0, 2), ev[2], ev[1],
+                          ev[0]));
         }
     };
     auto log_history = [&](long step) {
         const auto [strain, stress] = nominal();
         curve_strain.push_back(strain);
         curve_stress.push_back(stress);
-        history.append(fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", step, step * dt, strain, stress,
-                                   solid.kinetic_energy(), solid.strain_energy(), external_work));
+        history.append(fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", step,
+                                   step * dt, strain, stress, solid.kinetic_energy(),
+                                   solid.strain_energy(), external_work));
     };
 
     solid.evaluate_forces();
@@ -230,7 +294,8 @@ template <int Dim> nlohmann::json run_solid(const Scenario& sc, const RunOptions
         solid.step(dt);
         external_work += 0.5 * dt * (before + solid.external_power());
         const bool at_time = next_time < output_steps.size() && step >= output_steps[next_time];
-        if (at_time) ++next_time;
+        if (at_time)
+            ++next_time;
         const bool frame = at_time || (every > 0 && step % every == 0) || step == steps;
         if (step % history_every == 0 || frame) {
             const auto t0 = std::chrono::steady_clock::now();
@@ -238,14 +303,19 @@ template <int Dim> nlohmann::json run_solid(const Scenario& sc, const RunOptions
                 if (!solid.position()[i].allFinite())
                     throw RunError(fmt::format("solid diverged: particle {} at step {}", i, step));
             log_history(step);
-            if (frame) write_frame(step);
-            output_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (frame)
+                write_frame(step);
+            output_seconds +=
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        progress.update(step, step * dt, double(step) / double(steps), elapsed > 0 ? double(n) * step / elapsed : 0.0);
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        progress.update(step, step * dt, double(step) / double(steps),
+                        elapsed > 0 ? double(n) * step / elapsed : 0.0);
     }
     progress.finish();
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double loop = wall - output_seconds;
     const auto curve = summarise_curve(curve_strain, curve_stress);
     if (sc.output.images && !g.top.empty()) {
@@ -277,8 +347,11 @@ template <int Dim> nlohmann::json run_solid(const Scenario& sc, const RunOptions
     j["time_loop_seconds"] = loop;
     j["particle_steps_per_second"] = loop > 0 ? double(n) * steps / loop : 0.0;
     j["threads"] = omp_get_max_threads();
-    j["mechanics"] = {{"dt_s", dt}, {"stable_dt_s", stable}, {"stable_dt_in_dx_over_cp", stable * cp / sc.spacing},
-                      {"plane", Dim == 3 ? "3d" : (sc.mechanics.plane_stress ? "stress" : "strain")}};
+    j["mechanics"] = {
+        {"dt_s", dt},
+        {"stable_dt_s", stable},
+        {"stable_dt_in_dx_over_cp", stable * cp / sc.spacing},
+        {"plane", Dim == 3 ? "3d" : (sc.mechanics.plane_stress ? "stress" : "strain")}};
     j["peak_stress_Pa"] = curve.peak_stress;
     j["peak_strain"] = curve.peak_strain;
     j["elastic_modulus_Pa"] = curve.modulus;
@@ -288,29 +361,34 @@ template <int Dim> nlohmann::json run_solid(const Scenario& sc, const RunOptions
     return j;
 }
 
-template <int Dim> std::string check_solid(const Scenario& sc) {
+template <int Dim> std::string check_solid(const Scenario &sc) {
     auto setup = build_solid<Dim>(sc);
     const auto [dt, stable] = mechanical_step(sc, *setup->solid);
-    const auto& law = setup->solid->parameters().law;
+    const auto &law = setup->solid->parameters().law;
     const double cp = std::sqrt(law.p_wave_modulus() / sc.material.density);
     std::string out = fmt::format("scenario '{}' ({}D, solid) is valid\n", sc.name, Dim);
-    for (const auto& w : setup->warnings) out += fmt::format("  warning: {}\n", w);
-    out += fmt::format("  particles          {} rock, {} platen\n", setup->rock_particles, setup->particles.owned - setup->rock_particles);
-    out += fmt::format("  links              {} ({:.1f} per particle), {} cut by flaws\n", setup->links.size(),
-                       double(setup->links.size()) / setup->particles.owned,
+    for (const auto &w : setup->warnings)
+        out += fmt::format("  warning: {}\n", w);
+    out += fmt::format("  particles          {} rock, {} platen\n", setup->rock_particles,
+                       setup->particles.owned - setup->rock_particles);
+    out += fmt::format("  links              {} ({:.1f} per particle), {} cut by flaws\n",
+                       setup->links.size(), double(setup->links.size()) / setup->particles.owned,
                        std::count(setup->links.factor.begin(), setup->links.factor.end(), 0.0));
     out += fmt::format("  P-wave speed       {:.4g} m/s\n", cp);
-    out += fmt::format("  stable step        {:.4g} s  (= {:.3g} dx / c_p)\n", stable, stable * cp / sc.spacing);
+    out += fmt::format("  stable step        {:.4g} s  (= {:.3g} dx / c_p)\n", stable,
+                       stable * cp / sc.spacing);
     out += fmt::format("  step used          {:.4g} s\n", dt);
-    const std::size_t bytes = setup->particles.owned * (8 * sizeof(Mat<Dim>) + 4 * sizeof(Vec<Dim>)) +
-                              setup->links.size() * (sizeof(std::int32_t) + sizeof(LinkIndex) + 3 * sizeof(Vec<Dim>) + 3 * sizeof(double));
+    const std::size_t bytes =
+        setup->particles.owned * (8 * sizeof(Mat<Dim>) + 4 * sizeof(Vec<Dim>)) +
+        setup->links.size() *
+            (sizeof(std::int32_t) + sizeof(LinkIndex) + 3 * sizeof(Vec<Dim>) + 3 * sizeof(double));
     out += fmt::format("  memory estimate    {:.1f} MiB\n", double(bytes) / (1 << 20));
     return out;
 }
 
-template nlohmann::json run_solid<2>(const Scenario&, const RunOptions&);
-template nlohmann::json run_solid<3>(const Scenario&, const RunOptions&);
-template std::string check_solid<2>(const Scenario&);
-template std::string check_solid<3>(const Scenario&);
+template nlohmann::json run_solid<2>(const Scenario &, const RunOptions &);
+template nlohmann::json run_solid<3>(const Scenario &, const RunOptions &);
+template std::string check_solid<2>(const Scenario &);
+template std::string check_solid<3>(const Scenario &);
 
 } // namespace ehm

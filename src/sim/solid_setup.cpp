@@ -7,15 +7,18 @@
 
 namespace ehm {
 
-template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario& sc) {
+template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &sc) {
     auto owner = std::make_unique<SolidSetup<Dim>>();
-    auto& s = *owner;
+    auto &s = *owner;
     constexpr int up = SolidSetup<Dim>::up();
     Box<Dim> box;
-    for (int d = 0; d < Dim; ++d) box.lo[d] = sc.box_lo[d], box.hi[d] = sc.box_hi[d];
+    for (int d = 0; d < Dim; ++d)
+        box.lo[d] = sc.box_lo[d], box.hi[d] = sc.box_hi[d];
     bool trimmed = false;
     const auto sample_lattice = make_lattice(box, sc.spacing, &trimmed);
-    if (trimmed) s.warnings.push_back("domain.box is not a whole number of spacings: the sample is trimmed to the last whole cell");
+    if (trimmed)
+        s.warnings.push_back("domain.box is not a whole number of spacings: the sample is trimmed "
+                             "to the last whole cell");
     s.sample = sample_lattice.box;
     Box<Dim> extended = s.sample;
     if (sc.platens.any()) {
@@ -24,7 +27,8 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario& 
         extended.hi[up] += s.platen_layers * sc.spacing;
     }
     s.lattice = make_lattice(extended, sc.spacing);
-    for (const auto& f : sc.flaws) s.slots.push_back(make_slot<Dim>(f, s.sample));
+    for (const auto &f : sc.flaws)
+        s.slots.push_back(make_slot<Dim>(f, s.sample));
     s.particles = fill_lattice(s.lattice, s.slots);
     const double radius = sc.horizon * sc.spacing;
     s.links = build_links(s.particles, radius, s.slots, s.lattice.box);
@@ -34,9 +38,12 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario& 
     s.kind.assign(s.particles.owned, SolidKind::Rock);
     for (Index i = 0; i < s.particles.owned; ++i) {
         const double z = s.particles.position[i][up];
-        if (z > s.sample.hi[up]) s.kind[i] = SolidKind::TopPlaten;
-        else if (z < s.sample.lo[up]) s.kind[i] = SolidKind::BottomPlaten;
-        else ++s.rock_particles;
+        if (z > s.sample.hi[up])
+            s.kind[i] = SolidKind::TopPlaten;
+        else if (z < s.sample.lo[up])
+            s.kind[i] = SolidKind::BottomPlaten;
+        else
+            ++s.rock_particles;
     }
     if (s.rock_particles == 0)
         throw InputError(sc.flaws.empty() ? SourcePlace{sc.source, 1, 1} : sc.flaws.front().place,
@@ -45,12 +52,14 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario& 
     SolidParameters params;
     params.density = sc.material.density;
     params.young = sc.material.young;
-    params.law = LinearElastic::from_young(sc.material.young, sc.material.poisson, Dim,
-                                           sc.mechanics.plane_stress ? Plane::Stress : Plane::Strain);
+    params.law =
+        LinearElastic::from_young(sc.material.young, sc.material.poisson, Dim,
+                                  sc.mechanics.plane_stress ? Plane::Stress : Plane::Strain);
     params.viscosity.alpha = sc.mechanics.alpha;
     params.viscosity.beta = sc.mechanics.beta;
     params.viscosity.smoothing = 0.5 * radius;
-    params.viscosity.sound_speed = std::sqrt(4.0 * params.law.shear / (3.0 * params.density)); // Eq 19, paper
+    params.viscosity.sound_speed =
+        std::sqrt(4.0 * params.law.shear / (3.0 * params.density)); // Eq 19, paper
     params.viscosity.density = params.density;
     params.hourglass = sc.mechanics.hourglass;
     params.damping = sc.mechanics.damping;
@@ -58,24 +67,31 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario& 
     s.solid = std::make_unique<SolidModel<Dim>>(s.particles, s.links, params);
 
     Vec<Dim> body, v0;
-    for (int d = 0; d < Dim; ++d) body[d] = sc.body_force[d], v0[d] = sc.initial_velocity[d];
+    for (int d = 0; d < Dim; ++d)
+        body[d] = sc.body_force[d], v0[d] = sc.initial_velocity[d];
     s.solid->set_body_force(body);
     for (Index i = 0; i < s.particles.owned; ++i)
-        if (s.kind[i] == SolidKind::Rock) s.solid->velocity()[i] = v0;
+        if (s.kind[i] == SolidKind::Rock)
+            s.solid->velocity()[i] = v0;
     for (std::size_t k = 0; k < sc.supports.size(); ++k) {
-        const auto& sup = sc.supports[k];
+        const auto &sup = sc.supports[k];
         Box<Dim> region;
-        for (int d = 0; d < Dim; ++d) region.lo[d] = sup.lo[d], region.hi[d] = sup.hi[d];
+        for (int d = 0; d < Dim; ++d)
+            region.lo[d] = sup.lo[d], region.hi[d] = sup.hi[d];
         Index held = 0;
         for (Index i = 0; i < s.particles.owned; ++i)
-            if (s.kind[i] == SolidKind::Rock && region.contains(s.particles.position[i], 1e-12 * sc.spacing))
+            if (s.kind[i] == SolidKind::Rock &&
+                region.contains(s.particles.position[i], 1e-12 * sc.spacing))
                 s.solid->prescribe(i, sup.mask, Vec<Dim>::Zero()), ++held;
         if (held == 0)
-            throw InputError(sup.place, fmt::format("loading.fixed.{}: the box holds no particle centre", k));
+            throw InputError(sup.place,
+                             fmt::format("loading.fixed.{}: the box holds no particle centre", k));
     }
-    const auto lateral = static_cast<std::uint8_t>(sc.platens.lateral_fixed ? ((1u << Dim) - 1) & ~(1u << up) : 0u);
+    const auto lateral =
+        static_cast<std::uint8_t>(sc.platens.lateral_fixed ? ((1u << Dim) - 1) & ~(1u << up) : 0u);
     for (Index i = 0; i < s.particles.owned; ++i) {
-        if (s.kind[i] == SolidKind::Rock) continue;
+        if (s.kind[i] == SolidKind::Rock)
+            continue;
         Vec<Dim> v = Vec<Dim>::Zero();
         v[up] = s.kind[i] == SolidKind::TopPlaten ? *sc.platens.top : *sc.platens.bottom;
         s.solid->prescribe(i, static_cast<std::uint8_t>(lateral | (1u << up)), v);
@@ -83,7 +99,7 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario& 
     return owner;
 }
 
-template std::unique_ptr<SolidSetup<2>> build_solid(const Scenario&);
-template std::unique_ptr<SolidSetup<3>> build_solid(const Scenario&);
+template std::unique_ptr<SolidSetup<2>> build_solid(const Scenario &);
+template std::unique_ptr<SolidSetup<3>> build_solid(const Scenario &);
 
 } // namespace ehm

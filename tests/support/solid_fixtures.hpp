@@ -48,13 +48,17 @@ struct KirschPlate {
         solid = std::make_unique<SolidModel<2>>(particles, links, params);
         std::vector<Index> top;
         for (Index i = 0; i < particles.owned; ++i) {
-            if (particles.position[i].y() > n) solid->prescribe(i, 0b10, Vec<2>(0, 1e-5)), top.push_back(i);
-            if (particles.position[i].y() < 0) solid->prescribe(i, 0b10, Vec<2>(0, -1e-5));
+            if (particles.position[i].y() > n)
+                solid->prescribe(i, 0b10, Vec<2>(0, 1e-5)), top.push_back(i);
+            if (particles.position[i].y() < 0)
+                solid->prescribe(i, 0b10, Vec<2>(0, -1e-5));
         }
         const double dt = 0.5 * solid->stable_step();
-        for (int s = 0; s < static_cast<int>(1500.0 / dt); ++s) solid->step(dt);
+        for (int s = 0; s < static_cast<int>(1500.0 / dt); ++s)
+            solid->step(dt);
         double reaction = 0;
-        for (Index i : top) reaction += particles.volume[i] * solid->force()[i].y();
+        for (Index i : top)
+            reaction += particles.volume[i] * solid->force()[i].y();
         far = -reaction / n; // tension: the sample pulls the top platen down
     }
     // Kirsch: sigma_yy / S on the line through the centre normal to the load, at distance x.

@@ -28,7 +28,7 @@ namespace {
 class IoTest : public ::testing::Test {
 protected:
     void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        const auto *info = ::testing::UnitTest::GetInstance()->current_test_info();
         dir_ = fs::temp_directory_path() /
                ("ehm_test_io_" + std::to_string(::getpid()) + "_" + info->name());
         fs::remove_all(dir_);
@@ -38,22 +38,22 @@ protected:
         std::error_code ignored;
         fs::remove_all(dir_, ignored);
     }
-    [[nodiscard]] const fs::path& dir() const { return dir_; }
+    [[nodiscard]] const fs::path &dir() const { return dir_; }
 
 private:
     fs::path dir_;
 };
 
-std::string read_all(const fs::path& path) {
+std::string read_all(const fs::path &path) {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
 }
 
-std::vector<fs::path> temp_files_in(const fs::path& dir) {
+std::vector<fs::path> temp_files_in(const fs::path &dir) {
     std::vector<fs::path> found;
-    for (const auto& entry : fs::directory_iterator(dir)) {
+    for (const auto &entry : fs::directory_iterator(dir)) {
         if (entry.path().filename().string().find(".tmp-") != std::string::npos) {
             found.push_back(entry.path());
         }
@@ -61,7 +61,7 @@ std::vector<fs::path> temp_files_in(const fs::path& dir) {
     return found;
 }
 
-template <typename T> T read_le(const std::string& bytes, std::size_t offset) {
+template <typename T> T read_le(const std::string &bytes, std::size_t offset) {
     T value{};
     std::memcpy(&value, bytes.data() + offset, sizeof(T)); // the test host is little-endian
     return value;
@@ -70,8 +70,8 @@ template <typename T> T read_le(const std::string& bytes, std::size_t offset) {
 } // namespace
 
 TEST_F(IoTest, VtuHasHeaderArraysAndAppendedBlockOfExpectedSize) {
-    const std::vector<std::array<double, 3>> points{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0},
-                                                    {0.0, 2.0, 0.0}};
+    const std::vector<std::array<double, 3>> points{
+        {0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {0.0, 2.0, 0.0}};
     const std::vector<ehm::io::PointArray> arrays{
         {"pressure_Pa", 1, {10.0, 20.0, 30.0}},
         {"velocity_m_s", 3, {1, 2, 0, 3, 4, 0, 5, 6, 0}},
@@ -95,11 +95,11 @@ TEST_F(IoTest, VtuHasHeaderArraysAndAppendedBlockOfExpectedSize) {
     ASSERT_LT(start, end);
 
     // Each array: an 8-byte UInt64 byte count, then its data.
-    const std::size_t expected = (8 + 3 * 8)      // pressure
-                                 + (8 + 9 * 8)    // velocity
-                                 + (8 + 9 * 8)    // points
+    const std::size_t expected = (8 + 3 * 8)       // pressure
+                                 + (8 + 9 * 8)     // velocity
+                                 + (8 + 9 * 8)     // points
                                  + 2 * (8 + 3 * 8) // connectivity, offsets (Int64)
-                                 + (8 + 3);       // types (UInt8)
+                                 + (8 + 3);        // types (UInt8)
     EXPECT_EQ(end - start, expected);
 
     // The first array in the block is the pressure, at offset 0.
@@ -137,7 +137,8 @@ TEST_F(IoTest, PngMapHasComputedSizeAndBottomLeftIsMinimumColour) {
     grid.title = "ramp (Pa)";
     grid.values.resize(200);
     for (int j = 0; j < grid.ny; ++j) {
-        for (int i = 0; i < grid.nx; ++i) grid.values[j * grid.nx + i] = i + 20.0 * j;
+        for (int i = 0; i < grid.nx; ++i)
+            grid.values[j * grid.nx + i] = i + 20.0 * j;
     }
     grid.values[9 * 20 + 10] = std::numeric_limits<double>::quiet_NaN(); // top row, middle
     const fs::path path = dir() / "map.png";
@@ -187,11 +188,12 @@ TEST_F(IoTest, PngMapOfUniformFieldDoesNotDivideByZero) {
 
 TEST(DrawText, DrawsDotsForTextAndNoneForSpace) {
     const int w = 100, h = 20;
-    auto count_drawn = [&](const std::string& text) {
+    auto count_drawn = [&](const std::string &text) {
         std::vector<unsigned char> rgb(3 * w * h, 255);
         ehm::io::draw_text(rgb, w, h, 2, 2, text, 1, 0, 0, 0);
         int drawn = 0;
-        for (std::size_t k = 0; k < rgb.size(); k += 3) drawn += rgb[k] != 255 ? 1 : 0;
+        for (std::size_t k = 0; k < rgb.size(); k += 3)
+            drawn += rgb[k] != 255 ? 1 : 0;
         return drawn;
     };
     EXPECT_GT(count_drawn("1.5e+06"), 20);
@@ -216,10 +218,9 @@ TEST_F(IoTest, AtomicWriteIntoMissingFolderThrowsRunErrorNamingPath) {
     try {
         ehm::io::write_file_atomic(path, "x");
         FAIL() << "expected RunError";
-    } catch (const ehm::RunError& e) {
+    } catch (const ehm::RunError &e) {
         EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find(std::strerror(ENOENT)), std::string::npos)
-            << e.what();
+        EXPECT_NE(std::string(e.what()).find(std::strerror(ENOENT)), std::string::npos) << e.what();
     }
     EXPECT_TRUE(temp_files_in(dir()).empty());
 }
@@ -242,7 +243,8 @@ TEST(CurvePlot, WritesAPngOfTheRequestedSizeWithTheCurveDrawn) {
     std::vector<unsigned char> rgb(PNG_IMAGE_SIZE(image));
     ASSERT_TRUE(png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr));
     int blue = 0; // the curve's colour
-    for (std::size_t k = 0; k + 2 < rgb.size(); k += 3) blue += rgb[k] == 30 && rgb[k + 1] == 80 && rgb[k + 2] == 200;
+    for (std::size_t k = 0; k + 2 < rgb.size(); k += 3)
+        blue += rgb[k] == 30 && rgb[k + 1] == 80 && rgb[k + 2] == 200;
     EXPECT_GT(blue, 200);
     std::filesystem::remove_all(dir);
 }

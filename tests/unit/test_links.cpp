@@ -43,13 +43,16 @@ TEST(Links, InteriorParticleHasEveryLatticeNeighbourWithinTheHorizon) {
     // Count lattice offsets with |r| <= 3.015 independently.
     int expected = 0;
     for (int a = -3; a <= 3; ++a)
-        for (int b = -3; b <= 3; ++b) expected += (a || b) && a * a + b * b <= 3.015 * 3.015;
+        for (int b = -3; b <= 3; ++b)
+            expected += (a || b) && a * a + b * b <= 3.015 * 3.015;
     EXPECT_EQ(expected, 28);
-    const auto& L = m->links;
+    const auto &L = m->links;
     for (Index i = 0; i < m->particles.owned; ++i) {
-        EXPECT_EQ(L.offset[i + 1] - L.offset[i], expected) << "mirror ghosts complete every neighbourhood";
+        EXPECT_EQ(L.offset[i + 1] - L.offset[i], expected)
+            << "mirror ghosts complete every neighbourhood";
         for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
-            if (L.partner[k] >= m->particles.owned) continue;
+            if (L.partner[k] >= m->particles.owned)
+                continue;
             ASSERT_GE(L.reverse[k], 0);
             EXPECT_EQ(L.partner[L.reverse[k]], i);
             EXPECT_EQ(L.r0[L.reverse[k]], -L.r0[k]);
@@ -88,29 +91,34 @@ TEST(Links, CorrectedGradientsAreExactIn3D) {
 }
 
 TEST(Links, ACutLineCutsExactlyTheLinksThatCrossItAndRaisesDamageNextToIt) {
-    auto sc = scenario_from(box_scenario(10, 8, 0, "") + "[[flaws]]\ncenter = [5, 4]\nlength = 4\nangle = 0\n");
+    auto sc = scenario_from(box_scenario(10, 8, 0, "") +
+                            "[[flaws]]\ncenter = [5, 4]\nlength = 4\nangle = 0\n");
     auto m = build_model<2>(sc);
-    const auto& p = m->particles;
-    const auto& L = m->links;
+    const auto &p = m->particles;
+    const auto &L = m->links;
     for (Index i = 0; i < p.owned; ++i) {
         for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
             const Vec<2> a = p.position[i], b = p.position[L.partner[k]];
             // Crosses y = 4 between x = 3 and 7 (the ghosts below/above the walls never do).
             const bool opposite = (a.y() - 4) * (b.y() - 4) < 0;
-            const double x_cross = opposite ? a.x() + (4 - a.y()) / (b.y() - a.y()) * (b.x() - a.x()) : -1;
+            const double x_cross =
+                opposite ? a.x() + (4 - a.y()) / (b.y() - a.y()) * (b.x() - a.x()) : -1;
             const bool crosses = opposite && x_cross >= 3 && x_cross <= 7;
             EXPECT_EQ(L.factor[k] == 0.0, crosses) << "link " << i << " -> " << L.partner[k];
-            if (L.reverse[k] >= 0) EXPECT_EQ(L.factor[k], L.factor[L.reverse[k]]);
+            if (L.reverse[k] >= 0)
+                EXPECT_EQ(L.factor[k], L.factor[L.reverse[k]]);
         }
     }
     // Next to the middle of the cut: a particle at (5.5, 4.5) loses the links to the other side.
     for (Index i = 0; i < p.owned; ++i) {
-        const auto& x = p.position[i];
-        if (std::abs(x.y() - 4) > 3.1 || x.x() < 2 || x.x() > 8) continue;
+        const auto &x = p.position[i];
+        if (std::abs(x.y() - 4) > 3.1 || x.x() < 2 || x.x() > 8)
+            continue;
         if (std::abs(x.x() - 5.5) < 1e-9 && std::abs(x.y() - 4.5) < 1e-9) {
             int across = 0;
             for (int a = -3; a <= 3; ++a)
-                for (int b = -3; b <= -1; ++b) across += a * a + b * b <= 3.015 * 3.015;
+                for (int b = -3; b <= -1; ++b)
+                    across += a * a + b * b <= 3.015 * 3.015;
             EXPECT_NEAR(m->damage[i], across / 28.0, 1e-12);
         }
     }
@@ -121,7 +129,8 @@ TEST(Links, DrySlotsRemoveParticlesWaterSlotsKeepThemAsReservoirs) {
     const std::string slot = "[[flaws]]\ncenter = [5, 4]\nlength = 4\nwidth = 2\n";
     auto dry = build_model<2>(scenario_from(box_scenario(10, 8) + slot));
     EXPECT_EQ(dry->particles.owned, 80 - 8); // 4 x 2 cells inside
-    auto wet = build_model<2>(scenario_from(box_scenario(10, 8) + slot + "water_pressure = \"1 MPa\"\n"));
+    auto wet =
+        build_model<2>(scenario_from(box_scenario(10, 8) + slot + "water_pressure = \"1 MPa\"\n"));
     EXPECT_EQ(wet->particles.owned, 80);
     EXPECT_EQ(wet->reservoirs, 8);
 }

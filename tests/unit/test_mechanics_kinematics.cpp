@@ -26,17 +26,19 @@ template <int Dim> struct Block {
         grad.resize(links.size());
         mechanical_gradients(p, links, std::span<Vec<Dim>>(grad));
         reverse.resize(links.size());
-        gather_reverse_gradients(links, std::span<const Vec<Dim>>(grad), std::span<Vec<Dim>>(reverse));
+        gather_reverse_gradients(links, std::span<const Vec<Dim>>(grad),
+                                 std::span<Vec<Dim>>(reverse));
     }
-    std::vector<Mat<Dim>> deformation(const std::vector<Vec<Dim>>& x) const {
+    std::vector<Mat<Dim>> deformation(const std::vector<Vec<Dim>> &x) const {
         std::vector<Mat<Dim>> f(p.owned);
-        deformation_gradient(p, links, std::span<const Vec<Dim>>(grad), std::span<const Vec<Dim>>(x),
-                             std::span<Mat<Dim>>(f));
+        deformation_gradient(p, links, std::span<const Vec<Dim>>(grad),
+                             std::span<const Vec<Dim>>(x), std::span<Mat<Dim>>(f));
         return f;
     }
-    std::vector<Vec<Dim>> mapped(const Mat<Dim>& a, const Vec<Dim>& c) const {
+    std::vector<Vec<Dim>> mapped(const Mat<Dim> &a, const Vec<Dim> &c) const {
         std::vector<Vec<Dim>> x(p.owned);
-        for (Index i = 0; i < p.owned; ++i) x[i] = a * p.position[i] + c;
+        for (Index i = 0; i < p.owned; ++i)
+            x[i] = a * p.position[i] + c;
         return x;
     }
 };
@@ -59,7 +61,8 @@ TEST(Kinematics, DeformationGradientIsIdentityInTheReferenceConfigurationEverywh
         EXPECT_NEAR((f[i] - Mat<2>::Identity()).norm(), 0.0, 1e-12) << "particle " << i;
     Block<3> c(5);
     const auto f3 = c.deformation(c.p.position);
-    for (Index i = 0; i < c.p.owned; ++i) EXPECT_NEAR((f3[i] - Mat<3>::Identity()).norm(), 0.0, 1e-12);
+    for (Index i = 0; i < c.p.owned; ++i)
+        EXPECT_NEAR((f3[i] - Mat<3>::Identity()).norm(), 0.0, 1e-12);
 }
 
 TEST(Kinematics, AffineMotionGivesItsGradientExactly) {
@@ -67,7 +70,8 @@ TEST(Kinematics, AffineMotionGivesItsGradientExactly) {
     Mat<2> a;
     a << 1.02, 0.01, -0.03, 0.97;
     const auto f = b.deformation(b.mapped(a, Vec<2>(0.4, -2.0)));
-    for (Index i = 0; i < b.p.owned; ++i) EXPECT_NEAR((f[i] - a).norm(), 0.0, 1e-12);
+    for (Index i = 0; i < b.p.owned; ++i)
+        EXPECT_NEAR((f[i] - a).norm(), 0.0, 1e-12);
 }
 
 // Objectivity: a rigid rotation by 90 degrees strains nothing and stresses nothing.
@@ -83,7 +87,8 @@ TEST(Kinematics, RigidRotationProducesNoStrainOrStress) {
     Block<3> c(5);
     const Mat<3> r3 = Eigen::AngleAxisd(M_PI / 2, Vec<3>(1, 1, 0).normalized()).toRotationMatrix();
     const auto f3 = c.deformation(c.mapped(r3, Vec<3>::Zero()));
-    for (Index i = 0; i < c.p.owned; ++i) EXPECT_NEAR(green_lagrange<3>(f3[i]).norm(), 0.0, 1e-12);
+    for (Index i = 0; i < c.p.owned; ++i)
+        EXPECT_NEAR(green_lagrange<3>(f3[i]).norm(), 0.0, 1e-12);
 }
 
 // Constant-strain patch test: a uniform stretch gives the same stress at every particle,
@@ -96,7 +101,8 @@ TEST(Kinematics, UniformStrainGivesUniformStressIncludingEdges) {
     const auto law = LinearElastic::from_young(10.2e9, 0.14, 2, Plane::Strain);
     const Mat<2> expected = law.cauchy<2>(almansi<2>(a), 0.0);
     for (Index i = 0; i < b.p.owned; ++i)
-        EXPECT_NEAR((law.cauchy<2>(almansi<2>(f[i]), 0.0) - expected).norm(), 0.0, 1e-9 * expected.norm());
+        EXPECT_NEAR((law.cauchy<2>(almansi<2>(f[i]), 0.0) - expected).norm(), 0.0,
+                    1e-9 * expected.norm());
 }
 
 // Uniaxial stress in plane strain: sigma_yy / eps_yy = E / (1 - nu^2) and
@@ -128,14 +134,16 @@ TEST(InternalForce, ConservesMomentumAndBalancesUniformStressInside) {
     std::mt19937 rng(11);
     std::normal_distribution<double> n(0, 1e6);
     std::vector<Mat<2>> piola(b.p.owned);
-    for (auto& m : piola) m << n(rng), n(rng), n(rng), n(rng);
+    for (auto &m : piola)
+        m << n(rng), n(rng), n(rng), n(rng);
     std::vector<Vec<2>> force(b.p.owned);
-    internal_force(b.p, b.links, std::span<const Vec<2>>(b.grad), std::span<const Vec<2>>(b.reverse),
-                   std::span<const Mat<2>>(piola),
+    internal_force(b.p, b.links, std::span<const Vec<2>>(b.grad),
+                   std::span<const Vec<2>>(b.reverse), std::span<const Mat<2>>(piola),
                    std::span<Vec<2>>(force));
     Vec<2> total = Vec<2>::Zero();
     double scale = 0;
-    for (Index i = 0; i < b.p.owned; ++i) total += b.p.volume[i] * force[i], scale += force[i].norm();
+    for (Index i = 0; i < b.p.owned; ++i)
+        total += b.p.volume[i] * force[i], scale += force[i].norm();
     EXPECT_NEAR(total.norm(), 0.0, 1e-12 * scale);
 
     Block<2> plain(14);
@@ -143,12 +151,14 @@ TEST(InternalForce, ConservesMomentumAndBalancesUniformStressInside) {
     uniform << 2e6, 5e5, 5e5, -1e6;
     std::vector<Mat<2>> same(plain.p.owned, uniform);
     std::vector<Vec<2>> f2(plain.p.owned);
-    internal_force(plain.p, plain.links, std::span<const Vec<2>>(plain.grad), std::span<const Vec<2>>(plain.reverse),
-                   std::span<const Mat<2>>(same),
+    internal_force(plain.p, plain.links, std::span<const Vec<2>>(plain.grad),
+                   std::span<const Vec<2>>(plain.reverse), std::span<const Mat<2>>(same),
                    std::span<Vec<2>>(f2));
     for (Index i = 0; i < plain.p.owned; ++i) {
-        const auto& x = plain.p.position[i];
-        const bool deep = x.minCoeff() > 6.1 && x.maxCoeff() < 14 - 6.1; // two horizons from every edge
-        if (deep) EXPECT_NEAR(f2[i].norm(), 0.0, 1e-9 * uniform.norm());
+        const auto &x = plain.p.position[i];
+        const bool deep =
+            x.minCoeff() > 6.1 && x.maxCoeff() < 14 - 6.1; // two horizons from every edge
+        if (deep)
+            EXPECT_NEAR(f2[i].norm(), 0.0, 1e-9 * uniform.norm());
     }
 }

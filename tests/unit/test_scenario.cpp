@@ -11,10 +11,10 @@ using ehm::testing::box_scenario;
 using ehm::testing::scenario_from;
 
 namespace {
-std::string error_of(const std::string& text) {
+std::string error_of(const std::string &text) {
     try {
         scenario_from(text);
-    } catch (const InputError& e) {
+    } catch (const InputError &e) {
         return e.formatted();
     }
     return "";
@@ -22,15 +22,16 @@ std::string error_of(const std::string& text) {
 } // namespace
 
 TEST(Scenario, FillsDefaultsAndResolvesAutoStorage) {
-    auto sc = scenario_from("name = \"d\"\n[domain]\nbox = [[0, 0], [4, 4]]\nspacing = \"1 m\"\n"
-                            "[hydraulics]\npermeability = \"0.0342 m/d\"\n[time]\nend_time = \"1 d\"\n");
+    auto sc =
+        scenario_from("name = \"d\"\n[domain]\nbox = [[0, 0], [4, 4]]\nspacing = \"1 m\"\n"
+                      "[hydraulics]\npermeability = \"0.0342 m/d\"\n[time]\nend_time = \"1 d\"\n");
     EXPECT_EQ(sc.dimension, 2);
     EXPECT_DOUBLE_EQ(sc.horizon, 3.015);
     // Guide: S = 1000 x 9.81 x (2.1e-10 + 0.05 x 4.76e-10) = 2.29e-6 1/m
     EXPECT_NEAR(sc.hydraulics.specific_storage, 2.2935e-6, 1e-9);
     EXPECT_NEAR(damaged_permeability(sc.hydraulics), 5.1e-4, 0.01e-4); // guide: about 5.1e-4 m/s
     EXPECT_DOUBLE_EQ(sc.end_time.value(), 86400.0);
-    const auto* hy = sc.resolved["hydraulics"].as_table();
+    const auto *hy = sc.resolved["hydraulics"].as_table();
     ASSERT_NE(hy, nullptr);
     EXPECT_NEAR(hy->get("specific_storage")->value<double>().value(), 2.2935e-6, 1e-9);
     EXPECT_NEAR(hy->get("permeability")->value<double>().value(), 0.0342 / 86400, 1e-15);
@@ -49,7 +50,8 @@ TEST(Scenario, ErrorsNameFileLineColumnAndKey) {
 }
 
 TEST(Scenario, OverridesReachArraysAndUnitStrings) {
-    auto doc = parse_document(box_scenario(4, 4) + "[[flaws]]\ncenter = [2, 2]\nlength = 1\n", "t.toml");
+    auto doc =
+        parse_document(box_scenario(4, 4) + "[[flaws]]\ncenter = [2, 2]\nlength = 1\n", "t.toml");
     apply_override(doc, "flaws.0.water_pressure=2 MPa");
     apply_override(doc, "domain.horizon=2.5");
     apply_override(doc, "seepage.scheme=brookshaw");
@@ -65,5 +67,6 @@ TEST(Scenario, DocsScenarioMdIsGeneratedFromTheSchema) {
     ASSERT_TRUE(in) << "docs/scenario.md is missing: run `ehmsph schema > docs/scenario.md`";
     std::stringstream text;
     text << in.rdbuf();
-    EXPECT_EQ(text.str(), schema_markdown()) << "docs/scenario.md is stale: run `ehmsph schema > docs/scenario.md`";
+    EXPECT_EQ(text.str(), schema_markdown())
+        << "docs/scenario.md is stale: run `ehmsph schema > docs/scenario.md`";
 }

@@ -15,7 +15,9 @@ using ehm::testing::scenario_from;
 
 namespace {
 
-const char* scheme_text(SeepageScheme s) { return s == SeepageScheme::Paper ? "paper" : "brookshaw"; }
+const char *scheme_text(SeepageScheme s) {
+    return s == SeepageScheme::Paper ? "paper" : "brookshaw";
+}
 
 std::string with_scheme(std::string text, SeepageScheme s) {
     return text + "[seepage]\nscheme = \"" + scheme_text(s) + "\"\n";
@@ -31,14 +33,16 @@ class BothSchemes : public ::testing::TestWithParam<SeepageScheme> {};
 TEST_P(BothSchemes, LinearHeadGivesUniformDarcyVelocityAndNoChange) {
     const double k = 1e-6, g = 0.5; // head gradient (m/m)
     const double h_left = 100.0 / water_unit_weight * 1e6;
-    const std::string bc = "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\npressure = " +
-                           std::to_string(h_left * water_unit_weight) +
-                           "\n[[hydraulics.boundaries]]\nwhere = { edge = \"right\" }\npressure = " +
-                           std::to_string((h_left - g * 10) * water_unit_weight) + "\n";
+    const std::string bc =
+        "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\npressure = " +
+        std::to_string(h_left * water_unit_weight) +
+        "\n[[hydraulics.boundaries]]\nwhere = { edge = \"right\" }\npressure = " +
+        std::to_string((h_left - g * 10) * water_unit_weight) + "\n";
     auto sc = scenario_from(with_scheme(box_scenario(10, 6, 0, bc), GetParam()));
     auto m = build_model<2>(sc);
     std::vector<double> head(m->particles.size());
-    for (Index i = 0; i < m->particles.owned; ++i) head[i] = h_left - g * m->particles.position[i].x();
+    for (Index i = 0; i < m->particles.owned; ++i)
+        head[i] = h_left - g * m->particles.position[i].x();
     std::vector<Vec<2>> darcy(m->particles.size());
     std::vector<double> rate(m->particles.owned);
     m->seepage->darcy_velocity(head, darcy);
@@ -46,7 +50,8 @@ TEST_P(BothSchemes, LinearHeadGivesUniformDarcyVelocityAndNoChange) {
     for (Index i = 0; i < m->particles.owned; ++i) {
         EXPECT_NEAR(darcy[i].x(), k * g, 1e-12 * k * g * 10) << i;
         EXPECT_NEAR(darcy[i].y(), 0.0, 1e-12 * k * g * 10) << i;
-        EXPECT_NEAR(rate[i], 0.0, 1e-12 * k / 1e-5 * h_left) << i; // round-off of kappa H / (S dx^2)
+        EXPECT_NEAR(rate[i], 0.0, 1e-12 * k / 1e-5 * h_left)
+            << i; // round-off of kappa H / (S dx^2)
     }
 }
 
@@ -60,12 +65,14 @@ TEST(Seepage, LinearHeadGivesUniformDarcyVelocityAtFreeEdges) {
                            std::to_string(h0 * water_unit_weight) +
                            "\n[[hydraulics.boundaries]]\nwhere = { edge = \"top\" }\npressure = " +
                            std::to_string((h0 - 10 * g) * water_unit_weight) + "\n";
-    auto sc = scenario_from(box_scenario(12, 10, 0, bc) +
-                            "[[flaws]]\ncenter = [6, 5]\nlength = 4\nwidth = 2\nangle = \"20 deg\"\n");
+    auto sc =
+        scenario_from(box_scenario(12, 10, 0, bc) +
+                      "[[flaws]]\ncenter = [6, 5]\nlength = 4\nwidth = 2\nangle = \"20 deg\"\n");
     auto m = build_model<2>(sc);
     ASSERT_LT(m->particles.owned, 120); // the slot removed particles
     std::vector<double> head(m->particles.size());
-    for (Index i = 0; i < m->particles.owned; ++i) head[i] = h0 - g * m->particles.position[i].y();
+    for (Index i = 0; i < m->particles.owned; ++i)
+        head[i] = h0 - g * m->particles.position[i].y();
     std::vector<Vec<2>> darcy(m->particles.size());
     m->seepage->darcy_velocity(head, darcy);
     for (Index i = 0; i < m->particles.owned; ++i) {
@@ -89,23 +96,30 @@ TEST_P(BothSchemes, ConstantHeadGivesNoFlow) {
 // The assembled sparse operator (implicit and steady solves) is the same operator as the
 // matrix-free passes, with held edges, a reservoir slot and a cut line.
 TEST_P(BothSchemes, AssembledOperatorMatchesMatrixFreePasses) {
-    const std::string extra = "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\npressure = \"1 MPa\"\n"
-                              "[[hydraulics.boundaries]]\nwhere = { edge = \"top\" }\npressure = \"-2 MPa\"\n";
-    const std::string flaws = "[[flaws]]\ncenter = [6, 4]\nlength = 3\nwidth = 2\nwater_pressure = \"3 MPa\"\n"
-                              "[[flaws]]\ncenter = [3, 6]\nlength = 3\nangle = \"30 deg\"\n";
-    auto m = build_model<2>(scenario_from(with_scheme(box_scenario(12, 9, 0, extra), GetParam()) + flaws));
+    const std::string extra =
+        "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\npressure = \"1 MPa\"\n"
+        "[[hydraulics.boundaries]]\nwhere = { edge = \"top\" }\npressure = \"-2 MPa\"\n";
+    const std::string flaws =
+        "[[flaws]]\ncenter = [6, 4]\nlength = 3\nwidth = 2\nwater_pressure = \"3 MPa\"\n"
+        "[[flaws]]\ncenter = [3, 6]\nlength = 3\nangle = \"30 deg\"\n";
+    auto m = build_model<2>(
+        scenario_from(with_scheme(box_scenario(12, 9, 0, extra), GetParam()) + flaws));
     const auto op = assemble_operator(*m->seepage);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-1, 1);
     const Index n = m->particles.owned;
     std::vector<double> head(m->particles.size()), rate(n);
-    for (Index i = 0; i < n; ++i) head[i] = 100 * u(rng);
+    for (Index i = 0; i < n; ++i)
+        head[i] = 100 * u(rng);
     std::vector<Vec<2>> darcy(m->particles.size());
     m->seepage->head_rate(head, darcy, rate);
-    const Eigen::VectorXd assembled = op.matrix * Eigen::Map<Eigen::VectorXd>(head.data(), n) + op.shift;
+    const Eigen::VectorXd assembled =
+        op.matrix * Eigen::Map<Eigen::VectorXd>(head.data(), n) + op.shift;
     double scale = 0;
-    for (Index i = 0; i < n; ++i) scale = std::max(scale, std::abs(rate[i]));
-    for (Index i = 0; i < n; ++i) EXPECT_NEAR(assembled[i], rate[i], 1e-12 * scale) << i;
+    for (Index i = 0; i < n; ++i)
+        scale = std::max(scale, std::abs(rate[i]));
+    for (Index i = 0; i < n; ++i)
+        EXPECT_NEAR(assembled[i], rate[i], 1e-12 * scale) << i;
 }
 
 // A closed box (mirror walls everywhere) stores every drop: sum_i S_i V_i H_i is constant.
@@ -115,38 +129,46 @@ TEST_P(BothSchemes, ClosedBoxConservesStoredWater) {
     SeepageRun<2> run(sc, *m);
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(0, 50);
-    for (Index i = 0; i < m->particles.owned; ++i) run.head()[i] = u(rng);
+    for (Index i = 0; i < m->particles.owned; ++i)
+        run.head()[i] = u(rng);
     auto total = [&] {
         double s = 0;
-        for (Index i = 0; i < m->particles.owned; ++i) s += run.head()[i];
+        for (Index i = 0; i < m->particles.owned; ++i)
+            s += run.head()[i];
         return s;
     };
     const double before = total();
-    for (int k = 0; k < 500; ++k) run.step(1e30);
+    for (int k = 0; k < 500; ++k)
+        run.step(1e30);
     EXPECT_NEAR(total(), before, 1e-10 * before);
 }
 
-INSTANTIATE_TEST_SUITE_P(Seepage, BothSchemes, ::testing::Values(SeepageScheme::Paper, SeepageScheme::Brookshaw),
-                         [](const auto& info) { return std::string(scheme_text(info.param)); });
+INSTANTIATE_TEST_SUITE_P(Seepage, BothSchemes,
+                         ::testing::Values(SeepageScheme::Paper, SeepageScheme::Brookshaw),
+                         [](const auto &info) { return std::string(scheme_text(info.param)); });
 
 // Guide: the two-pass operator is blind to the checkerboard (and to the (pi, 0) stripes):
 // away from the walls it leaves such a field unchanged, while Brookshaw's damps it.
 TEST(Seepage, PaperSchemeIsBlindToTheCheckerboardBrookshawIsNot) {
     for (auto scheme : {SeepageScheme::Paper, SeepageScheme::Brookshaw}) {
         auto m = build_model<2>(scenario_from(with_scheme(box_scenario(24, 24), scheme)));
-        const auto& p = m->particles;
+        const auto &p = m->particles;
         std::vector<double> head(p.size()), rate(p.owned);
-        for (Index i = 0; i < p.owned; ++i) head[i] = (p.cell[i][0] + p.cell[i][1]) % 2 ? 1.0 : -1.0;
+        for (Index i = 0; i < p.owned; ++i)
+            head[i] = (p.cell[i][0] + p.cell[i][1]) % 2 ? 1.0 : -1.0;
         std::vector<Vec<2>> darcy(p.size());
         m->seepage->head_rate(head, darcy, rate);
         double interior_max = 0;
         for (Index i = 0; i < p.owned; ++i) {
-            const auto& x = p.position[i];
-            if (x.x() > 7 && x.x() < 17 && x.y() > 7 && x.y() < 17) interior_max = std::max(interior_max, std::abs(rate[i]));
+            const auto &x = p.position[i];
+            if (x.x() > 7 && x.x() < 17 && x.y() > 7 && x.y() < 17)
+                interior_max = std::max(interior_max, std::abs(rate[i]));
         }
         const double scale = 1e-6 / 1e-5; // kappa / (S dx^2)
-        if (scheme == SeepageScheme::Paper) EXPECT_LT(interior_max, 1e-12 * scale);
-        else EXPECT_GT(interior_max, 1.0 * scale);
+        if (scheme == SeepageScheme::Paper)
+            EXPECT_LT(interior_max, 1e-12 * scale);
+        else
+            EXPECT_GT(interior_max, 1.0 * scale);
     }
 }
 
@@ -161,16 +183,19 @@ TEST(Seepage, StableStepAgreesWithFourierAnalysisAndTheGuide) {
     std::vector<Vec<2>> offsets;
     for (int a = -3; a <= 3; ++a)
         for (int b = -3; b <= 3; ++b)
-            if ((a || b) && a * a + b * b <= 3.015 * 3.015) offsets.emplace_back(a, b);
+            if ((a || b) && a * a + b * b <= 3.015 * 3.015)
+                offsets.emplace_back(a, b);
     Mat<2> mm = Mat<2>::Zero();
-    for (const auto& r : offsets) mm += (-w.derivative(r.norm()) / r.norm() * r) * r.transpose();
+    for (const auto &r : offsets)
+        mm += (-w.derivative(r.norm()) / r.norm() * r) * r.transpose();
     const Mat<2> b = mm.inverse();
     double smax = 0;
     for (int p = 0; p <= 200; ++p)
         for (int q = 0; q <= 200; ++q) {
             const Vec<2> xi(M_PI * p / 200, M_PI * q / 200);
             Vec<2> s = Vec<2>::Zero();
-            for (const auto& r : offsets) s += b * (-w.derivative(r.norm()) / r.norm() * r) * std::sin(xi.dot(r));
+            for (const auto &r : offsets)
+                s += b * (-w.derivative(r.norm()) / r.norm() * r) * std::sin(xi.dot(r));
             smax = std::max(smax, s.squaredNorm());
         }
     const double lambda_fourier = 1e-6 / 1e-5 * smax;

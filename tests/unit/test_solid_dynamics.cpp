@@ -25,16 +25,19 @@ struct Lattice2 {
 };
 
 // omega^2 = -f / (rho u) at interior particles for u = a sin(k x) e: c = omega / k.
-double plane_wave_speed(const Vec<2>& polarisation) {
+double plane_wave_speed(const Vec<2> &polarisation) {
     Lattice2 l(96, 24);
     SolidModel<2> solid(l.p, l.links, unit_rock(0.25, Plane::Strain));
     const double k = 2 * M_PI / 48.0, a = 1e-7;
-    for (Index i = 0; i < l.p.owned; ++i) solid.position()[i] = l.p.position[i] + a * std::sin(k * l.p.position[i].x()) * polarisation;
+    for (Index i = 0; i < l.p.owned; ++i)
+        solid.position()[i] =
+            l.p.position[i] + a * std::sin(k * l.p.position[i].x()) * polarisation;
     solid.evaluate_forces();
     double num = 0, den = 0;
     for (Index i = 0; i < l.p.owned; ++i) {
-        const auto& x = l.p.position[i];
-        if (x.y() < 9 || x.y() > 15 || x.x() < 9 || x.x() > 87) continue;
+        const auto &x = l.p.position[i];
+        if (x.y() < 9 || x.y() > 15 || x.x() < 9 || x.x() > 87)
+            continue;
         const double u = a * std::sin(k * x.x());
         num += -solid.force()[i].dot(polarisation) * u;
         den += u * u;
@@ -48,7 +51,8 @@ TEST(SolidDynamics, PlaneWaveSpeedsMatchElasticity) {
     const auto law = LinearElastic::from_young(1.0, 0.25, 2, Plane::Strain);
     const double cp = std::sqrt(law.p_wave_modulus()), cs = std::sqrt(law.shear);
     const double p = plane_wave_speed(Vec<2>(1, 0)), s = plane_wave_speed(Vec<2>(0, 1));
-    std::printf("plane waves, wavelength 48 dx: c_p %.5f (exact %.5f), c_s %.5f (exact %.5f)\n", p, cp, s, cs);
+    std::printf("plane waves, wavelength 48 dx: c_p %.5f (exact %.5f), c_s %.5f (exact %.5f)\n", p,
+                cp, s, cs);
     EXPECT_NEAR(p, cp, 0.02 * cp);
     EXPECT_NEAR(s, cs, 0.02 * cs);
 }
@@ -58,17 +62,21 @@ TEST(SolidDynamics, FreeVibrationConservesEnergy) {
     SolidModel<2> solid(l.p, l.links, unit_rock(0.25, Plane::Strain));
     const double dt = 0.25 * solid.stable_step();
     for (Index i = 0; i < l.p.owned; ++i) {
-        const auto& x = l.p.position[i];
-        solid.velocity()[i] = 1e-4 * Vec<2>(std::sin(M_PI * x.x() / 16), std::cos(M_PI * x.y() / 16));
+        const auto &x = l.p.position[i];
+        solid.velocity()[i] =
+            1e-4 * Vec<2>(std::sin(M_PI * x.x() / 16), std::cos(M_PI * x.y() / 16));
     }
     solid.evaluate_forces();
     const double e0 = solid.kinetic_energy() + solid.strain_energy();
     double worst = 0;
     for (int s = 0; s < 10000; ++s) {
         solid.step(dt);
-        if (s % 100 == 0) worst = std::max(worst, std::abs(solid.kinetic_energy() + solid.strain_energy() - e0) / e0);
+        if (s % 100 == 0)
+            worst =
+                std::max(worst, std::abs(solid.kinetic_energy() + solid.strain_energy() - e0) / e0);
     }
-    std::printf("free vibration, 10000 steps at a quarter of the stable step: max |dE|/E %.2e\n", worst);
+    std::printf("free vibration, 10000 steps at a quarter of the stable step: max |dE|/E %.2e\n",
+                worst);
     EXPECT_LT(worst, 5e-3);
 }
 
@@ -86,14 +94,18 @@ TEST(SolidDynamics, HourglassControlResistsTheZeroEnergyMode) {
         solid.evaluate_forces();
         double restoring = 0, largest = 0;
         for (Index i = 0; i < l.p.owned; ++i) {
-            const auto& x = l.p.position[i];
-            if (x.minCoeff() < 6 || x.maxCoeff() > 10) continue;
+            const auto &x = l.p.position[i];
+            if (x.minCoeff() < 6 || x.maxCoeff() > 10)
+                continue;
             restoring += -solid.force()[i].x() * sign[i];
             largest = std::max(largest, solid.force()[i].norm());
         }
-        std::printf("checkerboard mode, hourglass %.1f: interior restoring force %.3e\n", c, restoring);
-        if (c == 0.0) EXPECT_LT(largest, 1e-12); // zero energy: nothing resists it
-        else EXPECT_GT(restoring, 1e-8);
+        std::printf("checkerboard mode, hourglass %.1f: interior restoring force %.3e\n", c,
+                    restoring);
+        if (c == 0.0)
+            EXPECT_LT(largest, 1e-12); // zero energy: nothing resists it
+        else
+            EXPECT_GT(restoring, 1e-8);
     }
 }
 
@@ -108,47 +120,60 @@ TEST(SolidDynamics, UniaxialCompressionRecoversModulusAndPoissonRatio) {
         box.hi = Vec<2>(nx, ny + layers);
         Particles<2> p = fill_lattice(make_lattice(box, 1.0), {});
         LinkList<2> links = build_links(p, 3.015, {}, box);
-        auto params = unit_rock(0.14, plane, 0.1); // the platens' velocity jump excites hourglass modes
+        auto params =
+            unit_rock(0.14, plane, 0.1); // the platens' velocity jump excites hourglass modes
         params.damping = 0.05;
         SolidModel<2> solid(p, links, params);
         const double v = 2e-5;
         std::vector<Index> top, gauge_lo, gauge_hi, left, right;
         for (Index i = 0; i < p.owned; ++i) {
-            const auto& x = p.position[i];
-            if (x.y() > ny) solid.prescribe(i, 0b10, Vec<2>(0, -v)), top.push_back(i);
-            if (x.y() < 0) solid.prescribe(i, 0b10, Vec<2>(0, v));
-            if (std::abs(x.y() - 13.5) < 0.1 && x.x() > 4 && x.x() < 12) gauge_lo.push_back(i);
-            if (std::abs(x.y() - 26.5) < 0.1 && x.x() > 4 && x.x() < 12) gauge_hi.push_back(i);
-            if (std::abs(x.y() - 20.5) < 0.1 && x.x() < 1) left.push_back(i);
-            if (std::abs(x.y() - 20.5) < 0.1 && x.x() > nx - 1) right.push_back(i);
+            const auto &x = p.position[i];
+            if (x.y() > ny)
+                solid.prescribe(i, 0b10, Vec<2>(0, -v)), top.push_back(i);
+            if (x.y() < 0)
+                solid.prescribe(i, 0b10, Vec<2>(0, v));
+            if (std::abs(x.y() - 13.5) < 0.1 && x.x() > 4 && x.x() < 12)
+                gauge_lo.push_back(i);
+            if (std::abs(x.y() - 26.5) < 0.1 && x.x() > 4 && x.x() < 12)
+                gauge_hi.push_back(i);
+            if (std::abs(x.y() - 20.5) < 0.1 && x.x() < 1)
+                left.push_back(i);
+            if (std::abs(x.y() - 20.5) < 0.1 && x.x() > nx - 1)
+                right.push_back(i);
         }
         const double dt = 0.8 * solid.stable_step();
-        auto mean_y = [&](const std::vector<Index>& set) {
+        auto mean_y = [&](const std::vector<Index> &set) {
             double s = 0;
-            for (Index i : set) s += solid.position()[i].y() - p.position[i].y();
+            for (Index i : set)
+                s += solid.position()[i].y() - p.position[i].y();
             return s / static_cast<double>(set.size());
         };
         std::vector<double> strain, stress, lateral;
         const int steps = static_cast<int>(1e-3 * ny / (2 * v) / dt); // to 0.1 % nominal strain
         for (int s = 1; s <= steps; ++s) {
             solid.step(dt);
-            if (s % 20 != 0 || s < steps / 2) continue;
+            if (s % 20 != 0 || s < steps / 2)
+                continue;
             double reaction = 0;
-            for (Index i : top) reaction += p.volume[i] * solid.force()[i].y();
+            for (Index i : top)
+                reaction += p.volume[i] * solid.force()[i].y();
             const double eyy = (mean_y(gauge_hi) - mean_y(gauge_lo)) / 13.0;
             const double exx = (solid.position()[right[0]].x() - p.position[right[0]].x() -
-                                (solid.position()[left[0]].x() - p.position[left[0]].x())) / (nx - 1);
+                                (solid.position()[left[0]].x() - p.position[left[0]].x())) /
+                               (nx - 1);
             strain.push_back(-eyy);
             stress.push_back(reaction / nx);
             lateral.push_back(exx);
         }
         // Least-squares slopes over the second half of the loading.
-        auto slope = [](const std::vector<double>& x, const std::vector<double>& y) {
+        auto slope = [](const std::vector<double> &x, const std::vector<double> &y) {
             double mx = 0, my = 0;
-            for (std::size_t k = 0; k < x.size(); ++k) mx += x[k], my += y[k];
+            for (std::size_t k = 0; k < x.size(); ++k)
+                mx += x[k], my += y[k];
             mx /= x.size(), my /= y.size();
             double sxy = 0, sxx = 0;
-            for (std::size_t k = 0; k < x.size(); ++k) sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx);
+            for (std::size_t k = 0; k < x.size(); ++k)
+                sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx);
             return sxy / sxx;
         };
         const double modulus = slope(strain, stress), ratio = slope(strain, lateral);
@@ -156,7 +181,8 @@ TEST(SolidDynamics, UniaxialCompressionRecoversModulusAndPoissonRatio) {
         const double want_modulus = plane == Plane::Strain ? 1.0 / (1 - nu * nu) : 1.0;
         const double want_ratio = plane == Plane::Strain ? nu / (1 - nu) : nu;
         std::printf("uniaxial %s: modulus %.5f (exact %.5f), lateral/axial %.5f (exact %.5f)\n",
-                    plane == Plane::Strain ? "plane strain" : "plane stress", modulus, want_modulus, ratio, want_ratio);
+                    plane == Plane::Strain ? "plane strain" : "plane stress", modulus, want_modulus,
+                    ratio, want_ratio);
         EXPECT_NEAR(modulus, want_modulus, 0.01 * want_modulus);
         EXPECT_NEAR(ratio, want_ratio, 0.01 * want_ratio);
     }
@@ -169,7 +195,7 @@ TEST(SolidDynamics, UniaxialCompressionRecoversModulusAndPoissonRatio) {
 TEST(SolidDynamics, KirschStressConcentrationAtACircularHole) {
     const ehm::testing::KirschPlate plate;
     ASSERT_GT(plate.far, 0);
-    const auto& p = plate.particles;
+    const auto &p = plate.particles;
     for (double gap : {3.0, 6.0, 10.0}) {
         const double x = plate.radius + gap;
         const double kirsch = ehm::testing::KirschPlate::analytic(x);
@@ -177,13 +203,15 @@ TEST(SolidDynamics, KirschStressConcentrationAtACircularHole) {
         double sum = 0;
         int count = 0;
         for (Index i = 0; i < p.owned; ++i) {
-            const auto& q = p.position[i];
+            const auto &q = p.position[i];
             const double dx = std::abs(std::abs(q.x() - 50) - x), dy = std::abs(q.y() - 50);
-            if (dx < 0.51 && dy < 0.51) sum += plate.solid->cauchy()[i](1, 1), ++count;
+            if (dx < 0.51 && dy < 0.51)
+                sum += plate.solid->cauchy()[i](1, 1), ++count;
         }
         const double measured = sum / count / plate.far;
-        std::printf("Kirsch, %.0f spacings from the edge: sigma_yy / S = %.3f (Kirsch %.3f), %d particles\n", gap,
-                    measured, kirsch, count);
+        std::printf("Kirsch, %.0f spacings from the edge: sigma_yy / S = %.3f (Kirsch %.3f), %d "
+                    "particles\n",
+                    gap, measured, kirsch, count);
         EXPECT_NEAR(measured, kirsch, 0.10 * kirsch);
     }
 }
@@ -206,15 +234,17 @@ TEST(SolidDynamics, BarVibratesAtTheBarWaveSpeed) {
     double e_prev2 = -1, e_prev = -1;
     for (int s = 0; s * dt < 2.2 * period; ++s) {
         const double e = solid.kinetic_energy();
-        if (e_prev2 >= 0 && e_prev < e_prev2 && e_prev < e) minima.push_back((s - 1) * dt);
+        if (e_prev2 >= 0 && e_prev < e_prev2 && e_prev < e)
+            minima.push_back((s - 1) * dt);
         e_prev2 = e_prev, e_prev = e;
         solid.step(dt);
     }
     ASSERT_GE(minima.size(), 4u);
     // Minima of the kinetic energy come every half period of the mode.
-    const double measured = 2.0 * (minima.back() - minima.front()) / static_cast<double>(minima.size() - 1);
+    const double measured =
+        2.0 * (minima.back() - minima.front()) / static_cast<double>(minima.size() - 1);
     const double speed = 2.0 * length / measured;
-    std::printf("free-free bar: wave speed %.5f (c_bar %.5f), from %zu kinetic-energy minima\n", speed, c_bar,
-                minima.size());
+    std::printf("free-free bar: wave speed %.5f (c_bar %.5f), from %zu kinetic-energy minima\n",
+                speed, c_bar, minima.size());
     EXPECT_NEAR(speed, c_bar, 0.02 * c_bar);
 }

@@ -1,6 +1,7 @@
 // One-dimensional transient seepage in a column held at H1 on the left edge and 0 on the
 // right, against Fourier-series solutions, D = kappa / S:
-//  - dry start (H = 0):  H = H1 (1 - x/L) - sum_n 2 H1 / (n pi) sin(n pi x / L) exp(-(n pi / L)^2 D t)
+//  - dry start (H = 0):  H = H1 (1 - x/L) - sum_n 2 H1 / (n pi) sin(n pi x / L) exp(-(n pi / L)^2 D
+//  t)
 //  - smooth start (H = H1 (1 - x/L) + A sin(pi x / L)):  the sine decays as exp(-(pi / L)^2 D t).
 // The dry start's jump at the held edge excites the lattice's odd-even modes, which the
 // paper's two-pass operator never damps (guide); the smooth start does not.
@@ -24,22 +25,28 @@ double exact_head(double x, double t, bool smooth) {
     const double diffusivity = kappa / storage;
     if (smooth)
         return head_left * (1 - x / length) +
-               smooth_amplitude * std::sin(M_PI * x / length) * std::exp(-M_PI * M_PI * diffusivity * t / (length * length));
+               smooth_amplitude * std::sin(M_PI * x / length) *
+                   std::exp(-M_PI * M_PI * diffusivity * t / (length * length));
     double h = head_left * (1 - x / length);
     for (int n = 1; n < 2000; ++n) {
         const double a = n * M_PI / length;
-        const double term = 2 * head_left / (n * M_PI) * std::sin(a * x) * std::exp(-a * a * diffusivity * t);
+        const double term =
+            2 * head_left / (n * M_PI) * std::sin(a * x) * std::exp(-a * a * diffusivity * t);
         h -= term;
-        if (std::abs(term) < 1e-16) break;
+        if (std::abs(term) < 1e-16)
+            break;
     }
     return h;
 }
 
-std::string column(int cells, const std::string& scheme, const std::string& integration, int dimension) {
+std::string column(int cells, const std::string &scheme, const std::string &integration,
+                   int dimension) {
     const double dx = length / cells;
-    const std::string box = dimension == 2 ? fmt::format("[[0, 0], [{}, {}]]", length, 3 * dx)
-                                           : fmt::format("[[0, 0, 0], [{}, {}, {}]]", length, 3 * dx, 3 * dx);
-    return fmt::format(R"(name = "column"
+    const std::string box = dimension == 2
+                                ? fmt::format("[[0, 0], [{}, {}]]", length, 3 * dx)
+                                : fmt::format("[[0, 0, 0], [{}, {}, {}]]", length, 3 * dx, 3 * dx);
+    return fmt::format(
+        R"(name = "column"
 dimension = {}
 [domain]
 box = {}
@@ -60,25 +67,30 @@ integration = "{}"
 [time]
 end_time = {}
 )",
-                       dimension, box, dx, kappa, storage, head_left * water_unit_weight, scheme, integration,
-                       integration == "implicit" ? fmt::format("dt = {}", 0.25 * dx * dx * storage / kappa) : "",
-                       t_end);
+        dimension, box, dx, kappa, storage, head_left * water_unit_weight, scheme, integration,
+        integration == "implicit" ? fmt::format("dt = {}", 0.25 * dx * dx * storage / kappa) : "",
+        t_end);
 }
 
 template <int Dim>
-double column_error(int cells, const std::string& scheme, const std::string& integration, bool smooth = false) {
+double column_error(int cells, const std::string &scheme, const std::string &integration,
+                    bool smooth = false) {
     const auto sc = ehm::testing::scenario_from(column(cells, scheme, integration, Dim));
     auto m = build_model<Dim>(sc);
     if (smooth)
-        for (Index i = 0; i < m->particles.owned; ++i) m->initial_head[i] = exact_head(m->particles.position[i].x(), 0, true);
+        for (Index i = 0; i < m->particles.owned; ++i)
+            m->initial_head[i] = exact_head(m->particles.position[i].x(), 0, true);
     SeepageRun<Dim> run(sc, *m);
-    if (integration == "steady") run.solve_steady();
+    if (integration == "steady")
+        run.solve_steady();
     else
-        while (run.time() < t_end) run.step(t_end);
+        while (run.time() < t_end)
+            run.step(t_end);
     const double t = integration == "steady" ? 1e30 : t_end;
     double err = 0;
     for (Index i = 0; i < m->particles.owned; ++i)
-        err = std::max(err, std::abs(run.head()[i] - exact_head(m->particles.position[i].x(), t, smooth)));
+        err = std::max(
+            err, std::abs(run.head()[i] - exact_head(m->particles.position[i].x(), t, smooth)));
     return err / head_left;
 }
 
@@ -91,8 +103,8 @@ TEST_P(ColumnScheme, SmoothStartConvergesAtSecondOrder) {
     const double e40 = column_error<2>(40, GetParam(), "explicit", true);
     const double e80 = column_error<2>(80, GetParam(), "explicit", true);
     const double order = std::log2(e40 / e80);
-    std::printf("column %s smooth start: max error %.3e %.3e %.3e (of H1), order %.2f\n", GetParam().c_str(), e20,
-                e40, e80, order);
+    std::printf("column %s smooth start: max error %.3e %.3e %.3e (of H1), order %.2f\n",
+                GetParam().c_str(), e20, e40, e80, order);
     EXPECT_LT(e80, 1e-3);
     EXPECT_GT(order, 1.8);
 }
@@ -100,7 +112,8 @@ TEST_P(ColumnScheme, SmoothStartConvergesAtSecondOrder) {
 TEST_P(ColumnScheme, ImplicitAgreesWithExplicitAndTheSeries) {
     const double ee = column_error<2>(40, GetParam(), "explicit", true);
     const double ei = column_error<2>(40, GetParam(), "implicit", true);
-    std::printf("column %s smooth start, 40 cells: explicit %.3e, implicit %.3e\n", GetParam().c_str(), ee, ei);
+    std::printf("column %s smooth start, 40 cells: explicit %.3e, implicit %.3e\n",
+                GetParam().c_str(), ee, ei);
     EXPECT_LT(ei, 2.0 * ee + 1e-4);
 }
 
@@ -117,7 +130,8 @@ TEST(Column, DryStartConvergesWithBrookshaw) {
     const double e20 = column_error<2>(20, "brookshaw", "explicit");
     const double e40 = column_error<2>(40, "brookshaw", "explicit");
     const double e80 = column_error<2>(80, "brookshaw", "explicit");
-    std::printf("column brookshaw dry start: max error %.3e %.3e %.3e, order %.2f\n", e20, e40, e80, std::log2(e40 / e80));
+    std::printf("column brookshaw dry start: max error %.3e %.3e %.3e, order %.2f\n", e20, e40, e80,
+                std::log2(e40 / e80));
     EXPECT_LT(e80, 2e-3);
     EXPECT_GT(std::log2(e40 / e80), 1.5);
 }
@@ -131,4 +145,6 @@ TEST(Column, DryStartLeavesOddEvenErrorInThePaperScheme) {
     EXPECT_GT(e80, 0.01);
 }
 
-TEST(Column, SteadyBrookshawIsTheLinearProfile) { EXPECT_LT(column_error<2>(20, "brookshaw", "steady"), 1e-8); }
+TEST(Column, SteadyBrookshawIsTheLinearProfile) {
+    EXPECT_LT(column_error<2>(20, "brookshaw", "steady"), 1e-8);
+}

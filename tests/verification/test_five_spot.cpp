@@ -12,19 +12,20 @@ using namespace ehm;
 
 namespace {
 
-Scenario five_spot(const std::vector<std::string>& sets) {
+Scenario five_spot(const std::vector<std::string> &sets) {
     std::vector<std::string> all = {"domain.spacing=4 m"};
     all.insert(all.end(), sets.begin(), sets.end());
     return load_scenario(std::string(EHM_SOURCE_DIR) + "/examples/five_spot.toml", all);
 }
 
 // Max |p(x, y) - p(y, x)| and |p(x, y) - p(L - y, L - x)| relative to 8 MPa.
-double asymmetry(const Model<2>& m, std::span<const double> head) {
+double asymmetry(const Model<2> &m, std::span<const double> head) {
     std::map<std::pair<int, int>, double> at;
-    for (Index i = 0; i < m.particles.owned; ++i) at[{m.particles.cell[i][0], m.particles.cell[i][1]}] = head[i];
+    for (Index i = 0; i < m.particles.owned; ++i)
+        at[{m.particles.cell[i][0], m.particles.cell[i][1]}] = head[i];
     const int n = m.lattice.count[0];
     double worst = 0;
-    for (const auto& [c, h] : at) {
+    for (const auto &[c, h] : at) {
         worst = std::max(worst, std::abs(h - at.at({c.second, c.first})));
         worst = std::max(worst, std::abs(h - at.at({n - 1 - c.second, n - 1 - c.first})));
     }
@@ -34,11 +35,13 @@ double asymmetry(const Model<2>& m, std::span<const double> head) {
 } // namespace
 
 TEST(FiveSpot, FieldIsSymmetricAboutBothDiagonals) {
-    for (const char* scheme : {"paper", "brookshaw"}) {
-        const auto sc = five_spot({std::string("seepage.scheme=") + scheme, "time.end_time=0.5 d", "output.times=[]"});
+    for (const char *scheme : {"paper", "brookshaw"}) {
+        const auto sc = five_spot(
+            {std::string("seepage.scheme=") + scheme, "time.end_time=0.5 d", "output.times=[]"});
         auto m = build_model<2>(sc);
         SeepageRun<2> run(sc, *m);
-        while (run.time() < *sc.end_time) run.step(*sc.end_time);
+        while (run.time() < *sc.end_time)
+            run.step(*sc.end_time);
         EXPECT_LT(asymmetry(*m, run.head()), 1e-12) << scheme;
     }
 }
@@ -53,21 +56,23 @@ struct SteadyDifference {
     double same_all = 0, same_far = 0, fine_far = 0;
 };
 SteadyDifference steady_difference(double spacing) {
-    const auto same = reference::five_spot_steady(400, 12, 8e6, -8e6, static_cast<int>(400 / spacing + 0.5));
+    const auto same =
+        reference::five_spot_steady(400, 12, 8e6, -8e6, static_cast<int>(400 / spacing + 0.5));
     const auto fine = reference::five_spot_steady(400, 12, 8e6, -8e6, 400);
     const auto sc = load_scenario(std::string(EHM_SOURCE_DIR) + "/examples/five_spot.toml",
-                                  {"domain.spacing=" + std::to_string(spacing), "seepage.scheme=brookshaw",
-                                   "seepage.integration=steady"});
+                                  {"domain.spacing=" + std::to_string(spacing),
+                                   "seepage.scheme=brookshaw", "seepage.integration=steady"});
     auto m = build_model<2>(sc);
     SeepageRun<2> run(sc, *m);
     run.solve_steady();
     SteadyDifference d;
     for (Index i = 0; i < m->particles.owned; ++i) {
-        const auto& x = m->particles.position[i];
+        const auto &x = m->particles.position[i];
         const double p = run.head()[i] * water_unit_weight;
         const double to_same = std::abs(p - same.at(x.x(), x.y())) / 8e6;
-        const double d_well = std::min({x.norm(), (x - Vec<2>(200, 200)).norm(), (x - Vec<2>(400, 400)).norm(),
-                                        (x - Vec<2>(400, 0)).norm(), (x - Vec<2>(0, 400)).norm()});
+        const double d_well =
+            std::min({x.norm(), (x - Vec<2>(200, 200)).norm(), (x - Vec<2>(400, 400)).norm(),
+                      (x - Vec<2>(400, 0)).norm(), (x - Vec<2>(0, 400)).norm()});
         d.same_all = std::max(d.same_all, to_same);
         if (d_well > 40) {
             d.same_far = std::max(d.same_far, to_same);
@@ -81,9 +86,11 @@ SteadyDifference steady_difference(double spacing) {
 TEST(FiveSpot, SteadyStateConvergesToIndependentFiniteDifferenceSolves) {
     const auto coarse = steady_difference(8.0);
     const auto medium = steady_difference(4.0);
-    std::printf("five-spot steady (brookshaw), max |p - p_FD| / 8 MPa at 8 m and 4 m: same lattice %.4f %.4f, "
+    std::printf("five-spot steady (brookshaw), max |p - p_FD| / 8 MPa at 8 m and 4 m: same lattice "
+                "%.4f %.4f, "
                 "beyond 40 m of the wells %.4f %.4f; against 1 m FD beyond 40 m %.4f %.4f\n",
-                coarse.same_all, medium.same_all, coarse.same_far, medium.same_far, coarse.fine_far, medium.fine_far);
+                coarse.same_all, medium.same_all, coarse.same_far, medium.same_far, coarse.fine_far,
+                medium.fine_far);
     EXPECT_LT(medium.same_all, 0.04);
     EXPECT_LT(medium.same_far, 0.02);
     EXPECT_LT(medium.fine_far, 0.06);

@@ -10,8 +10,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <gtest/gtest.h>
+#include <sstream>
 
 using namespace ehm;
 
@@ -44,25 +44,31 @@ probes = [{ name = "middle", at = ["8 mm", "16 mm"] }]
     const auto summary = run_scenario(sc, opt);
     const double want = 10e9 / (1 - 0.04);
     const double got = summary["elastic_modulus_Pa"].get<double>();
-    std::printf("small block: nominal modulus %.4g Pa (plane strain E/(1-nu^2) = %.4g), peak strain %.3g\n", got, want,
-                summary["peak_strain"].get<double>());
+    std::printf(
+        "small block: nominal modulus %.4g Pa (plane strain E/(1-nu^2) = %.4g), peak strain %.3g\n",
+        got, want, summary["peak_strain"].get<double>());
     EXPECT_NEAR(got, want, 0.10 * want);
     // Equilibrium: the reaction-based stress against the probe in the middle, last output.
     std::ifstream history(out / "history.csv"), probe(out / "probes" / "middle.csv");
     std::string line, last_history, last_probe;
-    while (std::getline(history, line)) last_history = line;
-    while (std::getline(probe, line)) last_probe = line;
-    auto field = [](const std::string& row, int k) {
+    while (std::getline(history, line))
+        last_history = line;
+    while (std::getline(probe, line))
+        last_probe = line;
+    auto field = [](const std::string &row, int k) {
         std::stringstream ss(row);
         std::string cell;
-        for (int i = 0; i <= k; ++i) std::getline(ss, cell, ',');
+        for (int i = 0; i <= k; ++i)
+            std::getline(ss, cell, ',');
         return std::stod(cell);
     };
-    const double nominal = field(last_history, 3), middle = -field(last_probe, 2); // syy, compression positive
+    const double nominal = field(last_history, 3),
+                 middle = -field(last_probe, 2); // syy, compression positive
     std::printf("small block: nominal stress %.4g Pa, probe sigma_yy %.4g Pa\n", nominal, middle);
     EXPECT_NEAR(nominal, middle, 0.03 * nominal);
     EXPECT_NEAR(summary["peak_strain"].get<double>(), 2 * 0.05 * 3.2e-4 / 0.032, 1e-3);
-    for (const char* f : {"summary.json", "history.csv", "fields.pvd", "probes/middle.csv", "scenario.resolved.toml"})
+    for (const char *f : {"summary.json", "history.csv", "fields.pvd", "probes/middle.csv",
+                          "scenario.resolved.toml"})
         EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
     std::filesystem::remove_all(out);
 }
@@ -98,17 +104,19 @@ probes = [{ name = "mid", at = ["0.04 m", "0.2 m"] }, { name = "upper", at = ["0
     opt.out = out;
     opt.quiet = true;
     run_scenario(sc, opt);
-    for (const auto& [name, y] : {std::pair{"mid", 0.2}, std::pair{"upper", 0.3}}) {
+    for (const auto &[name, y] : {std::pair{"mid", 0.2}, std::pair{"upper", 0.3}}) {
         std::ifstream probe(out / "probes" / (std::string(name) + ".csv"));
         std::string line, last;
-        while (std::getline(probe, line)) last = line;
+        while (std::getline(probe, line))
+            last = line;
         std::stringstream ss(last);
         std::string cell;
         std::getline(ss, cell, ',');
         std::getline(ss, cell, ',');
         std::getline(ss, cell, ',');
         const double syy = std::stod(cell), want = -2e4 * (0.4 - y);
-        std::printf("column under its weight, y = %.2f m: sigma_yy %.4g Pa (equilibrium %.4g Pa)\n", y, syy, want);
+        std::printf("column under its weight, y = %.2f m: sigma_yy %.4g Pa (equilibrium %.4g Pa)\n",
+                    y, syy, want);
         EXPECT_NEAR(syy, want, 0.05 * std::abs(want));
     }
     std::filesystem::remove_all(out);

@@ -10,31 +10,36 @@
 using namespace ehm;
 
 namespace {
-std::vector<double> run_with(int threads, const std::string& integration) {
+std::vector<double> run_with(int threads, const std::string &integration) {
     omp_set_num_threads(threads);
-    const auto sc = ehm::testing::scenario_from(ehm::testing::box_scenario(40, 30, 0,
-        "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\npressure = \"2 MPa\"\n") +
+    const auto sc = ehm::testing::scenario_from(
+        ehm::testing::box_scenario(
+            40, 30, 0,
+            "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\npressure = \"2 MPa\"\n") +
         "[[flaws]]\ncenter = [20, 15]\nlength = 12\nangle = \"30 deg\"\n"
         "[[flaws]]\ncenter = [30, 10]\nlength = 6\nwidth = 2\nwater_pressure = \"1 MPa\"\n"
-        "[seepage]\nintegration = \"" + integration + "\"\n" +
-        (integration == std::string("implicit") ? "dt = 0.5\n" : ""));
+        "[seepage]\nintegration = \"" +
+        integration + "\"\n" + (integration == std::string("implicit") ? "dt = 0.5\n" : ""));
     auto m = build_model<2>(sc);
     SeepageRun<2> run(sc, *m);
-    for (int k = 0; k < 40; ++k) run.step(1e30);
+    for (int k = 0; k < 40; ++k)
+        run.step(1e30);
     const auto h = run.head();
     std::vector<double> out(h.begin(), h.begin() + m->particles.owned);
     const auto d = run.darcy();
-    for (Index i = 0; i < m->particles.owned; ++i) out.push_back(d[i].x()), out.push_back(d[i].y());
+    for (Index i = 0; i < m->particles.owned; ++i)
+        out.push_back(d[i].x()), out.push_back(d[i].y());
     return out;
 }
 } // namespace
 
 TEST(Threads, ExplicitAndImplicitResultsAreBitIdenticalOnOneAndTwoThreads) {
-    for (const char* integration : {"explicit", "implicit"}) {
+    for (const char *integration : {"explicit", "implicit"}) {
         const auto one = run_with(1, integration);
         const auto two = run_with(2, integration);
         ASSERT_EQ(one.size(), two.size());
-        for (std::size_t k = 0; k < one.size(); ++k) ASSERT_EQ(one[k], two[k]) << integration << " entry " << k;
+        for (std::size_t k = 0; k < one.size(); ++k)
+            ASSERT_EQ(one[k], two[k]) << integration << " entry " << k;
     }
 }
 
@@ -64,15 +69,19 @@ std::vector<double> solid_with(int threads) {
     params.kernel_at_zero = CubicSpline<2>(3.015).value(0);
     SolidModel<2> solid(p, links, params);
     for (Index i = 0; i < p.owned; ++i) {
-        if (p.position[i].y() > 28) solid.prescribe(i, 0b10, Vec<2>(0, -1e-3));
-        if (p.position[i].y() < 2) solid.prescribe(i, 0b11, Vec<2>::Zero());
+        if (p.position[i].y() > 28)
+            solid.prescribe(i, 0b10, Vec<2>(0, -1e-3));
+        if (p.position[i].y() < 2)
+            solid.prescribe(i, 0b11, Vec<2>::Zero());
     }
     const double dt = 0.5 * solid.stable_step();
     solid.evaluate_forces();
-    for (int s = 0; s < 200; ++s) solid.step(dt);
+    for (int s = 0; s < 200; ++s)
+        solid.step(dt);
     std::vector<double> out;
     for (Index i = 0; i < p.owned; ++i)
-        out.insert(out.end(), {solid.position()[i].x(), solid.position()[i].y(), solid.velocity()[i].x()});
+        out.insert(out.end(),
+                   {solid.position()[i].x(), solid.position()[i].y(), solid.velocity()[i].x()});
     return out;
 }
 } // namespace

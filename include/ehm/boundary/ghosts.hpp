@@ -18,14 +18,14 @@ template <int Dim> struct WallConditions {
 
 // Appends ghost images of owned particles within `reach` of a wall.
 template <int Dim>
-void add_mirror_ghosts(Particles<Dim>& particles, const Box<Dim>& walls,
-                       const WallConditions<Dim>& conditions, double reach);
+void add_mirror_ghosts(Particles<Dim> &particles, const Box<Dim> &walls,
+                       const WallConditions<Dim> &conditions, double reach);
 
 // head_g = sign * head_source + offset
-template <int Dim> void update_ghost_heads(const Particles<Dim>& p, std::span<double> head);
+template <int Dim> void update_ghost_heads(const Particles<Dim> &p, std::span<double> head);
 // v_g = sign * R v_source, R reflecting the flipped axes: the gradient of the mirrored field.
-template <int Dim> void update_ghost_vectors(const Particles<Dim>& p, std::span<Vec<Dim>> v);
+template <int Dim> void update_ghost_vectors(const Particles<Dim> &p, std::span<Vec<Dim>> v);
 // s_g = s_source (material properties: permeability, storage, damage).
-template <int Dim> void update_ghost_scalars(const Particles<Dim>& p, std::span<double> s);
+template <int Dim> void update_ghost_scalars(const Particles<Dim> &p, std::span<double> s);
 
 } // namespace ehm

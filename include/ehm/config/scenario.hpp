@@ -19,7 +19,7 @@ enum class Edge { Left, Right, Bottom, Top, Front, Back };
 // bottom/top = z, so that "top" is always the loading direction.
 int edge_axis(Edge e, int dimension);
 bool edge_is_high(Edge e);
-const char* edge_name(Edge e);
+const char *edge_name(Edge e);
 
 struct PressureBoundary {
     bool is_edge = false;
@@ -56,7 +56,7 @@ enum class SeepageScheme { Paper, Brookshaw };
 enum class Integration { Explicit, Implicit, Steady };
 
 struct Scenario {
-    std::string source;      // file the scenario came from
+    std::string source; // file the scenario came from
     std::string name;
     int dimension = 2;
     unsigned long seed = 1;
@@ -131,23 +131,23 @@ struct Scenario {
         std::vector<ProbeSpec> probes;
     } output;
 
-    toml::table resolved; // every value after defaults and overrides, in SI
+    toml::table resolved;               // every value after defaults and overrides, in SI
     std::vector<std::string> overrides; // the --set assignments, in order
 };
 
 // toml++ does not keep the source of a copied node, so an error about a --set value has an
 // empty place: this names the --set it came from (the one whose key the message names).
-InputError locate_override_error(const InputError& e, const std::string& source,
-                                 const std::vector<std::string>& overrides);
+InputError locate_override_error(const InputError &e, const std::string &source,
+                                 const std::vector<std::string> &overrides);
 
 // Validates the document against the schema and the cross-key rules (regions inside the
 // sample, thresholds ordered, ...). Throws InputError with the place of the offending key.
-Scenario read_scenario(const toml::table& doc, const std::string& source);
+Scenario read_scenario(const toml::table &doc, const std::string &source);
 
 // Loads FILE, applies the overrides, and reads it.
-Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides);
+Scenario load_scenario(const std::string &path, const std::vector<std::string> &overrides);
 
 // Damaged-domain permeability kappa_d = rho_w g b0^2 / (12 eta) (Eq 5, guide: eta dynamic).
-double damaged_permeability(const Scenario::Hydraulics& h);
+double damaged_permeability(const Scenario::Hydraulics &h);
 
 } // namespace ehm

@@ -30,26 +30,26 @@ enum class KeyKind {
 enum class Range { Any, Positive, NonNegative, Fraction, OpenFraction };
 
 struct KeySpec {
-    std::string_view path;      // "hydraulics.boundaries[].pressure"
+    std::string_view path; // "hydraulics.boundaries[].pressure"
     KeyKind kind;
-    std::string_view unit;      // expected SI unit of a quantity ("Pa", "m/s"), else ""
-    std::string_view fallback;  // default as TOML text, "" = no default
+    std::string_view unit;     // expected SI unit of a quantity ("Pa", "m/s"), else ""
+    std::string_view fallback; // default as TOML text, "" = no default
     std::string_view doc;
     bool required = false;
     Range range = Range::Any;
-    std::string_view choices;   // "paper|brookshaw" for strings
+    std::string_view choices; // "paper|brookshaw" for strings
 };
 
 std::span<const KeySpec> scenario_keys();
-const KeySpec* find_key(std::string_view pattern);
+const KeySpec *find_key(std::string_view pattern);
 
 // Checks every key of the document against the schema: unknown keys (with a suggestion),
 // wrong types, unknown or wrong units, values out of range, missing required keys.
 // `dimension` sets the expected length of points and boxes. Throws InputError.
-void validate_document(const toml::table& doc, int dimension);
+void validate_document(const toml::table &doc, int dimension);
 
 // A copy of the document with every default filled in and every quantity in SI.
-toml::table resolved_document(const toml::table& doc);
+toml::table resolved_document(const toml::table &doc);
 
 // Markdown reference of all keys, for docs/scenario.md.
 std::string schema_markdown();
@@ -59,6 +59,6 @@ std::size_t edit_distance(std::string_view a, std::string_view b);
 
 // Reads a quantity node (string with unit or a bare number) and converts it to SI, checking
 // its dimension against `unit`. Throws InputError naming `key`.
-double quantity_si(const toml::node& node, std::string_view unit, std::string_view key);
+double quantity_si(const toml::node &node, std::string_view unit, std::string_view key);
 
 } // namespace ehm

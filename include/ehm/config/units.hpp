@@ -13,7 +13,7 @@ namespace ehm {
 // their own so that "45 m" is refused where an angle is expected.
 struct Dimension {
     std::array<int, 4> exp{0, 0, 0, 0};
-    bool operator==(const Dimension&) const = default;
+    bool operator==(const Dimension &) const = default;
     [[nodiscard]] std::string str() const; // "m kg^-1 s^-2"
 };
 
@@ -24,9 +24,9 @@ struct Quantity {
 
 // Parses a unit expression alone ("MPa", "m/d", "1/Pa", "" for dimensionless).
 // Returns nullopt (and sets *why) when the expression is not understood.
-std::optional<Quantity> parse_unit(std::string_view unit, std::string* why = nullptr);
+std::optional<Quantity> parse_unit(std::string_view unit, std::string *why = nullptr);
 
 // Parses "NUMBER UNIT". A bare number is dimensionless.
-std::optional<Quantity> parse_quantity(std::string_view text, std::string* why = nullptr);
+std::optional<Quantity> parse_quantity(std::string_view text, std::string *why = nullptr);
 
 } // namespace ehm

@@ -16,9 +16,9 @@ struct SourcePlace {
 
 class InputError : public std::runtime_error {
 public:
-    InputError(SourcePlace place, const std::string& message)
+    InputError(SourcePlace place, const std::string &message)
         : std::runtime_error(message), place_(std::move(place)) {}
-    [[nodiscard]] const SourcePlace& place() const { return place_; }
+    [[nodiscard]] const SourcePlace &place() const { return place_; }
     // "FILE:LINE:COL: message"
     [[nodiscard]] std::string formatted() const { return place_.str() + ": " + what(); }
 
@@ -33,8 +33,10 @@ public:
 };
 
 inline std::string SourcePlace::str() const {
-    if (line <= 0) return file;
-    if (file.rfind("--set", 0) == 0) return file; // an override has no useful line
+    if (line <= 0)
+        return file;
+    if (file.rfind("--set", 0) == 0)
+        return file; // an override has no useful line
     return file + ":" + std::to_string(line) + ":" + std::to_string(column);
 }
 

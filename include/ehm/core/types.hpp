@@ -16,7 +16,7 @@ template <int Dim> struct Box {
     Vec<Dim> lo = Vec<Dim>::Zero();
     Vec<Dim> hi = Vec<Dim>::Zero();
 
-    [[nodiscard]] bool contains(const Vec<Dim>& x, double tol = 0.0) const {
+    [[nodiscard]] bool contains(const Vec<Dim> &x, double tol = 0.0) const {
         return ((x.array() >= lo.array() - tol) && (x.array() <= hi.array() + tol)).all();
     }
     [[nodiscard]] Vec<Dim> size() const { return hi - lo; }

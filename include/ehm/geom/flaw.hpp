@@ -9,21 +9,21 @@ namespace ehm {
 
 template <int Dim> struct Slot {
     Vec<Dim> center;
-    Mat<Dim> axes;        // columns: along the flaw, normal to it (in-plane), and y in 3D
-    Vec<Dim> half;        // half-length, half-width (, half-depth)
+    Mat<Dim> axes; // columns: along the flaw, normal to it (in-plane), and y in 3D
+    Vec<Dim> half; // half-length, half-width (, half-depth)
     bool circle = false;
     bool has_water = false;
-    double head = 0.0;    // reservoir head when has_water
+    double head = 0.0; // reservoir head when has_water
 
     // Interior test in local coordinates, |s_k| <= half_k (strict on the width so that a
     // zero-width slot has no interior).
-    [[nodiscard]] bool contains(const Vec<Dim>& x) const;
+    [[nodiscard]] bool contains(const Vec<Dim> &x) const;
     // Does the segment a-b pass through the slot (its interior, or its line when width = 0)?
-    [[nodiscard]] bool crosses(const Vec<Dim>& a, const Vec<Dim>& b) const;
+    [[nodiscard]] bool crosses(const Vec<Dim> &a, const Vec<Dim> &b) const;
     // The slot mirrored across the plane x_axis = wall.
     [[nodiscard]] Slot mirrored(int axis, double wall) const;
 };
 
-template <int Dim> Slot<Dim> make_slot(const FlawSpec& f, const Box<Dim>& sample);
+template <int Dim> Slot<Dim> make_slot(const FlawSpec &f, const Box<Dim> &sample);
 
 } // namespace ehm

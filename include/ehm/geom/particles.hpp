@@ -11,10 +11,10 @@
 namespace ehm {
 
 struct GhostImage {
-    Index source = 0;         // owned particle it mirrors
-    std::uint8_t flip = 0;    // bit d set: reflected across a wall normal to axis d
-    double sign = 1.0;        // head_g = sign * head_source + offset
-    double offset = 0.0;      // in head units (m); nonzero for fixed-pressure edges
+    Index source = 0;      // owned particle it mirrors
+    std::uint8_t flip = 0; // bit d set: reflected across a wall normal to axis d
+    double sign = 1.0;     // head_g = sign * head_source + offset
+    double offset = 0.0;   // in head units (m); nonzero for fixed-pressure edges
 };
 
 template <int Dim> struct Particles {

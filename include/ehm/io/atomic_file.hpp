@@ -8,6 +8,6 @@
 namespace ehm::io {
 
 // Writes `bytes` to `path` atomically; throws RunError on failure.
-void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
+void write_file_atomic(const std::filesystem::path &path, std::string_view bytes);
 
 } // namespace ehm::io

@@ -19,6 +19,7 @@ struct CurvePlot {
     std::vector<double> marks_x;         // vertical marker lines (e.g. initiation, peak)
 };
 
-void write_curve_png(const std::filesystem::path& path, const CurvePlot& plot, int width = 800, int height = 500);
+void write_curve_png(const std::filesystem::path &path, const CurvePlot &plot, int width = 800,
+                     int height = 500);
 
 } // namespace ehm::io

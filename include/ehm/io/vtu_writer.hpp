@@ -10,19 +10,19 @@
 namespace ehm::io {
 
 struct PointArray {
-    std::string name;          // e.g. "pressure_Pa"; units in the name
-    int components = 1;        // 1 or 3 (vectors are padded to 3 components for ParaView)
+    std::string name;           // e.g. "pressure_Pa"; units in the name
+    int components = 1;         // 1 or 3 (vectors are padded to 3 components for ParaView)
     std::vector<double> values; // size = points * components
 };
 
 // points: size n, always 3 coordinates (z = 0 in 2D).
-void write_vtu(const std::filesystem::path& path, std::span<const std::array<double, 3>> points,
+void write_vtu(const std::filesystem::path &path, std::span<const std::array<double, 3>> points,
                std::span<const PointArray> arrays);
 
 struct PvdEntry {
     double time = 0.0;
     std::string file; // relative to the .pvd
 };
-void write_pvd(const std::filesystem::path& path, std::span<const PvdEntry> entries);
+void write_pvd(const std::filesystem::path &path, std::span<const PvdEntry> entries);
 
 } // namespace ehm::io

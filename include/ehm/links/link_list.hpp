@@ -18,7 +18,7 @@ namespace ehm {
 using LinkIndex = std::int64_t;
 
 template <int Dim> struct LinkList {
-    std::vector<LinkIndex> offset;  // size owned + 1
+    std::vector<LinkIndex> offset; // size owned + 1
     std::vector<std::int32_t> partner;
     std::vector<LinkIndex> reverse; // -1 when the partner is a ghost
     std::vector<Vec<Dim>> r0;       // X_j - X_i
@@ -34,17 +34,18 @@ template <int Dim> struct LinkList {
 // slot are cut (f_ij = 0), except links between two particles of the same water-filled slot;
 // a link to a ghost is tested against the slots mirrored like the ghost.
 template <int Dim>
-LinkList<Dim> build_links(const Particles<Dim>& particles, double horizon_radius,
-                          const std::vector<Slot<Dim>>& slots, const Box<Dim>& walls);
+LinkList<Dim> build_links(const Particles<Dim> &particles, double horizon_radius,
+                          const std::vector<Slot<Dim>> &slots, const Box<Dim> &walls);
 
 // Bonet-Lok correction: grad = B_i grad W with B_i = [sum_j V_j grad W_ij (x) (X_j - X_i)]^-1
 // over all links, so that sum_j V_j (phi_j - phi_i) grad_ij is exact for linear phi, at free
 // edges too. A particle with a near-singular matrix (fewer than Dim independent links) keeps
 // the uncorrected gradient scaled by Dim / trace. Returns the number of such particles.
-template <int Dim> Index correct_gradients(const Particles<Dim>& particles, LinkList<Dim>& links);
+template <int Dim> Index correct_gradients(const Particles<Dim> &particles, LinkList<Dim> &links);
 
 // D_i = 1 - sum_j f_ij V_j / sum_j V_j (guide, Eq 6): the volume-weighted broken fraction.
 template <int Dim>
-void link_damage(const Particles<Dim>& particles, const LinkList<Dim>& links, std::span<double> damage);
+void link_damage(const Particles<Dim> &particles, const LinkList<Dim> &links,
+                 std::span<double> damage);
 
 } // namespace ehm

@@ -18,7 +18,8 @@ struct LinearElastic {
     // From Young's modulus and Poisson's ratio; `plane` matters in 2D only.
     static LinearElastic from_young(double young, double poisson, int dimension, Plane plane);
 
-    template <int Dim> [[nodiscard]] Mat<Dim> cauchy(const Mat<Dim>& almansi, double pressure) const {
+    template <int Dim>
+    [[nodiscard]] Mat<Dim> cauchy(const Mat<Dim> &almansi, double pressure) const {
         return 2.0 * shear * almansi +
                (lambda * almansi.trace() - biot * pressure) * Mat<Dim>::Identity();
     }
@@ -26,7 +27,8 @@ struct LinearElastic {
     [[nodiscard]] double p_wave_modulus() const { return lambda + 2.0 * shear; }
 };
 
-inline LinearElastic LinearElastic::from_young(double young, double poisson, int dimension, Plane plane) {
+inline LinearElastic LinearElastic::from_young(double young, double poisson, int dimension,
+                                               Plane plane) {
     LinearElastic law;
     law.shear = young / (2.0 * (1.0 + poisson));
     law.lambda = young * poisson / ((1.0 + poisson) * (1.0 - 2.0 * poisson));

@@ -16,33 +16,32 @@ namespace ehm {
 
 // Everything the link pass reads, as views (per particle unless marked per link).
 template <int Dim> struct LinkForceInputs {
-    std::span<const Vec<Dim>> gradient;          // per link, g_ij
-    std::span<const Vec<Dim>> reverse_gradient;  // per link, g_ji
-    std::span<const Mat<Dim>> piola;             // P
+    std::span<const Vec<Dim>> gradient;         // per link, g_ij
+    std::span<const Vec<Dim>> reverse_gradient; // per link, g_ji
+    std::span<const Mat<Dim>> piola;            // P
     // Artificial viscosity (null = off): needs cofactor J F^-T, positions and velocities.
-    const ViscosityParameters* viscosity = nullptr;
+    const ViscosityParameters *viscosity = nullptr;
     std::span<const Mat<Dim>> cofactor;
     std::span<const Vec<Dim>> position, velocity;
     // Hourglass control (empty weights = off): needs F and positions.
-    std::span<const double> hourglass_weight;    // per link
+    std::span<const double> hourglass_weight; // per link
     std::span<const Mat<Dim>> deformation;
 };
 
 // force_i = internal force + artificial viscosity + hourglass control, in one pass over the
 // links (the three terms share every load; see stabilisation.hpp for the last two).
 template <int Dim>
-void link_forces(const Particles<Dim>& particles, const LinkList<Dim>& links, const LinkForceInputs<Dim>& in,
-                 std::span<Vec<Dim>> force);
+void link_forces(const Particles<Dim> &particles, const LinkList<Dim> &links,
+                 const LinkForceInputs<Dim> &in, std::span<Vec<Dim>> force);
 
 template <int Dim>
-void internal_force(const Particles<Dim>& particles, const LinkList<Dim>& links,
+void internal_force(const Particles<Dim> &particles, const LinkList<Dim> &links,
                     std::span<const Vec<Dim>> gradient, std::span<const Vec<Dim>> reverse_gradient,
-                    std::span<const Mat<Dim>> piola,
-                    std::span<Vec<Dim>> force);
+                    std::span<const Mat<Dim>> piola, std::span<Vec<Dim>> force);
 
 // reverse_gradient[k] = gradient[reverse[k]] (zero for ghost partners).
 template <int Dim>
-void gather_reverse_gradients(const LinkList<Dim>& links, std::span<const Vec<Dim>> gradient,
+void gather_reverse_gradients(const LinkList<Dim> &links, std::span<const Vec<Dim>> gradient,
                               std::span<Vec<Dim>> reverse_gradient);
 
 } // namespace ehm

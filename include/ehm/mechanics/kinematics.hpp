@@ -17,28 +17,28 @@ namespace ehm {
 // broken links). A particle whose matrix is near-singular (fewer than Dim independent intact
 // links) gets zero gradients: it no longer carries stress. Returns how many did.
 template <int Dim>
-Index mechanical_gradients(const Particles<Dim>& particles, const LinkList<Dim>& links,
+Index mechanical_gradients(const Particles<Dim> &particles, const LinkList<Dim> &links,
                            std::span<Vec<Dim>> gradient);
 
 // F_i = sum_j f_ij V_j (x_j - x_i) (x) g_ij  (Eq 10/27; with g = B grad W, F(X) = I).
 template <int Dim>
-void deformation_gradient(const Particles<Dim>& particles, const LinkList<Dim>& links,
+void deformation_gradient(const Particles<Dim> &particles, const LinkList<Dim> &links,
                           std::span<const Vec<Dim>> gradient, std::span<const Vec<Dim>> position,
                           std::span<Mat<Dim>> deformation);
 
 // Green-Lagrange strain E = (F^T F - I)/2 = (L + L^T + L^T L)/2 (Eq 11, guide: the 1/2).
-template <int Dim> Mat<Dim> green_lagrange(const Mat<Dim>& f) {
+template <int Dim> Mat<Dim> green_lagrange(const Mat<Dim> &f) {
     return 0.5 * (f.transpose() * f - Mat<Dim>::Identity());
 }
 
 // Almansi (Euler) strain e = F^-T E F^-1 (Eq 12, guide: the paper prints F^T).
-template <int Dim> Mat<Dim> almansi(const Mat<Dim>& f) {
+template <int Dim> Mat<Dim> almansi(const Mat<Dim> &f) {
     const Mat<Dim> f_inv = f.inverse();
     return f_inv.transpose() * green_lagrange<Dim>(f) * f_inv;
 }
 
 // First Piola-Kirchhoff stress P = J sigma F^-T (Eq 14).
-template <int Dim> Mat<Dim> first_piola(const Mat<Dim>& f, const Mat<Dim>& cauchy) {
+template <int Dim> Mat<Dim> first_piola(const Mat<Dim> &f, const Mat<Dim> &cauchy) {
     return f.determinant() * cauchy * f.inverse().transpose();
 }
 

@@ -12,24 +12,24 @@
 namespace ehm {
 
 struct SolidParameters {
-    double density = 0.0;           // rho0
-    double young = 0.0;             // E, for the hourglass term
+    double density = 0.0; // rho0
+    double young = 0.0;   // E, for the hourglass term
     LinearElastic law;
-    ViscosityParameters viscosity;  // alpha = beta = 0 disables it
-    double hourglass = 0.0;         // C of the hourglass term
-    double damping = 0.0;           // 1/s, a_i -= damping v_i
-    double kernel_at_zero = 1.0;    // W(0)
+    ViscosityParameters viscosity; // alpha = beta = 0 disables it
+    double hourglass = 0.0;        // C of the hourglass term
+    double damping = 0.0;          // 1/s, a_i -= damping v_i
+    double kernel_at_zero = 1.0;   // W(0)
 };
 
 template <int Dim> class SolidModel {
 public:
-    SolidModel(const Particles<Dim>& particles, const LinkList<Dim>& links, SolidParameters params);
+    SolidModel(const Particles<Dim> &particles, const LinkList<Dim> &links, SolidParameters params);
 
     // Components of velocity that are prescribed: mask bit d set = v_d held at `value[d]`.
-    void prescribe(Index i, std::uint8_t mask, const Vec<Dim>& value);
+    void prescribe(Index i, std::uint8_t mask, const Vec<Dim> &value);
 
     // A body force per unit volume on every particle that is not fully held.
-    void set_body_force(const Vec<Dim>& b) { body_ = b; }
+    void set_body_force(const Vec<Dim> &b) { body_ = b; }
 
     // F, P and force per unit volume for the current state.
     void evaluate_forces();
@@ -48,7 +48,7 @@ public:
     [[nodiscard]] std::span<const Mat<Dim>> deformation() const { return f_; }
     [[nodiscard]] std::span<const Mat<Dim>> cauchy() const { return sigma_; }
     [[nodiscard]] std::span<const Vec<Dim>> gradients() const { return grad_; }
-    [[nodiscard]] const SolidParameters& parameters() const { return params_; }
+    [[nodiscard]] const SolidParameters &parameters() const { return params_; }
 
     // sum_i 1/2 rho0 V_i |v_i|^2
     [[nodiscard]] double kinetic_energy() const;
@@ -60,11 +60,11 @@ public:
 private:
     void apply_prescribed();
 
-    const Particles<Dim>& particles_;
-    const LinkList<Dim>& links_;
+    const Particles<Dim> &particles_;
+    const LinkList<Dim> &links_;
     SolidParameters params_;
     std::vector<Vec<Dim>> grad_, reverse_grad_; // per link: g_ij and g_ji
-    std::vector<double> hourglass_weight_;     // per link
+    std::vector<double> hourglass_weight_;      // per link
     std::vector<Vec<Dim>> x_, v_, force_;
     std::vector<Mat<Dim>> f_, sigma_, piola_, cofactor_; // cofactor = J F^-T
     Vec<Dim> body_ = Vec<Dim>::Zero();

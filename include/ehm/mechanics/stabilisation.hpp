@@ -30,7 +30,8 @@ struct ViscosityParameters {
 
 // Per link: (C/2) f_ij V_j (W_ij / W(0)) E / |X_ij|^2, zero for ghost partners and broken links.
 template <int Dim>
-void hourglass_weights(const Particles<Dim>& particles, const LinkList<Dim>& links, double coefficient,
-                       double young, double kernel_at_zero, std::span<double> weight);
+void hourglass_weights(const Particles<Dim> &particles, const LinkList<Dim> &links,
+                       double coefficient, double young, double kernel_at_zero,
+                       std::span<double> weight);
 
 } // namespace ehm

@@ -22,7 +22,7 @@ template <int Dim> struct AffineOperator {
 };
 
 // L and b of the model's scheme, consistent with SeepageModel::head_rate().
-template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim>& model);
+template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim> &model);
 
 struct SolveReport {
     int iterations = 0;
@@ -31,19 +31,20 @@ struct SolveReport {
 
 template <int Dim> class ImplicitSeepage {
 public:
-    ImplicitSeepage(const SeepageModel<Dim>& model, double tolerance);
+    ImplicitSeepage(const SeepageModel<Dim> &model, double tolerance);
 
     // One backward-Euler step of length dt on the owned heads.
     SolveReport step(std::span<double> head, double dt);
     // The steady state.
     SolveReport steady(std::span<double> head);
 
-    [[nodiscard]] const AffineOperator<Dim>& op() const { return op_; }
+    [[nodiscard]] const AffineOperator<Dim> &op() const { return op_; }
 
 private:
-    SolveReport solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess, std::span<double> head);
+    SolveReport solve(const Eigen::VectorXd &rhs, const Eigen::VectorXd &guess,
+                      std::span<double> head);
 
-    const SeepageModel<Dim>& model_;
+    const SeepageModel<Dim> &model_;
     AffineOperator<Dim> op_;
     double tolerance_;
     SparseMatrix system_;

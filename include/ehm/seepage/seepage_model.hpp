@@ -3,8 +3,8 @@
 //
 // State is the head H (m) on owned and ghost particles; p = rho_w g H. Two discretisations:
 //  - "paper" (Eq 4/9), two passes through the links:
-//        v_i     = sum_j kappa_ij V_j (H_i - H_j) grad_ij            (Darcy velocity, -kappa grad H)
-//        dH_i/dt = (1/S_i) sum_j V_j (v_i - v_j) . grad_ij             (-(1/S) div v)
+//        v_i     = sum_j kappa_ij V_j (H_i - H_j) grad_ij            (Darcy velocity, -kappa grad
+//        H) dH_i/dt = (1/S_i) sum_j V_j (v_i - v_j) . grad_ij             (-(1/S) div v)
 //    with kappa_ij = (kappa_i + kappa_j)/2 inside the sum (guide) and corrected gradients;
 //  - "brookshaw", one pass:
 //        dH_i/dt = (1/S_i) sum_j 2 kappa_ij n_ij V_j (H_i - H_j) W'_ij / r_ij,
@@ -35,7 +35,7 @@ struct PermeabilityLaw {
 
 template <int Dim> class SeepageModel {
 public:
-    SeepageModel(const Particles<Dim>& particles, const LinkList<Dim>& links, SeepageScheme scheme);
+    SeepageModel(const Particles<Dim> &particles, const LinkList<Dim> &links, SeepageScheme scheme);
 
     // Per-particle inputs (owned entries; ghosts are filled from their sources).
     void set_permeability(std::span<const double> owned_permeability);
@@ -50,27 +50,27 @@ public:
     // Darcy velocity alone (ghost heads refreshed first).
     void darcy_velocity(std::span<double> head, std::span<Vec<Dim>> darcy) const;
 
-    [[nodiscard]] const std::vector<double>& permeability() const { return permeability_; }
-    [[nodiscard]] const std::vector<double>& storage() const { return storage_; }
-    [[nodiscard]] const std::vector<unsigned char>& fixed() const { return fixed_; }
-    [[nodiscard]] const std::vector<double>& fixed_head() const { return fixed_head_; }
+    [[nodiscard]] const std::vector<double> &permeability() const { return permeability_; }
+    [[nodiscard]] const std::vector<double> &storage() const { return storage_; }
+    [[nodiscard]] const std::vector<unsigned char> &fixed() const { return fixed_; }
+    [[nodiscard]] const std::vector<double> &fixed_head() const { return fixed_head_; }
     [[nodiscard]] SeepageScheme scheme() const { return scheme_; }
     // Per link: 2 n_ij V_j W'_ij / r_ij of the Brookshaw form (kappa_ij applied at use).
-    [[nodiscard]] const std::vector<double>& laplacian_weight() const { return laplacian_weight_; }
-    [[nodiscard]] const Particles<Dim>& particles() const { return particles_; }
-    [[nodiscard]] const LinkList<Dim>& links() const { return links_; }
+    [[nodiscard]] const std::vector<double> &laplacian_weight() const { return laplacian_weight_; }
+    [[nodiscard]] const Particles<Dim> &particles() const { return particles_; }
+    [[nodiscard]] const LinkList<Dim> &links() const { return links_; }
 
 private:
     void refresh_ghost_heads(std::span<double> head, bool homogeneous) const;
     void darcy_pass(std::span<const double> head, std::span<Vec<Dim>> darcy) const;
 
-    const Particles<Dim>& particles_;
-    const LinkList<Dim>& links_;
+    const Particles<Dim> &particles_;
+    const LinkList<Dim> &links_;
     SeepageScheme scheme_;
-    std::vector<double> permeability_; // size(): owned and ghosts
-    std::vector<double> storage_;      // owned
-    std::vector<unsigned char> fixed_; // owned
-    std::vector<double> fixed_head_;   // owned
+    std::vector<double> permeability_;     // size(): owned and ghosts
+    std::vector<double> storage_;          // owned
+    std::vector<unsigned char> fixed_;     // owned
+    std::vector<double> fixed_head_;       // owned
     std::vector<double> laplacian_weight_; // per link, Brookshaw scheme only
 };
 

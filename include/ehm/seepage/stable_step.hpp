@@ -8,11 +8,12 @@
 namespace ehm {
 
 struct StableStep {
-    double dt = 0.0;          // 2 / lambda_max
-    double lambda_max = 0.0;  // 1/s
+    double dt = 0.0;         // 2 / lambda_max
+    double lambda_max = 0.0; // 1/s
     int iterations = 0;
 };
 
-template <int Dim> StableStep explicit_stable_step(const SeepageModel<Dim>& model, int max_iterations = 200);
+template <int Dim>
+StableStep explicit_stable_step(const SeepageModel<Dim> &model, int max_iterations = 200);
 
 } // namespace ehm

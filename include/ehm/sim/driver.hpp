@@ -11,14 +11,14 @@ namespace ehm {
 struct RunOptions {
     std::filesystem::path out; // output folder
     bool quiet = false;
-    int threads = 0;           // 0 = OpenMP default
+    int threads = 0; // 0 = OpenMP default
 };
 
 // Builds the model, checks the steps, then (and only then) creates the output folder and
 // runs. Returns summary.json's content. Throws InputError (exit 2) or RunError (exit 1).
-nlohmann::json run_scenario(const Scenario& sc, const RunOptions& options);
+nlohmann::json run_scenario(const Scenario &sc, const RunOptions &options);
 
 // `ehmsph check`: counts, stable steps and memory estimate, as printable text.
-std::string check_scenario(const Scenario& sc);
+std::string check_scenario(const Scenario &sc);
 
 } // namespace ehm

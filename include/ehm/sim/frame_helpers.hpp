@@ -15,8 +15,9 @@ namespace ehm {
 // killed run leaves a complete file.
 class CsvLog {
 public:
-    CsvLog(std::filesystem::path path, std::string header) : path_(std::move(path)), text_(std::move(header) + "\n") {}
-    void append(const std::string& rows) {
+    CsvLog(std::filesystem::path path, std::string header)
+        : path_(std::move(path)), text_(std::move(header) + "\n") {}
+    void append(const std::string &rows) {
         text_ += rows;
         io::write_file_atomic(path_, text_);
     }
@@ -30,7 +31,7 @@ private:
 class FrameList {
 public:
     explicit FrameList(std::filesystem::path pvd) : pvd_(std::move(pvd)) {}
-    void add(double time, const std::string& file) {
+    void add(double time, const std::string &file) {
         entries_.push_back({time, file});
         io::write_pvd(pvd_, entries_);
     }
@@ -43,11 +44,12 @@ private:
 
 // A colour map of a per-particle value on the lattice (3D: the x-z plane through the middle).
 template <int Dim>
-void write_field_image(const std::filesystem::path& path, const Lattice<Dim>& lattice,
-                       const Particles<Dim>& particles, const std::string& title, double unit_scale,
-                       const std::function<double(Index)>& value);
+void write_field_image(const std::filesystem::path &path, const Lattice<Dim> &lattice,
+                       const Particles<Dim> &particles, const std::string &title, double unit_scale,
+                       const std::function<double(Index)> &value);
 
 // Reference positions of the owned particles as 3-component points for VTU.
-template <int Dim> std::vector<std::array<double, 3>> vtu_points(std::span<const Vec<Dim>> positions, Index count);
+template <int Dim>
+std::vector<std::array<double, 3>> vtu_points(std::span<const Vec<Dim>> positions, Index count);
 
 } // namespace ehm

@@ -12,10 +12,10 @@ namespace ehm {
 
 template <int Dim> class LineSampler {
 public:
-    LineSampler(const LineSpec& line, const Particles<Dim>& particles, double radius);
+    LineSampler(const LineSpec &line, const Particles<Dim> &particles, double radius);
 
     [[nodiscard]] int points() const { return static_cast<int>(where_.size()); }
-    [[nodiscard]] const Vec<Dim>& point(int k) const { return where_[k]; }
+    [[nodiscard]] const Vec<Dim> &point(int k) const { return where_[k]; }
     [[nodiscard]] double distance(int k) const { return distance_[k]; }
     // NaN where no particle is within reach (inside an empty flaw).
     [[nodiscard]] double sample(int k, std::span<const double> field) const;

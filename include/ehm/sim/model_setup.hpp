@@ -17,7 +17,7 @@ template <int Dim> struct Model {
     std::vector<Slot<Dim>> slots;
     Particles<Dim> particles;
     LinkList<Dim> links;
-    std::vector<double> damage;       // owned
+    std::vector<double> damage; // owned
     std::unique_ptr<SeepageModel<Dim>> seepage;
     std::vector<double> initial_head; // size(), ghosts refreshed at use
     Index singular_corrections = 0;
@@ -28,9 +28,9 @@ template <int Dim> struct Model {
 // Throws InputError for geometry that the scenario reader cannot check alone (a boundary box
 // or a flaw that selects no particle, an edge listed twice).
 // Returned by pointer: the seepage model refers to the particles and links in place.
-template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario& sc);
+template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario &sc);
 
 // Bytes per particle and total, from the counts (for `ehmsph check`).
-template <int Dim> std::size_t model_bytes(const Model<Dim>& m, bool implicit);
+template <int Dim> std::size_t model_bytes(const Model<Dim> &m, bool implicit);
 
 } // namespace ehm

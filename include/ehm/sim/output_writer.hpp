@@ -8,8 +8,8 @@
 #include "ehm/sim/seepage_run.hpp"
 
 #include <filesystem>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,23 +17,23 @@ namespace ehm {
 
 template <int Dim> class OutputWriter {
 public:
-    OutputWriter(const Scenario& sc, const Model<Dim>& model, std::filesystem::path folder);
+    OutputWriter(const Scenario &sc, const Model<Dim> &model, std::filesystem::path folder);
 
-    void start();                           // creates folders, writes scenario.resolved.toml
-    void frame(SeepageRun<Dim>& run);       // one output time
-    void finish(const nlohmann::json& summary);
+    void start();                     // creates folders, writes scenario.resolved.toml
+    void frame(SeepageRun<Dim> &run); // one output time
+    void finish(const nlohmann::json &summary);
 
-    [[nodiscard]] const std::filesystem::path& folder() const { return folder_; }
+    [[nodiscard]] const std::filesystem::path &folder() const { return folder_; }
     [[nodiscard]] int frames() const { return frames_.size(); }
 
 private:
-    void write_vtu(SeepageRun<Dim>& run, const std::string& file);
-    void write_images(SeepageRun<Dim>& run);
-    void write_lines(SeepageRun<Dim>& run);
-    void write_history(SeepageRun<Dim>& run);
+    void write_vtu(SeepageRun<Dim> &run, const std::string &file);
+    void write_images(SeepageRun<Dim> &run);
+    void write_lines(SeepageRun<Dim> &run);
+    void write_history(SeepageRun<Dim> &run);
 
-    const Scenario& sc_;
-    const Model<Dim>& model_;
+    const Scenario &sc_;
+    const Model<Dim> &model_;
     std::filesystem::path folder_;
     std::vector<LineSampler<Dim>> samplers_;
     std::vector<CsvLog> lines_;

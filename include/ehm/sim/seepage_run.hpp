@@ -14,7 +14,7 @@ namespace ehm {
 template <int Dim> class SeepageRun {
 public:
     // Validates the step against the stability limit (InputError at seepage.dt if above).
-    SeepageRun(const Scenario& sc, Model<Dim>& model);
+    SeepageRun(const Scenario &sc, Model<Dim> &model);
 
     // Advances by one step, not past `limit`. Returns the step taken.
     double step(double limit);
@@ -36,8 +36,8 @@ public:
     [[nodiscard]] double stored_water() const;
 
 private:
-    const Scenario& sc_;
-    Model<Dim>& model_;
+    const Scenario &sc_;
+    Model<Dim> &model_;
     StableStep stable_;
     double dt_ = 0.0;
     double time_ = 0.0;

@@ -31,6 +31,6 @@ template <int Dim> struct SolidSetup {
     [[nodiscard]] static constexpr int up() { return Dim - 1; } // the loading axis
 };
 
-template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario& sc);
+template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &sc);
 
 } // namespace ehm
