@@ -145,7 +145,7 @@ template <int Dim> nlohmann::json run_dim(const Scenario &sc, const RunOptions &
 template <int Dim> std::string check_dim(const Scenario &sc) {
     auto model = build_model<Dim>(sc);
     SeepageRun<Dim> run(sc, *model);
-    const double gib =
+    const double mib =
         double(model_bytes(*model, sc.seepage.integration != Integration::Explicit)) / (1 << 20);
     std::string out = fmt::format("scenario '{}' ({}D) is valid\n", sc.name, Dim);
     for (const auto &w : model->warnings)
@@ -164,7 +164,7 @@ template <int Dim> std::string check_dim(const Scenario &sc) {
         run.stable_dt() * k_max / (sc.spacing * sc.spacing * sc.hydraulics.specific_storage));
     if (sc.seepage.integration != Integration::Steady)
         out += fmt::format("  step used          {:.4g} s\n", run.planned_dt());
-    out += fmt::format("  memory estimate    {:.1f} MiB\n", gib);
+    out += fmt::format("  memory estimate    {:.1f} MiB\n", mib);
     if (model->singular_corrections > 0)
         out += fmt::format(
             "  note               {} particles have too few links for a gradient correction\n",

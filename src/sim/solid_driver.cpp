@@ -194,10 +194,16 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                 a.values[i] = value(i);
             arrays.push_back(std::move(a));
         };
-        auto max_principal = [&](Index i) {
-            return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(sig[i], Eigen::EigenvaluesOnly)
-                .eigenvalues()[2];
-        };
+        // Once per frame: the VTU arrays and the maps both read them.
+        std::vector<double> principal(n), mises(n);
+        for (Index i = 0; i < n; ++i) {
+            principal[i] =
+                Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(sig[i], Eigen::EigenvaluesOnly)
+                    .eigenvalues()[2];
+            mises[i] = von_mises(sig[i]);
+        }
+        auto max_principal = [&](Index i) { return principal[i]; };
+        auto von_mises_at = [&](Index i) { return mises[i]; };
         for (const auto &f : sc.output.fields) {
             if (f == "displacement")
                 vector_array("displacement_m", [&](Index i) {
@@ -218,7 +224,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
             if (f == "max_principal_stress")
                 scalar_array("max_principal_stress_Pa", max_principal);
             if (f == "von_mises")
-                scalar_array("von_mises_stress_Pa", [&](Index i) { return von_mises(sig[i]); });
+                scalar_array("von_mises_stress_Pa", von_mises_at);
             if (f == "damage")
                 scalar_array("damage", [&](Index i) { return s.damage[i]; });
         }
@@ -239,8 +245,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                 if (f == "max_principal_stress")
                     draw("max_principal_stress", "max principal stress (MPa)", 1e-6, max_principal);
                 if (f == "von_mises")
-                    draw("von_mises", "von Mises stress (MPa)", 1e-6,
-                         [&](Index i) { return von_mises(sig[i]); });
+                    draw("von_mises", "von Mises stress (MPa)", 1e-6, von_mises_at);
                 if (f == "stress")
                     draw("stress_vertical", "vertical stress (MPa)", 1e-6,
                          [&](Index i) { return sig[i](up, up); });

@@ -15,6 +15,36 @@
 
 using namespace ehm;
 
+namespace {
+
+// Runs quietly into a fresh temporary folder.
+std::filesystem::path run_quietly(const Scenario &sc, nlohmann::json *summary = nullptr) {
+    const auto out = std::filesystem::temp_directory_path() / ("ehm-test-" + sc.name);
+    std::filesystem::remove_all(out);
+    RunOptions opt;
+    opt.out = out;
+    opt.quiet = true;
+    const auto s = run_scenario(sc, opt);
+    if (summary)
+        *summary = s;
+    return out;
+}
+
+// Column k (0-based) of the last row of a CSV file.
+double last_row_field(const std::filesystem::path &csv, int k) {
+    std::ifstream in(csv);
+    std::string line, last;
+    while (std::getline(in, line))
+        last = line;
+    std::stringstream ss(last);
+    std::string cell;
+    for (int i = 0; i <= k; ++i)
+        std::getline(ss, cell, ',');
+    return std::stod(cell);
+}
+
+} // namespace
+
 TEST(SolidRun, PlatenCompressionEndToEnd) {
     const auto sc = ehm::testing::scenario_from(R"(
 name = "small-block"
@@ -36,12 +66,8 @@ every = 400
 images = false
 probes = [{ name = "middle", at = ["8 mm", "16 mm"] }]
 )");
-    const auto out = std::filesystem::temp_directory_path() / "ehm-solid-run-test";
-    std::filesystem::remove_all(out);
-    RunOptions opt;
-    opt.out = out;
-    opt.quiet = true;
-    const auto summary = run_scenario(sc, opt);
+    nlohmann::json summary;
+    const auto out = run_quietly(sc, &summary);
     const double want = 10e9 / (1 - 0.04);
     const double got = summary["elastic_modulus_Pa"].get<double>();
     std::printf(
@@ -49,21 +75,8 @@ probes = [{ name = "middle", at = ["8 mm", "16 mm"] }]
         got, want, summary["peak_strain"].get<double>());
     EXPECT_NEAR(got, want, 0.10 * want);
     // Equilibrium: the reaction-based stress against the probe in the middle, last output.
-    std::ifstream history(out / "history.csv"), probe(out / "probes" / "middle.csv");
-    std::string line, last_history, last_probe;
-    while (std::getline(history, line))
-        last_history = line;
-    while (std::getline(probe, line))
-        last_probe = line;
-    auto field = [](const std::string &row, int k) {
-        std::stringstream ss(row);
-        std::string cell;
-        for (int i = 0; i <= k; ++i)
-            std::getline(ss, cell, ',');
-        return std::stod(cell);
-    };
-    const double nominal = field(last_history, 3),
-                 middle = -field(last_probe, 2); // syy, compression positive
+    const double nominal = last_row_field(out / "history.csv", 3),
+                 middle = -last_row_field(out / "probes" / "middle.csv", 2); // compression positive
     std::printf("small block: nominal stress %.4g Pa, probe sigma_yy %.4g Pa\n", nominal, middle);
     EXPECT_NEAR(nominal, middle, 0.03 * nominal);
     EXPECT_NEAR(summary["peak_strain"].get<double>(), 2 * 0.05 * 3.2e-4 / 0.032, 1e-3);
@@ -98,23 +111,10 @@ every = 100000
 images = false
 probes = [{ name = "mid", at = ["0.04 m", "0.2 m"] }, { name = "upper", at = ["0.04 m", "0.3 m"] }]
 )");
-    const auto out = std::filesystem::temp_directory_path() / "ehm-column-test";
-    std::filesystem::remove_all(out);
-    RunOptions opt;
-    opt.out = out;
-    opt.quiet = true;
-    run_scenario(sc, opt);
+    const auto out = run_quietly(sc);
     for (const auto &[name, y] : {std::pair{"mid", 0.2}, std::pair{"upper", 0.3}}) {
-        std::ifstream probe(out / "probes" / (std::string(name) + ".csv"));
-        std::string line, last;
-        while (std::getline(probe, line))
-            last = line;
-        std::stringstream ss(last);
-        std::string cell;
-        std::getline(ss, cell, ',');
-        std::getline(ss, cell, ',');
-        std::getline(ss, cell, ',');
-        const double syy = std::stod(cell), want = -2e4 * (0.4 - y);
+        const double syy = last_row_field(out / "probes" / (std::string(name) + ".csv"), 2),
+                     want = -2e4 * (0.4 - y);
         std::printf("column under its weight, y = %.2f m: sigma_yy %.4g Pa (equilibrium %.4g Pa)\n",
                     y, syy, want);
         EXPECT_NEAR(syy, want, 0.05 * std::abs(want));
