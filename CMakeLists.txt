@@ -41,6 +41,9 @@ add_library(ehm
     src/mechanics/internal_force.cpp
     src/mechanics/stabilisation.cpp
     src/mechanics/solid_model.cpp
+    src/fracture/weibull.cpp
+    src/fracture/link_fracture.cpp
+    src/sim/crack_analysis.cpp
     src/sim/model_setup.cpp
     src/sim/seepage_run.cpp
     src/sim/output_writer.cpp

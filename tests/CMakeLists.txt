@@ -9,6 +9,7 @@ add_executable(ehm_unit_tests
     unit/test_io.cpp
     unit/test_mechanics_kinematics.cpp
     unit/test_solid_dynamics.cpp
+    unit/test_fracture.cpp
 )
 target_link_libraries(ehm_unit_tests PRIVATE ehm GTest::gtest_main PNG::PNG)
 target_include_directories(ehm_unit_tests PRIVATE support)
@@ -20,6 +21,7 @@ add_executable(ehm_verification_tests
     verification/test_five_spot.cpp
     verification/test_threads.cpp
     verification/test_solid_run.cpp
+    verification/test_fracture_run.cpp
 )
 target_link_libraries(ehm_verification_tests PRIVATE ehm GTest::gtest_main)
 target_include_directories(ehm_verification_tests PRIVATE support)

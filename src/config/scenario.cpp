@@ -200,7 +200,7 @@ void read_hydraulics(Scenario &sc, const toml::table &doc) {
 
 void read_solid(Scenario &sc, const toml::table &doc) {
     if (!doc.contains("material")) {
-        for (const char *key : {"mechanics", "loading"})
+        for (const char *key : {"mechanics", "loading", "damage"})
             if (const auto *t = doc.get(key))
                 throw InputError(place_of(*t),
                                  fmt::format("table '{}' needs a [material] table", key));
@@ -215,6 +215,47 @@ void read_solid(Scenario &sc, const toml::table &doc) {
         throw InputError(place_of(*mat.get("poisson_ratio")),
                          fmt::format("key 'material.poisson_ratio': must lie in (-1, 0.5), got {}",
                                      sc.material.poisson));
+    if (const auto *t = mat.get("tensile_strength"))
+        sc.material.tensile_strength = si(*t);
+    if (const auto *c = mat.get("cohesion"))
+        sc.material.cohesion = si(*c);
+    sc.material.friction_angle = get_or(mat, "friction_angle", 0.5235987755982988);
+    if (const auto *phi = mat.get("friction_angle"); phi && sc.material.friction_angle >= 1.5707963)
+        throw InputError(place_of(*phi), "key 'material.friction_angle': must be below 90 deg");
+    if (const auto *w = mat.get("weibull")) {
+        const auto &wt = *w->as_table();
+        sc.material.weibull_shape = si(*wt.get("shape"));
+        if (const auto *seed = wt.get("seed"))
+            sc.material.weibull_seed = static_cast<unsigned long>(seed->as_integer()->get());
+        if (!sc.material.tensile_strength && !sc.material.cohesion)
+            throw InputError(place_of(*w), "table 'material.weibull': there is no tensile_strength "
+                                           "or cohesion to draw");
+    }
+    if (const auto *d = doc.get("damage")) {
+        const auto &dt = *d->as_table();
+        sc.damage.enabled = true;
+        if (const auto *links = dt.get("links"))
+            sc.damage.nearest = links->as_string()->get() == "nearest";
+        if (const auto *crit = dt.get("criteria")) {
+            sc.damage.tension = sc.damage.shear = false;
+            for (const auto &c : *crit->as_array()) {
+                const auto &name = c.as_string()->get();
+                (name == "tension" ? sc.damage.tension : sc.damage.shear) = true;
+            }
+            if (!sc.damage.tension && !sc.damage.shear)
+                throw InputError(place_of(*crit),
+                                 "key 'damage.criteria': name at least one of tension, shear");
+        }
+        const toml::node &where = dt.contains("criteria") ? *dt.get("criteria") : *d;
+        if (sc.damage.tension && !sc.material.tensile_strength)
+            throw InputError(place_of(where), "the tension criterion needs "
+                                              "'material.tensile_strength'");
+        if (sc.damage.shear && !sc.material.cohesion)
+            throw InputError(place_of(where), "the shear criterion needs 'material.cohesion'");
+        sc.damage.tip_radius = get_or(dt, "tip_radius", 4.0);
+        if (const auto *n = dt.get("initiation_links"))
+            sc.damage.initiation_links = n->as_integer()->get();
+    }
     const auto &mech = sub(doc, "mechanics");
     if (const auto *plane = mech.get("plane")) {
         sc.mechanics.plane_stress = plane->as_string()->get() == "stress";
@@ -263,6 +304,7 @@ void read_solid(Scenario &sc, const toml::table &doc) {
         sc.platens.bottom = si(*b);
     if (const auto *l = pl.get("lateral"))
         sc.platens.lateral_fixed = l->as_string()->get() == "fixed";
+    sc.platens.ramp = get_or(pl, "ramp", 0.0);
     if (sc.platens.any()) {
         // A platen that is named without a velocity does not exist; one without the other is held.
         if (!sc.platens.top)

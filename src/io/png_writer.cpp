@@ -187,6 +187,60 @@ std::vector<std::string> tick_labels(double lo, double hi, int count, double uni
     return labels;
 }
 
+// The categorical variant of write_png_map: same layout, a legend instead of the bar.
+void write_category_map(const std::filesystem::path &path, const GridImage &image,
+                        int target_width) {
+    const int nx = image.nx;
+    const int ny = image.ny;
+    constexpr int max_map_height = 1000;
+    int cell = std::max(1, std::max(target_width, 1) / nx);
+    cell = std::min(cell, std::max(1, max_map_height / ny));
+    const int map_w = nx * cell;
+    const int map_h = ny * cell;
+    const int ts = target_width >= 400 ? 2 : 1;
+    const int char_w = 6 * ts;
+    const int char_h = 7 * ts;
+    const int margin = 6 * ts;
+    std::size_t label_chars = 0;
+    for (const auto &c : image.categories)
+        label_chars = std::max(label_chars, c.label.size());
+    const int map_x = margin;
+    const int map_y = margin + char_h + 2 * margin;
+    const int key_x = map_x + map_w + 3 * margin;
+    const int key_w = 10 * ts;
+    const int row_h = char_h + 4 * ts;
+    const int content_w = key_x + key_w + 2 * ts + static_cast<int>(label_chars) * char_w + margin;
+    const int title_w = 2 * margin + static_cast<int>(image.title.size()) * char_w;
+    const int width = std::max(content_w, title_w);
+    const int legend_h = static_cast<int>(image.categories.size()) * row_h;
+    const int height = map_y + std::max(map_h, legend_h) + margin + 1;
+
+    Canvas canvas(width, height);
+    canvas.text(margin, margin, image.title, ts, black);
+    const auto count = static_cast<double>(image.categories.size());
+    for (int py = 0; py < map_h; ++py) {
+        const int j = ny - 1 - py / cell;
+        for (int px = 0; px < map_w; ++px) {
+            const double v = image.values[static_cast<std::size_t>(j) * nx + px / cell];
+            if (std::isnan(v) || v < 0 || v >= count) {
+                canvas.put(map_x + px, map_y + py, nan_colour);
+                continue;
+            }
+            const auto &c = image.categories[static_cast<std::size_t>(v)];
+            canvas.put(map_x + px, map_y + py, Rgb{c.r, c.g, c.b});
+        }
+    }
+    canvas.frame(map_x, map_y, map_w, map_h, black);
+    for (std::size_t k = 0; k < image.categories.size(); ++k) {
+        const auto &c = image.categories[k];
+        const int y = map_y + static_cast<int>(k) * row_h;
+        canvas.fill(key_x, y, key_w, char_h, Rgb{c.r, c.g, c.b});
+        canvas.frame(key_x, y, key_w, char_h, black);
+        canvas.text(key_x + key_w + 3 * ts, y, c.label, ts, black);
+    }
+    write_png_rgb(path, width, height, canvas.rgb);
+}
+
 } // namespace
 
 void write_png_rgb(const std::filesystem::path &path, int width, int height,
@@ -207,6 +261,10 @@ void write_png_map(const std::filesystem::path &path, const GridImage &image, in
                                                 path.string(), image.values.size(), nx, ny));
     }
 
+    if (!image.categories.empty()) {
+        write_category_map(path, image, target_width);
+        return;
+    }
     // Colour range: the finite data range unless the caller fixed it (e.g. the same range for
     // every frame of a run).
     double lo = 0.0, hi = 0.0;

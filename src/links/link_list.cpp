@@ -125,11 +125,14 @@ template <int Dim> Index correct_gradients(const Particles<Dim> &p, LinkList<Dim
 }
 
 template <int Dim>
-void link_damage(const Particles<Dim> &p, const LinkList<Dim> &links, std::span<double> damage) {
+void link_damage(const Particles<Dim> &p, const LinkList<Dim> &links, std::span<double> damage,
+                 double max_length) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < p.owned; ++i) {
         double all = 0.0, intact = 0.0;
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            if (links.r0[k].squaredNorm() > max_length * max_length)
+                continue;
             const double v = p.volume[links.partner[k]];
             all += v;
             intact += links.factor[k] * v;
@@ -142,7 +145,7 @@ void link_damage(const Particles<Dim> &p, const LinkList<Dim> &links, std::span<
     template LinkList<D> build_links(const Particles<D> &, double, const std::vector<Slot<D>> &,   \
                                      const Box<D> &);                                              \
     template Index correct_gradients(const Particles<D> &, LinkList<D> &);                         \
-    template void link_damage(const Particles<D> &, const LinkList<D> &, std::span<double>);
+    template void link_damage(const Particles<D> &, const LinkList<D> &, std::span<double>, double);
 EHM_INSTANTIATE(2)
 EHM_INSTANTIATE(3)
 #undef EHM_INSTANTIATE

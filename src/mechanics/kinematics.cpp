@@ -6,31 +6,37 @@
 namespace ehm {
 
 template <int Dim>
+bool mechanical_gradient_of(const Particles<Dim> &p, const LinkList<Dim> &links, Index i,
+                            std::span<Vec<Dim>> gradient) {
+    Mat<Dim> m = Mat<Dim>::Zero();
+    for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+        const Index j = links.partner[k];
+        if (j >= p.owned || links.factor[k] == 0.0)
+            continue;
+        const Vec<Dim> g = -links.dwdr[k] / links.r0[k].norm() * links.r0[k]; // grad_i W
+        m += links.factor[k] * p.volume[j] * g * links.r0[k].transpose();
+    }
+    // Guard: a particle left with links on one side only (a fragment, a particle that lost
+    // most links) has a nearly singular matrix whose inverse would give huge gradients.
+    const auto sv = Eigen::JacobiSVD<Mat<Dim>>(m).singularValues();
+    const bool regular = sv[0] > 0 && sv[Dim - 1] > regular_ratio * sv[0];
+    const Mat<Dim> b = regular ? Mat<Dim>(m.inverse()) : Mat<Dim>(Mat<Dim>::Zero());
+    for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+        const Index j = links.partner[k];
+        const bool active = j < p.owned && links.factor[k] != 0.0;
+        gradient[k] = active ? Vec<Dim>(b * (-links.dwdr[k] / links.r0[k].norm() * links.r0[k]))
+                             : Vec<Dim>(Vec<Dim>::Zero());
+    }
+    return regular;
+}
+
+template <int Dim>
 Index mechanical_gradients(const Particles<Dim> &p, const LinkList<Dim> &links,
                            std::span<Vec<Dim>> gradient) {
     Index singular = 0;
 #pragma omp parallel for schedule(static) reduction(+ : singular)
-    for (Index i = 0; i < p.owned; ++i) {
-        Mat<Dim> m = Mat<Dim>::Zero();
-        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-            const Index j = links.partner[k];
-            if (j >= p.owned || links.factor[k] == 0.0)
-                continue;
-            const Vec<Dim> g = -links.dwdr[k] / links.r0[k].norm() * links.r0[k]; // grad_i W
-            m += links.factor[k] * p.volume[j] * g * links.r0[k].transpose();
-        }
-        const auto sv = Eigen::JacobiSVD<Mat<Dim>>(m).singularValues();
-        const bool regular = sv[0] > 0 && sv[Dim - 1] > 1e-6 * sv[0];
-        if (!regular)
-            ++singular;
-        const Mat<Dim> b = regular ? Mat<Dim>(m.inverse()) : Mat<Dim>(Mat<Dim>::Zero());
-        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-            const Index j = links.partner[k];
-            const bool active = j < p.owned && links.factor[k] != 0.0;
-            gradient[k] = active ? Vec<Dim>(b * (-links.dwdr[k] / links.r0[k].norm() * links.r0[k]))
-                                 : Vec<Dim>(Vec<Dim>::Zero());
-        }
-    }
+    for (Index i = 0; i < p.owned; ++i)
+        singular += !mechanical_gradient_of(p, links, i, gradient);
     return singular;
 }
 
@@ -52,6 +58,8 @@ void deformation_gradient(const Particles<Dim> &p, const LinkList<Dim> &links,
 }
 
 #define EHM_INSTANTIATE(D)                                                                         \
+    template bool mechanical_gradient_of(const Particles<D> &, const LinkList<D> &, Index,         \
+                                         std::span<Vec<D>>);                                       \
     template Index mechanical_gradients(const Particles<D> &, const LinkList<D> &,                 \
                                         std::span<Vec<D>>);                                        \
     template void deformation_gradient(const Particles<D> &, const LinkList<D> &,                  \

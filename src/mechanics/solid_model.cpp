@@ -26,6 +26,27 @@ SolidModel<Dim>::SolidModel(const Particles<Dim> &p, const LinkList<Dim> &links,
                       std::span<double>(hourglass_weight_));
 }
 
+template <int Dim> Index SolidModel<Dim>::links_changed(std::span<const Index> touched) {
+    const auto &L = links_;
+    const auto m = static_cast<Index>(touched.size());
+    Index detached = 0;
+#pragma omp parallel for schedule(static) reduction(+ : detached)
+    for (Index t = 0; t < m; ++t)
+        detached += !mechanical_gradient_of(particles_, L, touched[t], std::span<Vec<Dim>>(grad_));
+        // Each entry below is written by exactly one touched particle (its own link's reverse).
+#pragma omp parallel for schedule(static)
+    for (Index t = 0; t < m; ++t) {
+        const Index i = touched[t];
+        for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+            if (L.reverse[k] >= 0)
+                reverse_grad_[L.reverse[k]] = grad_[k];
+            if (L.factor[k] == 0.0)
+                hourglass_weight_[k] = 0.0; // the weight is proportional to f_ij
+        }
+    }
+    return detached;
+}
+
 template <int Dim>
 void SolidModel<Dim>::prescribe(Index i, std::uint8_t mask, const Vec<Dim> &value) {
     held_[i] = mask;
@@ -80,7 +101,7 @@ template <int Dim> void SolidModel<Dim>::apply_prescribed() {
         if (held_[i])
             for (int d = 0; d < Dim; ++d)
                 if (held_[i] & (1u << d))
-                    v_[i][d] = held_value_[i][d];
+                    v_[i][d] = held_scale_ * held_value_[i][d];
 }
 
 template <int Dim> void SolidModel<Dim>::step(double dt) {

@@ -1,7 +1,9 @@
 #include "ehm/sim/solid_driver.hpp"
 
 #include "ehm/io/curve_plot.hpp"
+#include "ehm/io/png_writer.hpp"
 #include "ehm/mechanics/kinematics.hpp"
+#include "ehm/sim/crack_analysis.hpp"
 #include "ehm/sim/frame_helpers.hpp"
 #include "ehm/sim/line_sampler.hpp"
 #include "ehm/sim/output_writer.hpp"
@@ -145,6 +147,18 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
             Dim == 2 ? "time_s,sxx_Pa,syy_Pa,sxy_Pa,szz_Pa,s1_Pa,s2_Pa,s3_Pa"
                      : "time_s,sxx_Pa,syy_Pa,szz_Pa,sxy_Pa,syz_Pa,sxz_Pa,s1_Pa,s2_Pa,s3_Pa");
     }
+    // Fracture: the crack log, per-particle break counts by mode, the tip analysis.
+    auto *fracture = s.fracture.get();
+    std::optional<CsvLog> crack_log;
+    if (fracture)
+        crack_log.emplace(opt.out / "cracks.csv",
+                          Dim == 2 ? "step,time_s,x_m,y_m,mode,i,j,s_max_Pa,s_min_Pa"
+                                   : "step,time_s,x_m,y_m,z_m,mode,i,j,s_max_Pa,s_min_Pa");
+    std::vector<std::uint16_t> tension_breaks(s.particles.owned, 0),
+        shear_breaks(s.particles.owned, 0);
+    CrackAnalysis<Dim> cracks(flaw_tips(s.slots), sc.spacing, sc.damage.tip_radius,
+                              sc.damage.initiation_links);
+    double fracture_seconds = 0.0;
     std::vector<double> curve_strain, curve_stress;
     double external_work = 0.0;
     const auto &law = solid.parameters().law;
@@ -163,8 +177,18 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                           : (g.separation0 - (mean_up(s, g.top) - mean_up(s, g.bottom))) / height;
         return std::pair{strain, stress};
     };
+    // 0 intact (D < 0.25), else 1 or 2: most of the particle's broken links broke in tension or
+    // shear. The threshold keeps the maps to the cracks: a particle next to a straight crack has
+    // D of about 0.5, one a horizon away from it a few per cent.
+    auto crack_mode = [&](Index i) {
+        if (tension_breaks[i] + shear_breaks[i] == 0 || s.damage[i] < 0.25)
+            return 0.0;
+        return tension_breaks[i] >= shear_breaks[i] ? 1.0 : 2.0;
+    };
     auto write_frame = [&](long step) {
         const double time = step * dt;
+        if (fracture)
+            link_damage(s.particles, s.links, std::span<double>(s.damage), s.damage_length);
         std::vector<Eigen::Matrix3d> sig(n);
         for (Index i = 0; i < n; ++i)
             sig[i] = full_stress<Dim>(solid.cauchy()[i], solid.deformation()[i], sc, law);
@@ -229,6 +253,8 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                 scalar_array("damage", [&](Index i) { return s.damage[i]; });
         }
         scalar_array("platen", [&](Index i) { return static_cast<double>(s.kind[i]); });
+        if (fracture)
+            scalar_array("crack_mode", [&](Index i) { return crack_mode(i); });
         const auto file = fmt::format("fields/frame_{:06d}.vtu", step);
         io::write_vtu(opt.out / file,
                       vtu_points<Dim>(std::span<const Vec<Dim>>(solid.position()), n), arrays);
@@ -255,6 +281,29 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                     });
             }
         }
+        if (sc.output.images && fracture) {
+            io::GridImage img;
+            img.nx = s.lattice.count[0];
+            img.ny = s.lattice.count[up];
+            img.values.assign(static_cast<std::size_t>(img.nx) * img.ny, std::nan(""));
+            img.title =
+                fmt::format("broken links by mode, step {}, t = {}", step, human_time(time));
+            img.categories = {{"intact", 236, 228, 204},
+                              {"tension", 30, 90, 210},
+                              {"shear", 210, 40, 40},
+                              {"platen", 90, 90, 90}};
+            const int slice = Dim == 3 ? s.lattice.count[1] / 2 : 0;
+            for (Index i = 0; i < n; ++i) {
+                const auto &c = s.particles.cell[i];
+                if (Dim == 3 && c[1] != slice)
+                    continue;
+                img.values[static_cast<std::size_t>(c[up]) * img.nx + c[0]] =
+                    s.kind[i] == SolidKind::Rock ? crack_mode(i) : 3.0;
+            }
+            io::write_png_map(opt.out / "images" / fmt::format("damage_{:06d}.png", step), img);
+        }
+        if (crack_log)
+            crack_log->flush();
         for (std::size_t k = 0; k < probes.size(); ++k) {
             Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
             for (int r = 0; r < 3; ++r)
@@ -286,6 +335,8 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                                    solid.strain_energy(), external_work));
     };
 
+    if (sc.platens.ramp > 0.0)
+        solid.set_prescribed_scale(0.0);
     solid.evaluate_forces();
     log_history(0);
     write_frame(0);
@@ -296,8 +347,46 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
     std::size_t next_time = 0;
     for (long step = 1; step <= steps; ++step) {
         const double before = solid.external_power();
+        if (sc.platens.ramp > 0.0) { // the velocity at the middle of the step
+            const double t = (step - 0.5) * dt;
+            solid.set_prescribed_scale(
+                t >= sc.platens.ramp ? 1.0 : 0.5 * (1.0 - std::cos(M_PI * t / sc.platens.ramp)));
+        }
         solid.step(dt);
         external_work += 0.5 * dt * (before + solid.external_power());
+        if (fracture) {
+            const auto t0 = std::chrono::steady_clock::now();
+            // Eq 26 with the effective stress (no pore pressure yet: the Cauchy stress).
+            const auto events = fracture->break_links(solid.cauchy());
+            if (!events.empty()) {
+                std::vector<Index> touched;
+                std::vector<Vec<Dim>> midpoints;
+                std::string rows;
+                for (const auto &e : events) {
+                    touched.push_back(e.i);
+                    touched.push_back(e.j);
+                    midpoints.push_back(0.5 * (solid.position()[e.i] + solid.position()[e.j]));
+                    auto &count = e.mode == FailureMode::Tension ? tension_breaks : shear_breaks;
+                    for (Index q : {e.i, e.j})
+                        if (count[q] < 65535)
+                            ++count[q];
+                    const auto &m = midpoints.back();
+                    rows += fmt::format("{},{:.9g},", step, step * dt);
+                    for (int d = 0; d < Dim; ++d)
+                        rows += fmt::format("{:.9g},", m[d]);
+                    rows += fmt::format("{},{},{},{:.6g},{:.6g}\n", mode_name(e.mode), e.i, e.j,
+                                        e.s_max, e.s_min);
+                }
+                crack_log->append_later(rows);
+                std::sort(touched.begin(), touched.end());
+                touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+                solid.links_changed(touched);
+                const auto [strain, stress] = nominal();
+                cracks.record({step, step * dt, stress, strain}, events, midpoints);
+            }
+            fracture_seconds +=
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        }
         const bool at_time = next_time < output_steps.size() && step >= output_steps[next_time];
         if (at_time)
             ++next_time;
@@ -332,6 +421,12 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         plot.y_scale = 1e-6;
         plot.curves.push_back({curve_strain, curve_stress});
         plot.marks_x.push_back(curve.peak_strain);
+        if (const auto first = cracks.first_initiation()) {
+            plot.title = fmt::format("{}: nominal stress-strain (lines: first crack initiation, "
+                                     "peak)",
+                                     sc.name);
+            plot.marks_x.push_back(first->strain);
+        }
         io::write_curve_png(opt.out / "images" / "stress_strain.png", plot);
     }
     const double cp = std::sqrt(law.p_wave_modulus() / sc.material.density);
@@ -345,7 +440,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
     j["rock_particles"] = s.rock_particles;
     j["platen_particles"] = n - s.rock_particles;
     j["links"] = s.links.size();
-    j["cut_links"] = std::count(s.links.factor.begin(), s.links.factor.end(), 0.0);
+    j["cut_links"] = s.cut_links;
     j["steps"] = steps;
     j["simulated_time_s"] = steps * dt;
     j["wall_seconds"] = wall;
@@ -362,6 +457,33 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
     j["elastic_modulus_Pa"] = curve.modulus;
     j["external_work_J"] = external_work;
     j["output_frames"] = frames.size();
+    if (fracture) {
+        Index free_particles = 0;
+        for (Index i = 0; i < n; ++i) {
+            bool intact = false;
+            for (LinkIndex k = s.links.offset[i]; k < s.links.offset[i + 1] && !intact; ++k)
+                intact = s.links.factor[k] != 0.0;
+            free_particles += !intact && s.kind[i] == SolidKind::Rock;
+        }
+        const auto &crit = fracture->criteria();
+        nlohmann::json fr;
+        fr["tension_breaks"] = cracks.tension_breaks();
+        fr["shear_breaks"] = cracks.shear_breaks();
+        fr["free_particles"] = free_particles;
+        Index detached = 0; // no regular correction matrix left: F = 0, no stress
+        for (Index i = 0; i < n; ++i)
+            detached += s.kind[i] == SolidKind::Rock && !(solid.deformation()[i].determinant() > 0);
+        fr["detached_particles"] = detached;
+        fr["intact_tensile_strength_Pa"] = sc.material.tensile_strength.value_or(0.0);
+        fr["intact_compressive_strength_Pa"] =
+            crit.compressive_strength(sc.material.cohesion.value_or(0.0));
+        fr["bookkeeping_seconds"] = fracture_seconds;
+        if (const auto f = cracks.first_break())
+            fr["first_break"] = {
+                {"step", f->step}, {"nominal_stress_Pa", f->stress}, {"nominal_strain", f->strain}};
+        fr["tips"] = cracks.tips_json();
+        j["fracture"] = fr;
+    }
     io::write_file_atomic(opt.out / "summary.json", j.dump(2) + "\n");
     return j;
 }

@@ -1,11 +1,48 @@
 #include "ehm/sim/solid_setup.hpp"
 
+#include "ehm/fracture/weibull.hpp"
 #include "ehm/links/kernel.hpp"
+
+#include <algorithm>
+#include <limits>
 
 #include <cmath>
 #include <fmt/format.h>
 
 namespace ehm {
+
+namespace {
+
+// Per rock particle strengths: the means, or Weibull draws keyed by the lattice cell.
+template <int Dim>
+std::unique_ptr<LinkFracture<Dim>> make_fracture(const Scenario &sc, SolidSetup<Dim> &s) {
+    const Index n = s.particles.owned;
+    const double t_mean = sc.material.tensile_strength.value_or(0.0);
+    const double c_mean = sc.material.cohesion.value_or(0.0);
+    std::vector<double> tensile(n, t_mean), cohesion(n, c_mean);
+    std::vector<std::uint8_t> breakable(n, 0);
+    for (Index i = 0; i < n; ++i)
+        breakable[i] = s.kind[i] == SolidKind::Rock;
+    if (sc.material.weibull_shape) {
+        const auto wt = Weibull::with_mean(t_mean, *sc.material.weibull_shape);
+        const auto wc = Weibull::with_mean(c_mean, *sc.material.weibull_shape);
+        const std::uint64_t seed = sc.material.weibull_seed;
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            std::uint64_t cell = 0;
+            for (int d = Dim - 1; d >= 0; --d)
+                cell = (cell << 21) | static_cast<std::uint64_t>(s.particles.cell[i][d]);
+            tensile[i] = wt.quantile(uniform_open(seed, cell, 1));
+            cohesion[i] = wc.quantile(uniform_open(seed, cell, 2));
+        }
+    }
+    return std::make_unique<LinkFracture<Dim>>(
+        s.particles, s.links, std::move(tensile), std::move(cohesion), std::move(breakable),
+        FailureCriteria::with_friction_angle(sc.material.friction_angle, sc.damage.tension,
+                                             sc.damage.shear));
+}
+
+} // namespace
 
 template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &sc) {
     auto owner = std::make_unique<SolidSetup<Dim>>();
@@ -32,8 +69,17 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
     s.particles = fill_lattice(s.lattice, s.slots);
     const double radius = sc.horizon * sc.spacing;
     s.links = build_links(s.particles, radius, s.slots, s.lattice.box);
+    s.cut_links = std::count(s.links.factor.begin(), s.links.factor.end(), 0.0);
+    s.damage_length = std::numeric_limits<double>::infinity();
+    if (sc.damage.enabled && sc.damage.nearest) {
+        // Paper Fig 12: particles interact mechanically with their nearest ring only.
+        s.damage_length = 1.5 * sc.spacing;
+        for (LinkIndex k = 0; k < s.links.size(); ++k)
+            if (s.links.r0[k].norm() > s.damage_length)
+                s.links.factor[k] = 0.0;
+    }
     s.damage.assign(s.particles.owned, 0.0);
-    link_damage(s.particles, s.links, std::span<double>(s.damage));
+    link_damage(s.particles, s.links, std::span<double>(s.damage), s.damage_length);
 
     s.kind.assign(s.particles.owned, SolidKind::Rock);
     for (Index i = 0; i < s.particles.owned; ++i) {
@@ -96,6 +142,8 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
         v[up] = s.kind[i] == SolidKind::TopPlaten ? *sc.platens.top : *sc.platens.bottom;
         s.solid->prescribe(i, static_cast<std::uint8_t>(lateral | (1u << up)), v);
     }
+    if (sc.damage.enabled)
+        s.fracture = make_fracture(sc, s);
     return owner;
 }
 

@@ -6,6 +6,7 @@
 // platen compress about 3.5 times more than the bulk (docs/validation.md); the 1 % modulus
 // check reads strain gauges away from the platens (tests/unit/test_solid_dynamics.cpp).
 #include "ehm/sim/driver.hpp"
+#include "run_helpers.hpp"
 #include "scenario_text.hpp"
 
 #include <filesystem>
@@ -14,21 +15,9 @@
 #include <sstream>
 
 using namespace ehm;
+using ehm::testing::run_quietly;
 
 namespace {
-
-// Runs quietly into a fresh temporary folder.
-std::filesystem::path run_quietly(const Scenario &sc, nlohmann::json *summary = nullptr) {
-    const auto out = std::filesystem::temp_directory_path() / ("ehm-test-" + sc.name);
-    std::filesystem::remove_all(out);
-    RunOptions opt;
-    opt.out = out;
-    opt.quiet = true;
-    const auto s = run_scenario(sc, opt);
-    if (summary)
-        *summary = s;
-    return out;
-}
 
 // Column k (0-based) of the last row of a CSV file.
 double last_row_field(const std::filesystem::path &csv, int k) {

@@ -82,7 +82,19 @@ struct Scenario {
 
     struct Material {
         double density = 0.0, young = 0.0, poisson = 0.0;
+        std::optional<double> tensile_strength, cohesion; // means, Pa
+        double friction_angle = 0.5235987755982988;       // rad
+        std::optional<double> weibull_shape;              // omega; unset = homogeneous
+        unsigned long weibull_seed = 1;
     } material;
+
+    struct Damage {
+        bool enabled = false; // a [damage] table exists
+        bool nearest = false; // mechanical links limited to the nearest ring
+        bool tension = true, shear = true;
+        double tip_radius = 4.0; // spacings
+        long initiation_links = 5;
+    } damage;
 
     struct Mechanics {
         bool plane_stress = false;
@@ -105,6 +117,7 @@ struct Scenario {
     struct Platens {
         std::optional<double> top, bottom; // velocity along the loading axis; unset = no platen
         bool lateral_fixed = false;
+        double ramp = 0.0; // s; the velocities rise smoothly from 0 over this time
         [[nodiscard]] bool any() const { return top.has_value() || bottom.has_value(); }
     } platens;
 

@@ -17,6 +17,13 @@ struct GridImage {
     std::string title;              // e.g. "pressure (MPa) at t = 1 d"
     double unit_scale = 1.0;        // values are multiplied by this for the scale labels
     std::optional<double> min, max; // colour range; default: data range
+    // Categorical map instead of a colour scale: values are indices into this list (NaN: no
+    // particle), drawn in the category's colour, with a legend in place of the colour bar.
+    struct Category {
+        std::string label;
+        unsigned char r, g, b;
+    };
+    std::vector<Category> categories;
 };
 
 // Writes a PNG: the map scaled to about `target_width` pixels wide, the title above and a

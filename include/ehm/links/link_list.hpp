@@ -10,6 +10,7 @@
 #include "ehm/geom/particles.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -43,9 +44,12 @@ LinkList<Dim> build_links(const Particles<Dim> &particles, double horizon_radius
 // the uncorrected gradient scaled by Dim / trace. Returns the number of such particles.
 template <int Dim> Index correct_gradients(const Particles<Dim> &particles, LinkList<Dim> &links);
 
-// D_i = 1 - sum_j f_ij V_j / sum_j V_j (guide, Eq 6): the volume-weighted broken fraction.
+// D_i = 1 - sum_j f_ij V_j / sum_j V_j (guide, Eq 6): the volume-weighted broken fraction,
+// over the links no longer than max_length (the mechanical links when they are limited to the
+// nearest ring).
 template <int Dim>
 void link_damage(const Particles<Dim> &particles, const LinkList<Dim> &links,
-                 std::span<double> damage);
+                 std::span<double> damage,
+                 double max_length = std::numeric_limits<double>::infinity());
 
 } // namespace ehm

@@ -13,9 +13,19 @@
 
 namespace ehm {
 
-// Recomputes the mechanical corrected gradients (per link; zero for ghost partners and
-// broken links). A particle whose matrix is near-singular (fewer than Dim independent intact
-// links) gets zero gradients: it no longer carries stress. Returns how many did.
+// A particle whose correction matrix has a smallest-to-largest singular value ratio below
+// this is treated as detached: zero gradients, so F = 0 and it carries no stress. A pristine
+// lattice particle has a ratio of 0.3 or more (corners included); one whose intact links all
+// lie in a narrow cone falls below it.
+inline constexpr double regular_ratio = 1e-2;
+
+// The mechanical corrected gradients of particle i's links (zero for ghost partners and broken
+// links). Returns false when its matrix is near-singular (then all its gradients are zero).
+template <int Dim>
+bool mechanical_gradient_of(const Particles<Dim> &particles, const LinkList<Dim> &links, Index i,
+                            std::span<Vec<Dim>> gradient);
+
+// All particles' mechanical gradients. Returns how many particles are detached.
 template <int Dim>
 Index mechanical_gradients(const Particles<Dim> &particles, const LinkList<Dim> &links,
                            std::span<Vec<Dim>> gradient);

@@ -28,8 +28,19 @@ public:
     // Components of velocity that are prescribed: mask bit d set = v_d held at `value[d]`.
     void prescribe(Index i, std::uint8_t mask, const Vec<Dim> &value);
 
+    // Scales every prescribed velocity (a smooth start of the platens).
+    void set_prescribed_scale(double s) {
+        held_scale_ = s;
+        apply_prescribed();
+    }
+
     // A body force per unit volume on every particle that is not fully held.
     void set_body_force(const Vec<Dim> &b) { body_ = b; }
+
+    // After links of these particles broke (their f_ij changed): recomputes their corrected
+    // gradients, the reverse gradients their partners read, and their hourglass weights.
+    // Returns how many of them are now detached (see kinematics.hpp).
+    Index links_changed(std::span<const Index> touched);
 
     // F, P and force per unit volume for the current state.
     void evaluate_forces();
@@ -70,6 +81,7 @@ private:
     Vec<Dim> body_ = Vec<Dim>::Zero();
     std::vector<std::uint8_t> held_;
     std::vector<Vec<Dim>> held_value_;
+    double held_scale_ = 1.0;
 };
 
 } // namespace ehm

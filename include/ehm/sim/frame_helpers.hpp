@@ -21,6 +21,9 @@ public:
         text_ += rows;
         io::write_file_atomic(path_, text_);
     }
+    // For logs with many rows (the crack log): append in memory, write at flush().
+    void append_later(const std::string &rows) { text_ += rows; }
+    void flush() { io::write_file_atomic(path_, text_); }
 
 private:
     std::filesystem::path path_;

@@ -1,8 +1,10 @@
 #pragma once
 // From a scenario to the solid model: the lattice of the sample, platen layers one horizon
-// thick beyond its top and bottom (along y in 2D, z in 3D), dry flaws, links and the TLSPH
-// solid with the platens' prescribed velocities.
+// thick beyond its top and bottom (along y in 2D, z in 3D), dry flaws, links, the TLSPH
+// solid with the platens' prescribed velocities and, with a [damage] table, the link fracture
+// with each rock particle's strengths (Weibull-distributed when asked, Eq 28).
 #include "ehm/config/scenario.hpp"
+#include "ehm/fracture/link_fracture.hpp"
 #include "ehm/geom/lattice.hpp"
 #include "ehm/links/link_list.hpp"
 #include "ehm/mechanics/solid_model.hpp"
@@ -24,6 +26,9 @@ template <int Dim> struct SolidSetup {
     std::vector<SolidKind> kind;
     std::vector<double> damage;
     std::unique_ptr<SolidModel<Dim>> solid;
+    std::unique_ptr<LinkFracture<Dim>> fracture; // null: elastic, unbreakable
+    double damage_length = 0.0;                  // links longer than this are not counted in D
+    LinkIndex cut_links = 0;                     // cut by flaws
     int platen_layers = 0;
     Index rock_particles = 0;
     std::vector<std::string> warnings;

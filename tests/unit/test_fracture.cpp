@@ -1,0 +1,255 @@
+// Link fracture pieces against independent expectations: the criteria against Mohr-circle
+// geometry, principal stresses against Eigen, the Weibull draws against the distribution's
+// moments and CDF, and the bookkeeping after breaks against a model rebuilt from scratch.
+#include "ehm/fracture/link_fracture.hpp"
+#include "ehm/fracture/weibull.hpp"
+#include "ehm/mechanics/solid_model.hpp"
+#include "ehm/sim/solid_setup.hpp"
+#include "scenario_text.hpp"
+#include "solid_fixtures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <gtest/gtest.h>
+#include <numeric>
+#include <random>
+
+using namespace ehm;
+
+TEST(FailureCriteria, ShearMarginSignMatchesMohrCircleTangency) {
+    // Eq 25 says the Mohr circle of (sigma_1, sigma_3) reaches the envelope
+    // tau = c + sigma tan(phi) (compression positive). Geometry: the circle crosses the line
+    // when the distance from its centre to the line is at most its radius.
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-50e6, 50e6);
+    const double c = 10e6;
+    for (double phi_deg : {0.0, 20.0, 30.0, 45.0}) {
+        const double phi = phi_deg * M_PI / 180.0;
+        const auto crit = FailureCriteria::with_friction_angle(phi, false, true);
+        for (int k = 0; k < 2000; ++k) {
+            double a = u(rng), b = u(rng);
+            const double s_max = std::max(a, b), s_min = std::min(a, b); // tension positive
+            const double centre = -(s_max + s_min) / 2;                  // compression positive
+            const double radius = (s_max - s_min) / 2;
+            // line tan(phi) sigma - tau + c = 0; distance of (centre, 0)
+            const double distance =
+                std::abs(std::tan(phi) * centre + c) / std::hypot(std::tan(phi), 1.0);
+            const bool below_apex = std::tan(phi) * centre + c < 0; // centre beyond the apex
+            const bool fails = below_apex || distance <= radius;
+            const double margin = crit.shear_margin(s_max, s_min, c);
+            if (std::abs(distance - radius) > 1e-6 * c)
+                EXPECT_EQ(margin >= 0, fails) << phi_deg << " " << s_max << " " << s_min;
+        }
+        // Uniaxial compression at the strength 2 c cos(phi) / (1 - sin(phi)) is on the envelope.
+        const double ucs = 2 * c * std::cos(phi) / (1 - std::sin(phi));
+        EXPECT_NEAR(crit.shear_margin(0.0, -ucs, c), 0.0, 1e-9 * c);
+    }
+}
+
+TEST(FailureCriteria, TensionIsTestedFirstAndDisabledCriteriaNeverFire) {
+    const auto both = FailureCriteria::with_friction_angle(M_PI / 6, true, true);
+    EXPECT_EQ(both.test(4e6, 0.0, 4e6, 10e6), FailureMode::Tension);
+    EXPECT_EQ(both.test(3.99e6, 0.0, 4e6, 10e6), FailureMode::None);
+    EXPECT_EQ(both.test(0.0, -40e6, 4e6, 10e6), FailureMode::Shear);
+    const auto shear_only = FailureCriteria::with_friction_angle(M_PI / 6, false, true);
+    EXPECT_EQ(shear_only.test(5e6, 4.5e6, 4e6, 10e6), FailureMode::None);
+    const auto tension_only = FailureCriteria::with_friction_angle(M_PI / 6, true, false);
+    EXPECT_EQ(tension_only.test(0.0, -80e6, 4e6, 10e6), FailureMode::None);
+}
+
+TEST(FailureCriteria, PrincipalExtremesMatchEigen) {
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> n(0.0, 1e6);
+    for (int k = 0; k < 200; ++k) {
+        Mat<2> a;
+        a << n(rng), n(rng), 0, n(rng);
+        a(1, 0) = a(0, 1);
+        const auto [hi2, lo2] = principal_extremes<2>(a);
+        const auto ev2 = Eigen::SelfAdjointEigenSolver<Mat<2>>(a).eigenvalues();
+        EXPECT_NEAR(hi2, ev2[1], 1e-6);
+        EXPECT_NEAR(lo2, ev2[0], 1e-6);
+        Mat<3> b = Mat<3>::Zero();
+        for (int r = 0; r < 3; ++r)
+            for (int c = r; c < 3; ++c)
+                b(r, c) = b(c, r) = n(rng);
+        const auto [hi3, lo3] = principal_extremes<3>(b);
+        const auto ev3 = Eigen::SelfAdjointEigenSolver<Mat<3>>(b).eigenvalues();
+        EXPECT_NEAR(hi3, ev3[2], 1e-6);
+        EXPECT_NEAR(lo3, ev3[0], 1e-6);
+    }
+}
+
+TEST(Weibull, DrawsHaveTheRequestedMeanShapeAndDistribution) {
+    const double mean = 4e6, omega = 10.0;
+    const auto w = Weibull::with_mean(mean, omega);
+    EXPECT_NEAR(w.mean(), mean, 1e-9 * mean);
+    const int n = 200000;
+    std::vector<double> x(n), y(n);
+    for (int i = 0; i < n; ++i) {
+        x[i] = w.quantile(uniform_open(1, static_cast<std::uint64_t>(i), 1));
+        y[i] = w.quantile(uniform_open(1, static_cast<std::uint64_t>(i), 2));
+    }
+    // Mean: the coefficient of variation of Weibull(10) is 0.120, so the sample mean's
+    // standard error is 0.027 %; 0.2 % is seven of them.
+    const double m = std::accumulate(x.begin(), x.end(), 0.0) / n;
+    EXPECT_NEAR(m / mean, 1.0, 2e-3);
+    // Shape from the log moments: Var(ln X) = pi^2 / (6 omega^2).
+    double lm = 0.0, lv = 0.0;
+    for (double v : x)
+        lm += std::log(v);
+    lm /= n;
+    for (double v : x)
+        lv += (std::log(v) - lm) * (std::log(v) - lm);
+    lv /= n - 1;
+    EXPECT_NEAR(M_PI / std::sqrt(6.0 * lv) / omega, 1.0, 0.02);
+    // Kolmogorov-Smirnov against 1 - exp(-(x/x0)^omega) at the 1 % level: D < 1.63 / sqrt(n).
+    std::sort(x.begin(), x.end());
+    double d = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const double cdf = 1.0 - std::exp(-std::pow(x[i] / w.scale, omega));
+        d = std::max({d, std::abs(cdf - double(i) / n), std::abs(cdf - double(i + 1) / n)});
+    }
+    EXPECT_LT(d, 1.63 / std::sqrt(double(n)));
+    // The two streams (tensile strength, cohesion) are uncorrelated.
+    std::vector<double> xs(n), ys(n);
+    for (int i = 0; i < n; ++i) {
+        xs[i] = uniform_open(1, static_cast<std::uint64_t>(i), 1) - 0.5;
+        ys[i] = uniform_open(1, static_cast<std::uint64_t>(i), 2) - 0.5;
+    }
+    const double corr = std::inner_product(xs.begin(), xs.end(), ys.begin(), 0.0) / (n / 12.0);
+    EXPECT_LT(std::abs(corr), 0.01);
+}
+
+namespace {
+const char *weibull_block = R"(
+name = "weibull-block"
+[domain]
+box = [[0, 0], [0.06, 0.04]]
+spacing = 0.001
+[material]
+density = 2500
+young_modulus = 1e10
+poisson_ratio = 0.2
+tensile_strength = "4 MPa"
+cohesion = "20 MPa"
+weibull = { shape = 10, seed = SEED }
+[damage]
+[time]
+steps = 1
+)";
+
+std::unique_ptr<SolidSetup<2>> weibull_setup(int seed) {
+    std::string text = weibull_block;
+    text.replace(text.find("SEED"), 4, std::to_string(seed));
+    return build_solid<2>(ehm::testing::scenario_from(text));
+}
+// A homogeneous block, width x 20 mm at 1 mm spacing, with the tension criterion.
+std::unique_ptr<SolidSetup<2>> tension_block(const std::string &name, double width) {
+    return build_solid<2>(ehm::testing::scenario_from(
+        "name = \"" + name + "\"\n[domain]\nbox = [[0, 0], [" + std::to_string(width) +
+        ", 0.02]]\nspacing = 0.001\n[material]\ndensity = 2500\nyoung_modulus = 1e10\n"
+        "poisson_ratio = 0.2\ntensile_strength = \"4 MPa\"\n[damage]\ncriteria = "
+        "[\"tension\"]\n[time]\nsteps = 1\n"));
+}
+} // namespace
+
+TEST(Weibull, SampleStrengthsFollowTheSeedAndKeepTheMean) {
+    const auto a = weibull_setup(1), b = weibull_setup(1), c = weibull_setup(2);
+    const auto ta = a->fracture->tensile_strength(), tb = b->fracture->tensile_strength(),
+               tc = c->fracture->tensile_strength();
+    ASSERT_EQ(ta.size(), 2400u);
+    EXPECT_TRUE(std::equal(ta.begin(), ta.end(), tb.begin()));
+    EXPECT_FALSE(std::equal(ta.begin(), ta.end(), tc.begin()));
+    // 2400 particles: standard error of the mean 0.25 %; 1 % is four of them.
+    const double mt = std::accumulate(ta.begin(), ta.end(), 0.0) / double(ta.size());
+    const auto co = a->fracture->cohesion();
+    const double mc = std::accumulate(co.begin(), co.end(), 0.0) / double(co.size());
+    EXPECT_NEAR(mt / 4e6, 1.0, 0.01);
+    EXPECT_NEAR(mc / 20e6, 1.0, 0.01);
+}
+
+TEST(LinkFracture, UniformStressBreaksEveryLinkAtTheStrengthAndBothDirectionsTogether) {
+    std::string text = weibull_block;
+    text.replace(text.find("weibull = { shape = 10, seed = SEED }"), 37, "");
+    auto s = build_solid<2>(ehm::testing::scenario_from(text));
+    const Index n = s->particles.owned;
+    std::vector<Mat<2>> stress(n, Mat<2>::Zero());
+    for (auto &m : stress)
+        m(0, 0) = 0.999 * 4e6;
+    EXPECT_TRUE(s->fracture->break_links(stress).empty());
+    for (auto &m : stress)
+        m(0, 0) = 4e6; // exactly the strength: the criterion is >=
+    const auto events = s->fracture->break_links(stress);
+    LinkIndex real = 0;
+    for (LinkIndex k = 0; k < s->links.size(); ++k) {
+        real += s->links.partner[k] < n;
+        EXPECT_EQ(s->links.factor[k], 0.0);
+    }
+    EXPECT_EQ(static_cast<LinkIndex>(events.size()) * 2, real);
+    for (const auto &e : events) {
+        EXPECT_LT(e.i, e.j);
+        EXPECT_EQ(e.mode, FailureMode::Tension);
+    }
+    EXPECT_TRUE(std::is_sorted(events.begin(), events.end(), [](const auto &a, const auto &b) {
+        return a.i != b.i ? a.i < b.i : a.j < b.j;
+    }));
+}
+
+TEST(LinkFracture, IncrementalUpdateAfterBreaksEqualsARebuiltModel) {
+    auto s = tension_block("rebuild", 0.03);
+    auto &links = s->links;
+    const Index n = s->particles.owned;
+    // Break every link crossing the vertical line x = 15.3 mm, and a few more at random.
+    std::vector<Index> touched;
+    std::mt19937_64 rng(5);
+    for (Index i = 0; i < n; ++i)
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const Index j = links.partner[k];
+            const double xi = s->particles.position[i].x(), xj = s->particles.position[j].x();
+            const bool crosses = (xi - 0.0153) * (xj - 0.0153) < 0;
+            if (j > i && (crosses || rng() % 50 == 0)) {
+                links.factor[k] = links.factor[links.reverse[k]] = 0.0;
+                touched.push_back(i), touched.push_back(j);
+            }
+        }
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    s->solid->links_changed(touched);
+    SolidModel<2> fresh(s->particles, links, s->solid->parameters());
+    // The same deformed state in both: a shear and a wobble.
+    for (Index i = 0; i < n; ++i) {
+        const auto &X = s->particles.position[i];
+        const Vec<2> x{X.x() + 1e-4 * X.y() + 1e-6 * std::sin(4e3 * X.x()), X.y()};
+        s->solid->position()[i] = x;
+        fresh.position()[i] = x;
+    }
+    s->solid->evaluate_forces();
+    fresh.evaluate_forces();
+    double scale = 0.0, diff = 0.0;
+    for (Index i = 0; i < n; ++i) {
+        scale = std::max(scale, fresh.force()[i].norm());
+        diff = std::max(diff, (fresh.force()[i] - s->solid->force()[i]).norm());
+    }
+    EXPECT_GT(scale, 0.0);
+    EXPECT_LE(diff, 1e-12 * scale);
+}
+
+TEST(LinkFracture, ParticleThatLosesEveryLinkCarriesNoStressAndStaysFinite) {
+    auto s = tension_block("lonely", 0.02);
+    auto &links = s->links;
+    const Index lonely = 210; // an interior particle
+    std::vector<Index> touched{lonely};
+    for (LinkIndex k = links.offset[lonely]; k < links.offset[lonely + 1]; ++k) {
+        links.factor[k] = links.factor[links.reverse[k]] = 0.0;
+        touched.push_back(links.partner[k]);
+    }
+    std::sort(touched.begin(), touched.end());
+    s->solid->links_changed(touched);
+    for (Index i = 0; i < s->particles.owned; ++i)
+        s->solid->position()[i] = 1.001 * s->particles.position[i];
+    s->solid->evaluate_forces();
+    EXPECT_EQ(s->solid->cauchy()[lonely].norm(), 0.0);
+    EXPECT_EQ(s->solid->force()[lonely].norm(), 0.0);
+    for (Index i = 0; i < s->particles.owned; ++i)
+        ASSERT_TRUE(s->solid->force()[i].allFinite());
+}
