@@ -1,5 +1,7 @@
 // Micro-benchmarks of one TLSPH solid step (velocity Verlet: F, stress, internal force,
-// artificial viscosity, hourglass control): particle-steps and link updates per second.
+// artificial viscosity, hourglass control): particle-steps and link updates per second; and
+// of the fracture scan that follows each step in a run with a [damage] table.
+#include "ehm/fracture/link_fracture.hpp"
 #include "ehm/geom/lattice.hpp"
 #include "ehm/links/kernel.hpp"
 #include "ehm/mechanics/solid_model.hpp"
@@ -42,6 +44,32 @@ template <int Dim> void solid_step(benchmark::State &state) {
         static_cast<double>(links.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// The link scan of LinkFracture::break_links on a uniform stress at `range(2)` per cent of the
+// tensile strength, where nothing breaks and the particle margins skip every link: the cost
+// each step pays before failure.
+void fracture_scan(benchmark::State &state) {
+    const int n = static_cast<int>(state.range(0));
+    omp_set_num_threads(static_cast<int>(state.range(1)));
+    Box<2> box;
+    box.hi = Vec<2>::Constant(n);
+    const auto p = fill_lattice(make_lattice(box, 1.0), {});
+    auto links = build_links(p, 3.015, {}, box);
+    LinkFracture<2> fracture(p, links, std::vector<double>(p.owned, 4e6),
+                             std::vector<double>(p.owned, 23.6e6),
+                             std::vector<std::uint8_t>(p.owned, 1),
+                             FailureCriteria::with_friction_angle(0.5236, true, true));
+    Mat<2> sigma = Mat<2>::Zero();
+    sigma(0, 0) = 4e6 * static_cast<double>(state.range(2)) / 100.0;
+    sigma(1, 1) = -2e6;
+    const std::vector<Mat<2>> stress(p.owned, sigma);
+    for (auto _ : state) {
+        const auto events = fracture.break_links(stress);
+        benchmark::DoNotOptimize(events.data());
+    }
+    state.counters["particle_steps_per_s"] = benchmark::Counter(
+        static_cast<double>(p.owned), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void solid_2d(benchmark::State &s) {
     solid_step<2>(s);
 }
@@ -56,6 +84,11 @@ BENCHMARK(solid_2d)
     ->Args({141, 2})
     ->Args({1000, 1})
     ->Args({1000, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(fracture_scan)
+    ->Args({141, 1, 40})
+    ->Args({141, 2, 40})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(solid_3d)->Args({46, 2})->Unit(benchmark::kMillisecond)->UseRealTime();

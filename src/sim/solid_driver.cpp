@@ -505,6 +505,26 @@ template <int Dim> std::string check_solid(const Scenario &sc) {
     out += fmt::format("  stable step        {:.4g} s  (= {:.3g} dx / c_p)\n", stable,
                        stable * cp / sc.spacing);
     out += fmt::format("  step used          {:.4g} s\n", dt);
+    if (const auto *fr = setup->fracture.get()) {
+        const auto &m = sc.material;
+        std::string criteria = sc.damage.tension ? "tension" : "";
+        if (sc.damage.shear)
+            criteria += criteria.empty() ? "shear" : " + shear";
+        out += fmt::format("  fracture           {}, {} links breakable\n", criteria,
+                           sc.damage.nearest ? "nearest-ring" : "all");
+        const std::string spread = m.weibull_shape ? fmt::format(" (Weibull omega {}, seed {})",
+                                                                 *m.weibull_shape, m.weibull_seed)
+                                                   : " (homogeneous)";
+        if (m.tensile_strength)
+            out += fmt::format("  tensile strength   {:.4g} MPa mean{}\n",
+                               *m.tensile_strength * 1e-6, spread);
+        if (m.cohesion)
+            out += fmt::format(
+                "  cohesion           {:.4g} MPa mean, friction angle {:.4g} deg: intact uniaxial "
+                "strength 2 c cos(phi) / (1 - sin(phi)) = {:.4g} MPa\n",
+                *m.cohesion * 1e-6, m.friction_angle * 180.0 / M_PI,
+                fr->criteria().compressive_strength(*m.cohesion) * 1e-6);
+    }
     const std::size_t bytes =
         setup->particles.owned * (8 * sizeof(Mat<Dim>) + 4 * sizeof(Vec<Dim>)) +
         setup->links.size() *

@@ -253,3 +253,28 @@ TEST(LinkFracture, ParticleThatLosesEveryLinkCarriesNoStressAndStaysFinite) {
     for (Index i = 0; i < s->particles.owned; ++i)
         ASSERT_TRUE(s->solid->force()[i].allFinite());
 }
+
+TEST(LinkFracture, NearestRingModeKeepsEightMechanicalLinksAndAnExactAffinePatch) {
+    auto s = build_solid<2>(ehm::testing::scenario_from(
+        "name = \"nearest\"\n[domain]\nbox = [[0, 0], [0.02, 0.02]]\nspacing = 0.001\n"
+        "[material]\ndensity = 2500\nyoung_modulus = 1e10\npoisson_ratio = 0.2\n"
+        "tensile_strength = \"4 MPa\"\n[damage]\nlinks = \"nearest\"\ncriteria = "
+        "[\"tension\"]\n[time]\nsteps = 1\n"));
+    const auto &links = s->links;
+    const Index n = s->particles.owned;
+    const Index interior = 10 * 20 + 10;
+    int intact = 0;
+    for (LinkIndex k = links.offset[interior]; k < links.offset[interior + 1]; ++k)
+        intact += links.factor[k] != 0.0;
+    EXPECT_EQ(intact, 8);
+    EXPECT_GT(links.offset[interior + 1] - links.offset[interior], 8); // the seepage keeps all
+    for (Index i = 0; i < n; ++i)
+        EXPECT_EQ(s->damage[i], 0.0);
+    Mat<2> a;
+    a << 1.001, 0.0004, -0.0002, 0.999;
+    for (Index i = 0; i < n; ++i)
+        s->solid->position()[i] = a * s->particles.position[i];
+    s->solid->evaluate_forces();
+    for (Index i = 0; i < n; ++i)
+        EXPECT_LT((s->solid->deformation()[i] - a).norm(), 1e-12) << i;
+}
