@@ -15,6 +15,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_library(ehm
@@ -36,6 +37,7 @@ add_library(ehm
     src/io/png_writer.cpp
     src/io/bitmap_font.cpp
     src/io/curve_plot.cpp
+    src/io/checkpoint.cpp
     src/sim/line_sampler.cpp
     src/mechanics/kinematics.cpp
     src/mechanics/internal_force.cpp
@@ -51,13 +53,14 @@ add_library(ehm
     src/sim/solid_setup.cpp
     src/sim/solid_driver.cpp
     src/sim/progress.cpp
+    src/sim/run_control.cpp
     src/sim/driver.cpp
 )
 target_include_directories(ehm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(ehm PUBLIC EHM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ehm PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt
                                  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
-                      PRIVATE PNG::PNG)
+                      PRIVATE PNG::PNG ZLIB::ZLIB)
 target_compile_options(ehm PRIVATE -Wall -Wextra -Wpedantic)
 
 add_executable(ehmsph app/main.cpp)

@@ -38,6 +38,12 @@ int main(int argc, char **argv) {
     run->add_option("--threads", threads, "OpenMP threads (default: all cores)")
         ->check(CLI::Range(1, 4096));
     run->add_flag("--quiet", quiet, "No progress line or warnings");
+    bool force = false;
+    std::string resume;
+    run->add_flag("--force", force, "Overwrite an output folder that holds another run");
+    run->add_option("--resume", resume,
+                    "Continue the run in this output folder from its latest checkpoint")
+        ->excludes("--out");
 
     auto *check =
         app.add_subcommand("check", "Validate a scenario and print counts, steps and memory");
@@ -64,7 +70,11 @@ int main(int argc, char **argv) {
             return 0;
         }
         ehm::RunOptions opt;
-        opt.out = out.empty() ? std::filesystem::path("out") / sc.name : std::filesystem::path(out);
+        opt.out = !resume.empty() ? std::filesystem::path(resume)
+                  : out.empty()   ? std::filesystem::path("out") / sc.name
+                                  : std::filesystem::path(out);
+        opt.resume = !resume.empty();
+        opt.force = force;
         opt.quiet = quiet;
         opt.threads = threads;
         const auto summary = ehm::run_scenario(sc, opt);
@@ -78,6 +88,9 @@ int main(int argc, char **argv) {
         return 0;
     } catch (const ehm::InputError &e) {
         return report_input_error(e);
+    } catch (const ehm::Interrupted &e) {
+        fmt::print(stderr, "{}\n", e.what());
+        return 128 + e.signal();
     } catch (const ehm::RunError &e) {
         fmt::print(stderr, "error: run failed: {}\n", e.what());
         return 1;

@@ -99,6 +99,7 @@ void read_domain(Scenario &sc, const toml::table &doc) {
     sc.box_lo = point(*box.get(0));
     sc.box_hi = point(*box.get(1));
     sc.spacing = si(*dom.get("spacing"));
+    sc.spacing_place = place_of(*dom.get("spacing"));
     sc.horizon = get_or(dom, "horizon", 3.015);
     for (int d = 0; d < sc.dimension; ++d)
         if (sc.box_hi[d] - sc.box_lo[d] < sc.spacing)
@@ -413,6 +414,12 @@ void read_seepage_and_time(Scenario &sc, const toml::table &doc) {
 
 void read_output(Scenario &sc, const toml::table &doc) {
     const auto &out = sub(doc, "output");
+    if (const auto *c = out.get("checkpoint")) {
+        const auto &ct = *c->as_table();
+        sc.output.checkpoint_every = ct.get("every")->as_integer()->get();
+        if (const auto *k = ct.get("keep"))
+            sc.output.checkpoint_keep = k->as_integer()->get();
+    }
     if (const auto *t = out.get("times")) {
         for (auto &e : *t->as_array()) {
             const double v = si(e);

@@ -207,6 +207,13 @@ constexpr KeySpec keys[] = {
     {"output.lines[].to", K::Point, "m", "", "End point.", true},
     {"output.lines[].points", K::Integer, "", "101",
      "Number of sample points, ends included (>= 2).", false, R::Positive},
+    {"output.checkpoint", K::Table, "", "",
+     "Checkpoints in checkpoints/ for --resume (docs/reliability.md); the last step and an "
+     "interrupted run always write one when this is given."},
+    {"output.checkpoint.every", K::Integer, "", "", "Steps between checkpoints.", true,
+     R::Positive},
+    {"output.checkpoint.keep", K::Integer, "", "2", "How many of the newest to keep.", false,
+     R::Positive},
     {"output.probes", K::TableArray, "", "",
      "Solid: stress histories at points, written to probes/<name>.csv."},
     {"output.probes[].name", K::String, "", "", "File name of the probe.", true},

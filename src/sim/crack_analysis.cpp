@@ -108,6 +108,73 @@ template <int Dim> nlohmann::json CrackAnalysis<Dim>::tips_json() const {
     return out;
 }
 
+template <int Dim> std::vector<double> CrackAnalysis<Dim>::state() const {
+    std::vector<double> out;
+    auto load = [&](const std::optional<LoadState> &l) {
+        out.push_back(l ? 1.0 : 0.0);
+        out.push_back(l ? static_cast<double>(l->step) : 0.0);
+        out.push_back(l ? l->time : 0.0);
+        out.push_back(l ? l->stress : 0.0);
+        out.push_back(l ? l->strain : 0.0);
+    };
+    auto cluster = [&](const Cluster &c) {
+        out.push_back(static_cast<double>(c.count));
+        out.push_back(static_cast<double>(c.tension));
+        for (int d = 0; d < Dim; ++d)
+            out.push_back(c.sum[d]);
+    };
+    out.push_back(static_cast<double>(tension_));
+    out.push_back(static_cast<double>(shear_));
+    load(first_);
+    for (const auto &st : state_) {
+        cluster(st.zone);
+        cluster(st.ring);
+        load(st.initiation);
+        for (int d = 0; d < Dim; ++d)
+            out.push_back(st.position[d]);
+        out.push_back(static_cast<double>(st.mode));
+        out.push_back(st.angle_deg ? 1.0 : 0.0);
+        out.push_back(st.angle_deg.value_or(0.0));
+        load(st.angle_at);
+    }
+    return out;
+}
+
+template <int Dim> void CrackAnalysis<Dim>::restore(const std::vector<double> &in) {
+    std::size_t at = 0;
+    auto next = [&] { return in.at(at++); };
+    auto load = [&](std::optional<LoadState> &l) {
+        const bool has = next() != 0.0;
+        LoadState s;
+        s.step = static_cast<long>(next());
+        s.time = next(), s.stress = next(), s.strain = next();
+        l = has ? std::optional<LoadState>(s) : std::nullopt;
+    };
+    auto cluster = [&](Cluster &c) {
+        c.count = static_cast<long>(next());
+        c.tension = static_cast<long>(next());
+        for (int d = 0; d < Dim; ++d)
+            c.sum[d] = next();
+    };
+    tension_ = static_cast<long>(next());
+    shear_ = static_cast<long>(next());
+    load(first_);
+    for (auto &st : state_) {
+        cluster(st.zone);
+        cluster(st.ring);
+        load(st.initiation);
+        for (int d = 0; d < Dim; ++d)
+            st.position[d] = next();
+        st.mode = static_cast<FailureMode>(static_cast<int>(next()));
+        const bool has_angle = next() != 0.0;
+        const double angle = next();
+        st.angle_deg = has_angle ? std::optional<double>(angle) : std::nullopt;
+        load(st.angle_at);
+    }
+    if (at != in.size())
+        throw std::runtime_error("crack analysis state: size mismatch");
+}
+
 template std::vector<FlawTip<2>> flaw_tips(const std::vector<Slot<2>> &);
 template std::vector<FlawTip<3>> flaw_tips(const std::vector<Slot<3>> &);
 template class CrackAnalysis<2>;

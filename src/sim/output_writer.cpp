@@ -5,6 +5,7 @@
 #include "ehm/io/png_writer.hpp"
 #include "ehm/io/vtu_writer.hpp"
 #include "ehm/sim/frame_helpers.hpp"
+#include "ehm/sim/run_control.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -37,17 +38,13 @@ OutputWriter<Dim>::OutputWriter(const Scenario &sc, const Model<Dim> &model, fs:
 
 template <int Dim> void OutputWriter<Dim>::start() {
     std::error_code ec;
-    for (const char *sub : {"", "fields", "images", "lines"}) {
+    for (const char *sub : {"fields", "images", "lines"}) {
         fs::create_directories(folder_ / sub, ec);
         if (ec)
             throw RunError(
                 fmt::format("cannot create {}: {}", (folder_ / sub).string(), ec.message()));
     }
-    std::ostringstream toml_text;
-    toml_text << "# Every value of " << sc_.source
-              << " after defaults and --set overrides, in SI units.\n"
-              << sc_.resolved << "\n";
-    io::write_file_atomic(folder_ / "scenario.resolved.toml", toml_text.str());
+    io::write_file_atomic(folder_ / "scenario.resolved.toml", resolved_text(sc_));
     history_.emplace(
         folder_ / "history.csv",
         "step,time_s,stored_water_m3,mean_pressure_Pa,max_pressure_Pa,max_darcy_speed_m_per_s");
@@ -61,6 +58,20 @@ template <int Dim> void OutputWriter<Dim>::start() {
         lines_.emplace_back(folder_ / "lines" / (line.name + ".csv"),
                             header + ",damage,permeability_m_per_s");
     }
+}
+
+template <int Dim> void OutputWriter<Dim>::save(io::CheckpointWriter &w) const {
+    w.add_text("history.csv", history_->text());
+    for (std::size_t k = 0; k < lines_.size(); ++k)
+        w.add_text("line." + sc_.output.lines[k].name, lines_[k].text());
+    w.add_text("frames", frames_.text());
+}
+
+template <int Dim> void OutputWriter<Dim>::restore(const io::CheckpointReader &r) {
+    history_->restore(r.text("history.csv"));
+    for (std::size_t k = 0; k < lines_.size(); ++k)
+        lines_[k].restore(r.text("line." + sc_.output.lines[k].name));
+    frames_.restore(r.text("frames"));
 }
 
 template <int Dim> void OutputWriter<Dim>::frame(SeepageRun<Dim> &run) {

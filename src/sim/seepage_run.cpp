@@ -74,6 +74,35 @@ template <int Dim> std::span<const Vec<Dim>> SeepageRun<Dim>::darcy() {
     return darcy_;
 }
 
+template <int Dim> void SeepageRun<Dim>::save(io::CheckpointWriter &w) const {
+    w.add<double>("head", head_);
+    w.add_value<double>("dt", dt_);
+    w.add_value<double>("time", time_);
+    w.add_value<long>("steps", steps_);
+    w.add_value<double>("dt_min_used", dt_min_used_);
+    w.add_value<double>("dt_max_used", dt_max_used_);
+    w.add_value<long>("linear_iterations", linear_iterations_);
+    if (implicit_) {
+        w.add<double>("implicit_previous", implicit_->previous());
+        w.add_value<double>("implicit_previous_dt", implicit_->previous_dt());
+    }
+}
+
+template <int Dim> void SeepageRun<Dim>::restore(const io::CheckpointReader &r) {
+    r.fill<double>("head", std::span<double>(head_));
+    dt_ = r.value<double>("dt");
+    time_ = r.value<double>("time");
+    steps_ = r.value<long>("steps");
+    dt_min_used_ = r.value<double>("dt_min_used");
+    dt_max_used_ = r.value<double>("dt_max_used");
+    linear_iterations_ = r.value<long>("linear_iterations");
+    if (implicit_) {
+        const auto previous = r.get<double>("implicit_previous");
+        implicit_->restore_previous(previous, r.value<double>("implicit_previous_dt"));
+    }
+    darcy_fresh_ = false;
+}
+
 template <int Dim> double SeepageRun<Dim>::stored_water() const {
     const auto &p = model_.particles;
     const auto &s = model_.seepage->storage();

@@ -8,12 +8,14 @@
 #include "ehm/sim/line_sampler.hpp"
 #include "ehm/sim/output_writer.hpp"
 #include "ehm/sim/progress.hpp"
+#include "ehm/sim/run_control.hpp"
 #include "ehm/sim/solid_setup.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <numeric>
 #include <omp.h>
 #include <sstream>
 
@@ -105,20 +107,20 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         if (!opt.quiet)
             fmt::print(stderr, "warning: {}\n", w);
 
-    // Output folder, only now that the input is known to be good.
+    // Output folder, only now that the input is known to be good; on --resume the checkpoint
+    // is read (and the scenario compared with its) before anything is written.
+    const auto resume_from = open_output_folder(opt, sc, "solid");
     namespace fs = std::filesystem;
     std::error_code ec;
-    for (const char *sub : {"", "fields", "images", "probes"}) {
+    for (const char *sub : {"fields", "images", "probes"}) {
         fs::create_directories(opt.out / sub, ec);
         if (ec)
             throw RunError(
                 fmt::format("cannot create {}: {}", (opt.out / sub).string(), ec.message()));
     }
-    std::ostringstream resolved;
-    resolved << "# Every value of " << sc.source
-             << " after defaults and --set overrides, in SI units.\n"
-             << sc.resolved << "\n";
-    io::write_file_atomic(opt.out / "scenario.resolved.toml", resolved.str());
+    io::write_file_atomic(opt.out / "scenario.resolved.toml", resolved_text(sc));
+    const CheckpointFiles checkpoints(opt.out, sc.output.checkpoint_every,
+                                      sc.output.checkpoint_keep);
 
     Gauges<Dim> g;
     for (Index i = 0; i < s.particles.owned; ++i) {
@@ -304,6 +306,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         }
         if (crack_log)
             crack_log->flush();
+        history.flush();
         for (std::size_t k = 0; k < probes.size(); ++k) {
             Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
             for (int r = 0; r < 3; ++r)
@@ -330,22 +333,188 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         const auto [strain, stress] = nominal();
         curve_strain.push_back(strain);
         curve_stress.push_back(stress);
-        history.append(fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", step,
-                                   step * dt, strain, stress, solid.kinetic_energy(),
-                                   solid.strain_energy(), external_work));
+        history.append_throttled(fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", step,
+                                             step * dt, strain, stress, solid.kinetic_energy(),
+                                             solid.strain_energy(), external_work));
     };
 
-    if (sc.platens.ramp > 0.0)
-        solid.set_prescribed_scale(0.0);
-    solid.evaluate_forces();
-    log_history(0);
-    write_frame(0);
+    // A curve of about 2000 points; kept from the checkpoint on --resume, so that an extended
+    // run keeps one sampling.
+    long history_every = std::max<long>(1, steps / 2000);
+    std::vector<Index> everyone(static_cast<std::size_t>(n));
+    std::iota(everyone.begin(), everyone.end(), Index{0});
+    // Everything the next step depends on, and everything written so far (docs/reliability.md).
+    auto save_checkpoint = [&](long step, const std::string &name) {
+        history.flush(); // the files on disk agree with the checkpoint
+        if (crack_log)
+            crack_log->flush();
+        io::CheckpointWriter w;
+        w.add_text("kind", "solid");
+        w.add_text("scenario", resolved_text(sc));
+        w.add_value<long>("step", step);
+        w.add_value<long>("history_every", history_every);
+        w.add_value<double>("external_work", external_work);
+        w.add<double>("curve_strain", curve_strain);
+        w.add<double>("curve_stress", curve_stress);
+        w.add_vectors<Dim>("position", solid.position());
+        w.add_vectors<Dim>("velocity", solid.velocity());
+        w.add_vectors<Dim>("force", solid.force());
+        w.add<double>("link_factor", s.links.factor);
+        w.add<std::uint16_t>("tension_breaks", tension_breaks);
+        w.add<std::uint16_t>("shear_breaks", shear_breaks);
+        w.add<double>("crack_analysis", cracks.state());
+        w.add_text("history.csv", history.text());
+        w.add_text("cracks.csv", crack_log ? crack_log->text() : std::string());
+        for (std::size_t k = 0; k < probe_logs.size(); ++k)
+            w.add_text("probe." + sc.output.probes[k].name, probe_logs[k].text());
+        w.add_text("frames", frames.text());
+        if (name.empty())
+            checkpoints.write(w, step);
+        else
+            checkpoints.write_named(w, name);
+    };
+    long first_step = 1;
+    if (resume_from) {
+        const auto &ck = *resume_from;
+        const long at = ck.value<long>("step");
+        history_every = ck.value<long>("history_every");
+        external_work = ck.value<double>("external_work");
+        curve_strain = ck.get<double>("curve_strain");
+        curve_stress = ck.get<double>("curve_stress");
+        ck.fill_vectors<Dim>("position", solid.position());
+        ck.fill_vectors<Dim>("velocity", solid.velocity());
+        ck.fill_vectors<Dim>("force", solid.force_for_restore());
+        ck.fill<double>("link_factor", std::span<double>(s.links.factor));
+        ck.fill<std::uint16_t>("tension_breaks", std::span<std::uint16_t>(tension_breaks));
+        ck.fill<std::uint16_t>("shear_breaks", std::span<std::uint16_t>(shear_breaks));
+        cracks.restore(ck.get<double>("crack_analysis"));
+        solid.links_changed(everyone);
+        history.restore(ck.text("history.csv"));
+        if (crack_log)
+            crack_log->restore(ck.text("cracks.csv"));
+        for (std::size_t k = 0; k < probe_logs.size(); ++k)
+            probe_logs[k].restore(ck.text("probe." + sc.output.probes[k].name));
+        frames.restore(ck.text("frames"));
+        first_step = at + 1;
+        if (!opt.quiet)
+            fmt::print(stderr, "resuming at step {} (t = {:.6g} s)\n", at, at * dt);
+    } else {
+        if (sc.platens.ramp > 0.0)
+            solid.set_prescribed_scale(0.0);
+        solid.evaluate_forces();
+        log_history(0);
+        write_frame(0);
+    }
+    // Run-time guards (docs/reliability.md): finite state, displacements below 10 sample
+    // diagonals, kinetic energy below 1000 times the energy put in. A failure writes the frame
+    // and a checkpoint of the state for diagnosis, then stops with exit 1.
+    const double diagonal = s.sample.size().norm();
+    const double kinetic0 = solid.kinetic_energy();
+    auto guard = [&](long step) {
+        std::string what;
+        Index bad = -1;
+        for (Index i = 0; i < n && bad < 0; ++i) {
+            if (!solid.position()[i].allFinite())
+                bad = i, what = "position is not finite";
+            else if (!solid.velocity()[i].allFinite())
+                bad = i, what = "velocity is not finite";
+            else if ((solid.position()[i] - s.particles.position[i]).norm() > 10.0 * diagonal)
+                bad = i, what = fmt::format("displacement exceeds 10 sample diagonals ({:.3g} m)",
+                                            10.0 * diagonal);
+        }
+        const double kinetic = solid.kinetic_energy();
+        const bool body = sc.body_force[0] != 0 || sc.body_force[1] != 0 || sc.body_force[2] != 0;
+        if (bad < 0 && !body && kinetic > 1e3 * (std::abs(external_work) + kinetic0) + 1e-30)
+            what = fmt::format("kinetic energy {:.3g} J exceeds 1000 times the work put in "
+                               "({:.3g} J)",
+                               kinetic, std::abs(external_work) + kinetic0);
+        if (what.empty())
+            return;
+        write_frame(step);
+        save_checkpoint(step, fmt::format("failed_step_{:012d}.ckpt", step));
+        throw RunError(fmt::format("solid diverged at step {} (t = {:.6g} s): {}{}; its frame is "
+                                   "fields/frame_{:06d}.vtu, its state "
+                                   "checkpoints/failed_step_{:012d}.ckpt",
+                                   step, step * dt,
+                                   bad >= 0 ? fmt::format("particle {}: ", bad) : std::string(),
+                                   what, step, step));
+    };
+    InterruptWatch watch;
     Progress progress(Progress::terminal_wanted(opt.quiet));
     const auto start = std::chrono::steady_clock::now();
     double output_seconds = 0.0;
-    const long history_every = std::max<long>(1, steps / 2000); // a curve of about 2000 points
     std::size_t next_time = 0;
-    for (long step = 1; step <= steps; ++step) {
+    while (next_time < output_steps.size() && output_steps[next_time] < first_step)
+        ++next_time;
+    // summary.json; also written by an interrupted run.
+    auto summary_json = [&](const std::string &status, long last_step) {
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double loop = wall - output_seconds;
+        const double cp = std::sqrt(law.p_wave_modulus() / sc.material.density);
+
+        nlohmann::json j;
+        j["status"] = status;
+        j["version"] = EHM_VERSION;
+        j["scenario"] = sc.name;
+        j["dimension"] = Dim;
+        j["particles"] = n;
+        j["rock_particles"] = s.rock_particles;
+        j["platen_particles"] = n - s.rock_particles;
+        j["links"] = s.links.size();
+        j["cut_links"] = s.cut_links;
+        j["steps"] = last_step;
+        j["simulated_time_s"] = last_step * dt;
+        j["wall_seconds"] = wall;
+        j["time_loop_seconds"] = loop;
+        j["particle_steps_per_second"] =
+            loop > 0 ? double(n) * (last_step - first_step + 1) / loop : 0.0;
+        if (first_step > 1)
+            j["resumed_from_step"] = first_step - 1;
+        j["threads"] = omp_get_max_threads();
+        j["mechanics"] = {
+            {"dt_s", dt},
+            {"stable_dt_s", stable},
+            {"stable_dt_in_dx_over_cp", stable * cp / sc.spacing},
+            {"plane", Dim == 3 ? "3d" : (sc.mechanics.plane_stress ? "stress" : "strain")}};
+        const auto curve = summarise_curve(curve_strain, curve_stress);
+        j["peak_stress_Pa"] = curve.peak_stress;
+        j["peak_strain"] = curve.peak_strain;
+        j["elastic_modulus_Pa"] = curve.modulus;
+        j["external_work_J"] = external_work;
+        j["output_frames"] = frames.size();
+        if (fracture) {
+            Index free_particles = 0;
+            for (Index i = 0; i < n; ++i) {
+                bool intact = false;
+                for (LinkIndex k = s.links.offset[i]; k < s.links.offset[i + 1] && !intact; ++k)
+                    intact = s.links.factor[k] != 0.0;
+                free_particles += !intact && s.kind[i] == SolidKind::Rock;
+            }
+            const auto &crit = fracture->criteria();
+            nlohmann::json fr;
+            fr["tension_breaks"] = cracks.tension_breaks();
+            fr["shear_breaks"] = cracks.shear_breaks();
+            fr["free_particles"] = free_particles;
+            Index detached = 0; // no regular correction matrix left: F = 0, no stress
+            for (Index i = 0; i < n; ++i)
+                detached +=
+                    s.kind[i] == SolidKind::Rock && !(solid.deformation()[i].determinant() > 0);
+            fr["detached_particles"] = detached;
+            fr["intact_tensile_strength_Pa"] = sc.material.tensile_strength.value_or(0.0);
+            fr["intact_compressive_strength_Pa"] =
+                crit.compressive_strength(sc.material.cohesion.value_or(0.0));
+            fr["bookkeeping_seconds"] = fracture_seconds;
+            if (const auto f = cracks.first_break())
+                fr["first_break"] = {{"step", f->step},
+                                     {"nominal_stress_Pa", f->stress},
+                                     {"nominal_strain", f->strain}};
+            fr["tips"] = cracks.tips_json();
+            j["fracture"] = fr;
+        }
+        return j;
+    };
+    for (long step = first_step; step <= steps; ++step) {
         const double before = solid.external_power();
         if (sc.platens.ramp > 0.0) { // the velocity at the middle of the step
             const double t = (step - 0.5) * dt;
@@ -393,24 +562,34 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         const bool frame = at_time || (every > 0 && step % every == 0) || step == steps;
         if (step % history_every == 0 || frame) {
             const auto t0 = std::chrono::steady_clock::now();
-            for (Index i = 0; i < n; ++i)
-                if (!solid.position()[i].allFinite())
-                    throw RunError(fmt::format("solid diverged: particle {} at step {}", i, step));
+            guard(step);
             log_history(step);
             if (frame)
                 write_frame(step);
             output_seconds +=
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
+        const bool checkpointing = sc.output.checkpoint_every > 0;
+        if (checkpoints.due(step) || (checkpointing && step == steps))
+            save_checkpoint(step, "");
+        if (const int sig = watch.signal()) {
+            if (crack_log)
+                crack_log->flush();
+            if (!checkpoints.due(step) && !(checkpointing && step == steps))
+                save_checkpoint(step, "");
+            progress.finish();
+            auto j = summary_json("interrupted", step);
+            io::write_file_atomic(opt.out / "summary.json", j.dump(2) + "\n");
+            throw Interrupted(sig, fmt::format("interrupted by signal {} at step {}; continue with "
+                                               "--resume {}",
+                                               sig, step, opt.out.string()));
+        }
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         progress.update(step, step * dt, double(step) / double(steps),
-                        elapsed > 0 ? double(n) * step / elapsed : 0.0);
+                        elapsed > 0 ? double(n) * (step - first_step + 1) / elapsed : 0.0);
     }
     progress.finish();
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double loop = wall - output_seconds;
     const auto curve = summarise_curve(curve_strain, curve_stress);
     if (sc.output.images && !g.top.empty()) {
         io::CurvePlot plot;
@@ -429,61 +608,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         }
         io::write_curve_png(opt.out / "images" / "stress_strain.png", plot);
     }
-    const double cp = std::sqrt(law.p_wave_modulus() / sc.material.density);
-
-    nlohmann::json j;
-    j["status"] = "completed";
-    j["version"] = EHM_VERSION;
-    j["scenario"] = sc.name;
-    j["dimension"] = Dim;
-    j["particles"] = n;
-    j["rock_particles"] = s.rock_particles;
-    j["platen_particles"] = n - s.rock_particles;
-    j["links"] = s.links.size();
-    j["cut_links"] = s.cut_links;
-    j["steps"] = steps;
-    j["simulated_time_s"] = steps * dt;
-    j["wall_seconds"] = wall;
-    j["time_loop_seconds"] = loop;
-    j["particle_steps_per_second"] = loop > 0 ? double(n) * steps / loop : 0.0;
-    j["threads"] = omp_get_max_threads();
-    j["mechanics"] = {
-        {"dt_s", dt},
-        {"stable_dt_s", stable},
-        {"stable_dt_in_dx_over_cp", stable * cp / sc.spacing},
-        {"plane", Dim == 3 ? "3d" : (sc.mechanics.plane_stress ? "stress" : "strain")}};
-    j["peak_stress_Pa"] = curve.peak_stress;
-    j["peak_strain"] = curve.peak_strain;
-    j["elastic_modulus_Pa"] = curve.modulus;
-    j["external_work_J"] = external_work;
-    j["output_frames"] = frames.size();
-    if (fracture) {
-        Index free_particles = 0;
-        for (Index i = 0; i < n; ++i) {
-            bool intact = false;
-            for (LinkIndex k = s.links.offset[i]; k < s.links.offset[i + 1] && !intact; ++k)
-                intact = s.links.factor[k] != 0.0;
-            free_particles += !intact && s.kind[i] == SolidKind::Rock;
-        }
-        const auto &crit = fracture->criteria();
-        nlohmann::json fr;
-        fr["tension_breaks"] = cracks.tension_breaks();
-        fr["shear_breaks"] = cracks.shear_breaks();
-        fr["free_particles"] = free_particles;
-        Index detached = 0; // no regular correction matrix left: F = 0, no stress
-        for (Index i = 0; i < n; ++i)
-            detached += s.kind[i] == SolidKind::Rock && !(solid.deformation()[i].determinant() > 0);
-        fr["detached_particles"] = detached;
-        fr["intact_tensile_strength_Pa"] = sc.material.tensile_strength.value_or(0.0);
-        fr["intact_compressive_strength_Pa"] =
-            crit.compressive_strength(sc.material.cohesion.value_or(0.0));
-        fr["bookkeeping_seconds"] = fracture_seconds;
-        if (const auto f = cracks.first_break())
-            fr["first_break"] = {
-                {"step", f->step}, {"nominal_stress_Pa", f->stress}, {"nominal_strain", f->strain}};
-        fr["tips"] = cracks.tips_json();
-        j["fracture"] = fr;
-    }
+    auto j = summary_json("completed", steps);
     io::write_file_atomic(opt.out / "summary.json", j.dump(2) + "\n");
     return j;
 }

@@ -293,12 +293,16 @@ check "run --threads 1 exits 0 and summary.json records \"threads\": 1" \
         grep -Eq '"particles": *100,?$' t1/summary.json; echo $?)" "$(last)" "$(cat t1/summary.json 2>&1)"
 cd "$WORK" || exit 1
 
-# A run that cannot create its folder fails with exit code 1.
+# A run that cannot create its folder fails with exit code 1; an output path that is a file is
+# bad input (exit 2).
 mkdir -p "$WORK/run-fail" && cd "$WORK/run-fail" || exit 1
 : >a-file
-ehm run "$TINY" --quiet --out a-file
-check "run --out onto an existing regular file exits 1 with 'error: run failed:'" \
+ehm run "$TINY" --quiet --out a-file/sub
+check "run --out under an existing regular file exits 1 with 'error: run failed:'" \
     "$([[ $RC -eq 1 && $ERR == "error: run failed: "* ]]; echo $?)" "$(last)"
+ehm run "$TINY" --quiet --out a-file
+check "run --out onto an existing regular file exits 2 ('is not a folder')" \
+    "$([[ $RC -eq 2 && $ERR == *"is not a folder"* ]]; echo $?)" "$(last)"
 cd "$WORK" || exit 1
 
 # ---------------------------------------------------------------------------------------------
@@ -394,6 +398,116 @@ for file in "${corpus[@]}"; do
         cd "$WORK" || exit 1
     done
 done
+
+# ---------------------------------------------------------------------------------------------
+# Runs that survive (docs/reliability.md): output folder safety, checkpoints and --resume,
+# SIGINT/SIGTERM, SIGKILL mid-run, damaged checkpoints, the memory check, on the small fracture
+# run of tests/data/small_crack.toml (2,000 steps, a few seconds, a checkpoint every 250 steps).
+mkdir -p "$WORK/survive" && cd "$WORK/survive" || exit 1
+cp "$SRC/tests/data/small_crack.toml" crack.toml
+ehm run crack.toml --quiet --out full
+check "a checkpointed fracture run exits 0 and keeps the newest 2 checkpoints" \
+    "$([[ $RC -eq 0 && $(ls full/checkpoints | tr '\n' ' ') == "step_000000001750.ckpt step_000000002000.ckpt " ]]; echo $?)" \
+    "$(last)" "$(ls full/checkpoints 2>&1)"
+# same_run DIR: history, crack log and last frame equal the uninterrupted run's, byte for byte.
+same_run() {
+    cmp -s full/history.csv "$1/history.csv" && cmp -s full/cracks.csv "$1/cracks.csv" &&
+        cmp -s full/fields/frame_002000.vtu "$1/fields/frame_002000.vtu"
+}
+
+# The same scenario again into its folder: allowed (the folder is cleared first).
+cp full/history.csv first-history.csv
+ehm run crack.toml --quiet --out full
+check "a rerun of the same scenario into its folder exits 0 and gives the same history" \
+    "$([[ $RC -eq 0 ]] && cmp -s full/history.csv first-history.csv; echo $?)" "$(last)"
+# Another scenario into that folder: refused, naming the key, nothing changed.
+before=$(ls -lR full | md5sum)
+ehm run crack.toml --quiet --out full --set material.young_modulus=11e9
+check "another scenario into an existing run folder exits 2 naming the differing key" \
+    "$([[ $RC -eq 2 && $ERR == *"material.young_modulus"* && $ERR == *"--force"* ]]; echo $?)" \
+    "$(last)"
+check "... and leaves the folder as it was" "$([[ $(ls -lR full | md5sum) == "$before" ]]; echo $?)"
+mkdir -p notarun && echo data >notarun/keep.txt
+ehm run crack.toml --quiet --out notarun
+check "a folder that is not a run is refused without --force (exit 2), its files kept" \
+    "$([[ $RC -eq 2 && -f notarun/keep.txt ]]; echo $?)" "$(last)"
+ehm run crack.toml --quiet --out notarun --force --set time.steps=10
+check "--force overwrites it" \
+    "$([[ $RC -eq 0 && ! -e notarun/keep.txt && -f notarun/summary.json ]]; echo $?)" "$(last)"
+
+# wait_for_checkpoint DIR: until the run in DIR has written its first checkpoint.
+wait_for_checkpoint() {
+    local _
+    for _ in $(seq 1 600); do
+        [[ -n $(ls "$1/checkpoints" 2>/dev/null) ]] && return 0
+        sleep 0.05
+    done
+    return 1
+}
+
+# SIGKILL in the middle of the run, then --resume: the same files as the uninterrupted run.
+"$EHMSPH" run crack.toml --quiet --out killed >/dev/null 2>&1 &
+pid=$!
+wait_for_checkpoint killed
+sleep 0.3
+kill -9 "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+killed_rc=$?
+killed_at=$(ls killed/checkpoints 2>/dev/null | tail -n 1)
+ehm run crack.toml --quiet --resume killed
+check "SIGKILL mid-run (newest $killed_at, exit $killed_rc), then --resume: same history, crack log, fields" \
+    "$([[ $killed_rc -eq 137 && $RC -eq 0 ]] && same_run killed; echo $?)" "$(last)"
+check "... and the history has every step once" \
+    "$([[ $(cut -d, -f1 killed/history.csv | tail -n +2 | sort -n | uniq | wc -l) -eq 2001 && $(wc -l <killed/history.csv) -eq 2002 ]]; echo $?)"
+
+# SIGINT and SIGTERM: a checkpoint, an "interrupted" summary, exit 130 / 143, then --resume.
+for sig in INT TERM; do
+    "$EHMSPH" run crack.toml --quiet --out "sig$sig" >/dev/null 2>"$CAP/sigerr" &
+    pid=$!
+    wait_for_checkpoint "sig$sig"
+    t0=$SECONDS
+    kill -"$sig" "$pid"
+    wait "$pid"
+    rc=$?
+    expected=$([[ $sig == INT ]] && echo 130 || echo 143)
+    check "SIG$sig: exit $expected within 5 s with an 'interrupted' summary and a checkpoint" \
+        "$([[ $rc -eq $expected && $((SECONDS - t0)) -le 5 ]] && grep -q '"status": "interrupted"' "sig$sig/summary.json"; echo $?)" \
+        "exit $rc" "$(cat "$CAP/sigerr")"
+    ehm run crack.toml --quiet --resume "sig$sig"
+    check "... --resume completes it to the same files" \
+        "$([[ $RC -eq 0 ]] && same_run "sig$sig" && grep -q '"status": "completed"' "sig$sig/summary.json"; echo $?)" \
+        "$(last)"
+done
+
+# --resume refuses another scenario, naming what differs; only [time] may change.
+ehm run crack.toml --quiet --resume full --set material.cohesion=20e6
+check "--resume with another scenario exits 2 naming the key" \
+    "$([[ $RC -eq 2 && $ERR == *"material.cohesion"* ]]; echo $?)" "$(last)"
+ehm run crack.toml --quiet --resume nowhere
+check "--resume of a folder without checkpoints exits 2" "$([[ $RC -eq 2 ]]; echo $?)" "$(last)"
+# A damaged newest checkpoint is skipped with a warning; the older one is used.
+cp -r full damaged
+printf 'garbage' | dd of=damaged/checkpoints/step_000000002000.ckpt bs=1 seek=100 conv=notrunc 2>/dev/null
+ehm run crack.toml --resume damaged
+check "--resume skips a damaged checkpoint (warning) and continues from the one before" \
+    "$([[ $RC -eq 0 && $ERR == *"checksum"* && $ERR == *"resuming at step 1750"* ]] && same_run damaged; echo $?)" \
+    "$(last)"
+
+# Run-time guard: a runaway displacement stops the run with exit 1, naming the step, the
+# particle and the quantity, with the frame and a checkpoint of that state for diagnosis.
+ehm run crack.toml --quiet --out runaway --set 'loading.initial_velocity=["1e6 m/s", "0 m/s"]' \
+    --set time.steps=200 --set output.every=100
+failed_ck=$(ls runaway/checkpoints 2>/dev/null | grep '^failed_step_' | head -n 1)
+check "a runaway run exits 1 naming step, particle and quantity, with a frame and a checkpoint" \
+    "$([[ $RC -eq 1 && $ERR == *"diverged at step "* && $ERR == *"particle "* && $ERR == *"displacement exceeds"* && -n $failed_ck ]] && [[ -f runaway/fields/frame_$(printf %06d $((10#${failed_ck:12:12}))).vtu ]]; echo $?)" \
+    "$(last)" "$(ls -R runaway 2>&1 | head -20)"
+
+# A scenario that needs more memory than the machine has is refused before allocation.
+ehm run crack.toml --quiet --out huge --set domain.spacing=1e-7
+check "a scenario beyond the available memory exits 2 naming domain.spacing, writes nothing" \
+    "$([[ $RC -eq 2 && $ERR == *"domain.spacing"* && $ERR == *"GiB"* && ! -e huge ]]; echo $?)" \
+    "$(last)"
+cd "$WORK" || exit 1
 
 # ---------------------------------------------------------------------------------------------
 echo "# $((SECONDS - START_SECONDS)) s"

@@ -2,6 +2,7 @@
 // atomic file writer.
 #include "ehm/core/error.hpp"
 #include "ehm/io/atomic_file.hpp"
+#include "ehm/io/checkpoint.hpp"
 #include "ehm/io/png_writer.hpp"
 #include "ehm/io/vtu_writer.hpp"
 
@@ -247,4 +248,66 @@ TEST(CurvePlot, WritesAPngOfTheRequestedSizeWithTheCurveDrawn) {
         blue += rgb[k] == 30 && rgb[k + 1] == 80 && rgb[k + 2] == 200;
     EXPECT_GT(blue, 200);
     std::filesystem::remove_all(dir);
+}
+
+// The checkpoint container: values and texts come back exactly; a damaged, truncated or
+// foreign file is refused with a message naming it.
+
+TEST(Checkpoint, RoundTripsValuesAndDetectsDamage) {
+    const auto path = std::filesystem::temp_directory_path() / "ehm-test-checkpoint.ckpt";
+    ehm::io::CheckpointWriter w;
+    const std::vector<double> a{1.0, -2.5, 1e-300, std::nan("")};
+    const std::vector<std::uint16_t> b{1, 65535};
+    std::vector<Eigen::Vector2d> v{{1, 2}, {3, 4}};
+    w.add<double>("a", a);
+    w.add<std::uint16_t>("b", b);
+    w.add_value<long>("step", 42);
+    w.add_vectors<2>("v", std::span<const Eigen::Vector2d>(v));
+    w.add_text("t", std::string("x,y\n1,2\n\0z", 10));
+    w.write(path);
+    ehm::io::CheckpointReader r(path);
+    const auto a2 = r.get<double>("a");
+    ASSERT_EQ(a2.size(), 4u);
+    EXPECT_EQ(std::memcmp(a2.data(), a.data(), 4 * sizeof(double)), 0); // NaN bits too
+    EXPECT_EQ(r.get<std::uint16_t>("b"), b);
+    EXPECT_EQ(r.value<long>("step"), 42);
+    std::vector<Eigen::Vector2d> v2(2);
+    r.fill_vectors<2>("v", std::span<Eigen::Vector2d>(v2));
+    EXPECT_EQ(v2[1], v[1]);
+    EXPECT_EQ(r.text("t"), std::string("x,y\n1,2\n\0z", 10));
+    EXPECT_THROW((void)r.get<double>("missing"), ehm::RunError);
+    EXPECT_THROW((void)r.get<double>("b"), ehm::RunError); // wrong element size
+    std::vector<double> wrong(3);
+    EXPECT_THROW(r.fill<double>("a", std::span<double>(wrong)), ehm::RunError);
+
+    std::string bytes;
+    {
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    auto write_bytes = [&](const std::string &s) {
+        std::ofstream out(path, std::ios::binary | std::ios::trunc);
+        out << s;
+    };
+    auto message = [&] {
+        try {
+            ehm::io::CheckpointReader bad(path);
+        } catch (const ehm::RunError &e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    std::string flipped = bytes;
+    flipped[40] ^= 1;
+    write_bytes(flipped);
+    EXPECT_NE(message().find("checksum"), std::string::npos);
+    write_bytes(bytes.substr(0, bytes.size() - 5));
+    EXPECT_NE(message().find("checksum"), std::string::npos);
+    write_bytes("not a checkpoint at all");
+    EXPECT_NE(message().find("not an ehmsph checkpoint"), std::string::npos);
+    std::string version = bytes;
+    version[8] = 9;
+    write_bytes(version);
+    EXPECT_NE(message().find("format version 9"), std::string::npos);
+    std::filesystem::remove(path);
 }

@@ -101,41 +101,15 @@ TEST(FractureRun, BlockInCompressionFailsInShearAtTheMohrCoulombStrength) {
 }
 
 TEST(FractureRun, SameSeedGivesTheSameCrackLogOnOneAndTwoThreads) {
-    const auto text = std::string(R"(
-name = "THREADS"
-[domain]
-box = [["0 mm", "0 mm"], ["20 mm", "40 mm"]]
-spacing = "0.5 mm"
-[material]
-density = "2260 kg/m3"
-young_modulus = "10.2 GPa"
-poisson_ratio = 0.14
-tensile_strength = "4 MPa"
-cohesion = "23.6 MPa"
-weibull = { shape = 10, seed = 3 }
-[damage]
-[loading]
-platens = { top = "-0.5 m/s", bottom = "0.5 m/s", ramp = "2e-5 s" }
-[[flaws]]
-center = ["10 mm", "20 mm"]
-length = "6 mm"
-width = "1 mm"
-angle = "45 deg"
-[time]
-steps = 2500
-[output]
-every = 100000
-images = false
-fields = ["damage"]
-)");
+    const std::string file = std::string(EHM_SOURCE_DIR) + "/tests/data/small_crack.toml";
     std::string logs[2];
     long breaks = 0;
     for (int threads : {1, 2}) {
         omp_set_num_threads(threads);
-        auto t = text;
-        t.replace(t.find("THREADS"), 7, "threads-" + std::to_string(threads));
         nlohmann::json summary;
-        const auto out = run_quietly(ehm::testing::scenario_from(t), &summary);
+        const auto out = run_quietly(
+            load_scenario(file, {"name=threads-" + std::to_string(threads), "time.steps=2500"}),
+            &summary);
         std::ifstream in(out / "cracks.csv");
         logs[threads - 1] = std::string(std::istreambuf_iterator<char>(in), {});
         breaks = summary["fracture"]["tension_breaks"].get<long>() +

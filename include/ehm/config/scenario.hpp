@@ -63,6 +63,7 @@ struct Scenario {
 
     Point3 box_lo{}, box_hi{};
     double spacing = 0.0;
+    SourcePlace spacing_place;
     double horizon = 3.015; // in spacings
 
     struct Hydraulics {
@@ -142,6 +143,8 @@ struct Scenario {
         bool images = true;
         std::vector<LineSpec> lines;
         std::vector<ProbeSpec> probes;
+        long checkpoint_every = 0; // steps; 0 = no checkpoints
+        long checkpoint_keep = 2;
     } output;
 
     toml::table resolved;               // every value after defaults and overrides, in SI

@@ -32,6 +32,18 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// SIGINT or SIGTERM arrived; the run wrote a checkpoint and an "interrupted" summary. The
+// command line exits 128 + signal (130, 143).
+class Interrupted : public std::runtime_error {
+public:
+    Interrupted(int signal, const std::string &message)
+        : std::runtime_error(message), signal_(signal) {}
+    [[nodiscard]] int signal() const { return signal_; }
+
+private:
+    int signal_;
+};
+
 inline std::string SourcePlace::str() const {
     if (line <= 0)
         return file;

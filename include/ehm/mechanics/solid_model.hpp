@@ -28,6 +28,11 @@ public:
     // Components of velocity that are prescribed: mask bit d set = v_d held at `value[d]`.
     void prescribe(Index i, std::uint8_t mask, const Vec<Dim> &value);
 
+    // For checkpoints: the state a step starts from is the positions, the velocities and the
+    // forces of the last evaluation (the first half kick uses them), with the link factors
+    // (restored by the caller, then links_changed() on every particle).
+    [[nodiscard]] std::span<Vec<Dim>> force_for_restore() { return force_; }
+
     // Scales every prescribed velocity (a smooth start of the platens).
     void set_prescribed_scale(double s) {
         held_scale_ = s;

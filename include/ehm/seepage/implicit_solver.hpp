@@ -40,6 +40,17 @@ public:
 
     [[nodiscard]] const AffineOperator<Dim> &op() const { return op_; }
 
+    // The previous state the next initial guess extrapolates from (checkpoints).
+    [[nodiscard]] std::span<const double> previous() const {
+        return {previous_.data(), static_cast<std::size_t>(previous_.size())};
+    }
+    [[nodiscard]] double previous_dt() const { return previous_dt_; }
+    void restore_previous(std::span<const double> head, double dt) {
+        previous_ =
+            Eigen::Map<const Eigen::VectorXd>(head.data(), static_cast<Eigen::Index>(head.size()));
+        previous_dt_ = dt;
+    }
+
 private:
     SolveReport solve(const Eigen::VectorXd &rhs, const Eigen::VectorXd &guess,
                       std::span<double> head);

@@ -51,6 +51,10 @@ public:
     [[nodiscard]] std::optional<LoadState> first_initiation() const;
     [[nodiscard]] nlohmann::json tips_json() const;
 
+    // Everything recorded so far as numbers, for checkpoints, and its restoration.
+    [[nodiscard]] std::vector<double> state() const;
+    void restore(const std::vector<double> &state);
+
 private:
     struct Cluster {
         long count = 0, tension = 0;

@@ -11,7 +11,9 @@ namespace ehm {
 struct RunOptions {
     std::filesystem::path out; // output folder
     bool quiet = false;
-    int threads = 0; // 0 = OpenMP default
+    int threads = 0;     // 0 = OpenMP default
+    bool force = false;  // overwrite an output folder that holds another run
+    bool resume = false; // continue the run in `out` from its latest checkpoint
 };
 
 // Builds the model, checks the steps, then (and only then) creates the output folder and

@@ -4,6 +4,7 @@
 #include "ehm/io/atomic_file.hpp"
 #include "ehm/io/vtu_writer.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -23,11 +24,28 @@ public:
     }
     // For logs with many rows (the crack log): append in memory, write at flush().
     void append_later(const std::string &rows) { text_ += rows; }
-    void flush() { io::write_file_atomic(path_, text_); }
+    void flush() {
+        io::write_file_atomic(path_, text_);
+        last_write_ = std::chrono::steady_clock::now();
+    }
+    // For frequent rows (the solid history): written at most every two seconds, and at each
+    // flush(); a killed run's rows since then come back from its last checkpoint on --resume.
+    void append_throttled(const std::string &rows) {
+        text_ += rows;
+        if (std::chrono::steady_clock::now() - last_write_ > std::chrono::seconds(2))
+            flush();
+    }
+    // For checkpoints: the whole text, header included, and its restoration.
+    [[nodiscard]] const std::string &text() const { return text_; }
+    void restore(std::string text) {
+        text_ = std::move(text);
+        flush();
+    }
 
 private:
     std::filesystem::path path_;
     std::string text_;
+    std::chrono::steady_clock::time_point last_write_{};
 };
 
 // The .pvd collection of every frame written so far.
@@ -39,6 +57,9 @@ public:
         io::write_pvd(pvd_, entries_);
     }
     [[nodiscard]] int size() const { return static_cast<int>(entries_.size()); }
+    // For checkpoints: "time file" lines, and their restoration.
+    [[nodiscard]] std::string text() const;
+    void restore(const std::string &text);
 
 private:
     std::filesystem::path pvd_;

@@ -19,7 +19,10 @@ template <int Dim> class OutputWriter {
 public:
     OutputWriter(const Scenario &sc, const Model<Dim> &model, std::filesystem::path folder);
 
-    void start();                     // creates folders, writes scenario.resolved.toml
+    void start(); // creates folders, writes scenario.resolved.toml
+    // The logs and the frame list written so far, for checkpoints.
+    void save(io::CheckpointWriter &w) const;
+    void restore(const io::CheckpointReader &r);
     void frame(SeepageRun<Dim> &run); // one output time
     void finish(const nlohmann::json &summary);
 

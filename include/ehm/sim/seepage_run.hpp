@@ -2,6 +2,7 @@
 // The seepage time stepper: explicit (forward Euler at a checked stable step), implicit
 // (backward Euler, optionally growing steps) or steady (one solve). Steps are shortened to
 // land exactly on requested times.
+#include "ehm/io/checkpoint.hpp"
 #include "ehm/seepage/implicit_solver.hpp"
 #include "ehm/seepage/stable_step.hpp"
 #include "ehm/sim/model_setup.hpp"
@@ -32,6 +33,10 @@ public:
     [[nodiscard]] double smallest_dt() const { return dt_min_used_; }
     [[nodiscard]] double largest_dt() const { return dt_max_used_; }
     [[nodiscard]] long linear_iterations() const { return linear_iterations_; }
+    // Everything the next step depends on, for checkpoints (docs/reliability.md).
+    void save(io::CheckpointWriter &w) const;
+    void restore(const io::CheckpointReader &r);
+
     // Water stored relative to t = 0, sum S_i V_i (H_i - H_i(0)) over owned particles (m^3).
     [[nodiscard]] double stored_water() const;
 

@@ -1,0 +1,108 @@
+#pragma once
+// The checkpoint file: a versioned binary container of named sections (arrays of plain values
+// or text), with a CRC-32 of everything after the header so that a torn or damaged file is
+// recognised and skipped. Little-endian, as written by the x86-64 and ARM64 machines the
+// project runs on.
+//
+//   "EHMSPHCK" (8 bytes) | format version u32 | section count u32 | CRC-32 of the rest u32
+//   per section: name length u32, name, element size u32, element count u64, bytes
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace ehm::io {
+
+inline constexpr std::uint32_t checkpoint_version = 1;
+
+class CheckpointWriter {
+public:
+    template <class T> void add(const std::string &name, std::span<const T> values) {
+        static_assert(std::is_trivially_copyable_v<T>);
+        add_bytes(name, sizeof(T), values.size(), values.data());
+    }
+    template <class T> void add_value(const std::string &name, const T &value) {
+        add<T>(name, std::span<const T>(&value, 1));
+    }
+    // Fixed-size Eigen vectors (not trivially copyable by the trait): stored as doubles.
+    template <int D>
+    void add_vectors(const std::string &name, std::span<const Eigen::Matrix<double, D, 1>> v) {
+        std::vector<double> flat(v.size() * D);
+        for (std::size_t i = 0; i < v.size(); ++i)
+            for (int d = 0; d < D; ++d)
+                flat[i * D + d] = v[i][d];
+        add<double>(name, flat);
+    }
+    void add_text(const std::string &name, const std::string &text) {
+        add_bytes(name, 1, text.size(), text.data());
+    }
+    // Written atomically (temporary name, then rename).
+    void write(const std::filesystem::path &path) const;
+
+private:
+    void add_bytes(const std::string &name, std::size_t size, std::size_t count, const void *data);
+    std::string body_;
+    std::uint32_t sections_ = 0;
+};
+
+class CheckpointReader {
+public:
+    // Reads and verifies the file; throws RunError naming the file and what is wrong.
+    explicit CheckpointReader(const std::filesystem::path &path);
+
+    [[nodiscard]] bool has(const std::string &name) const { return sections_.count(name) != 0; }
+    template <class T> std::vector<T> get(const std::string &name) const {
+        static_assert(std::is_trivially_copyable_v<T>);
+        const auto &s = section(name, sizeof(T));
+        std::vector<T> out(s.count);
+        if (s.count)
+            std::memcpy(out.data(), s.bytes.data(), s.count * sizeof(T));
+        return out;
+    }
+    template <class T> T value(const std::string &name) const {
+        const auto v = get<T>(name);
+        if (v.size() != 1)
+            fail(name, "is not a single value");
+        return v[0];
+    }
+    // Copies a section into an existing array of the same length.
+    template <class T> void fill(const std::string &name, std::span<T> into) const {
+        const auto v = get<T>(name);
+        if (v.size() != into.size())
+            fail(name, "has " + std::to_string(v.size()) + " values, the run has " +
+                           std::to_string(into.size()));
+        std::copy(v.begin(), v.end(), into.begin());
+    }
+    template <int D>
+    void fill_vectors(const std::string &name, std::span<Eigen::Matrix<double, D, 1>> into) const {
+        const auto flat = get<double>(name);
+        if (flat.size() != into.size() * D)
+            fail(name, "has " + std::to_string(flat.size() / D) + " vectors, the run has " +
+                           std::to_string(into.size()));
+        for (std::size_t i = 0; i < into.size(); ++i)
+            for (int d = 0; d < D; ++d)
+                into[i][d] = flat[i * D + d];
+    }
+    [[nodiscard]] std::string text(const std::string &name) const {
+        const auto &s = section(name, 1);
+        return s.bytes;
+    }
+
+private:
+    struct Section {
+        std::size_t size = 0, count = 0;
+        std::string bytes;
+    };
+    const Section &section(const std::string &name, std::size_t size) const;
+    [[noreturn]] void fail(const std::string &name, const std::string &what) const;
+    std::filesystem::path path_;
+    std::map<std::string, Section> sections_;
+};
+
+} // namespace ehm::io

@@ -1,0 +1,255 @@
+#include "ehm/sim/run_control.hpp"
+
+#include "ehm/core/error.hpp"
+#include "ehm/sim/driver.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace ehm {
+namespace fs = std::filesystem;
+namespace {
+
+// Written only by the handler, read by the run loop: the one process-wide state (see header).
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_signal(int s) {
+    g_signal = s;
+}
+
+// "a.b.c = value" for every leaf of a TOML table, in key order.
+void flatten(const toml::table &t, const std::string &prefix,
+             std::map<std::string, std::string> &out) {
+    for (const auto &[key, node] : t) {
+        const std::string path =
+            prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+        if (const auto *sub = node.as_table()) {
+            flatten(*sub, path, out);
+            continue;
+        }
+        std::ostringstream s;
+        node.visit([&](const auto &v) { s << v; });
+        out[path] = s.str();
+    }
+}
+
+std::map<std::string, std::string> flat(const std::string &text) {
+    std::map<std::string, std::string> out;
+    try {
+        flatten(toml::parse(text), "", out);
+    } catch (const toml::parse_error &) {
+        out["(unreadable)"] = text.substr(0, 40);
+    }
+    return out;
+}
+
+std::string read_text(const fs::path &p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+} // namespace
+
+std::string resolved_text(const Scenario &sc) {
+    std::ostringstream s;
+    s << "# Every value of " << sc.source << " after defaults and --set overrides, in SI units.\n"
+      << sc.resolved << "\n";
+    return s.str();
+}
+
+std::vector<std::string> scenario_differences(const std::string &before, const std::string &now) {
+    const auto a = flat(before), b = flat(now);
+    std::vector<std::string> out;
+    for (const auto &[key, value] : a) {
+        const auto it = b.find(key);
+        if (it == b.end())
+            out.push_back(fmt::format("{}: {} -> (not set)", key, value));
+        else if (it->second != value)
+            out.push_back(fmt::format("{}: {} -> {}", key, value, it->second));
+    }
+    for (const auto &[key, value] : b)
+        if (!a.count(key))
+            out.push_back(fmt::format("{}: (not set) -> {}", key, value));
+    return out;
+}
+
+void prepare_output_folder(const fs::path &out, const Scenario &sc, bool force) {
+    std::error_code ec;
+    const SourcePlace where{"--out " + out.string(), 0, 0};
+    if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+        throw InputError(where, "the output path exists and is not a folder");
+    if (fs::exists(out, ec) && !fs::is_empty(out, ec) && !force) {
+        const auto marker = out / "scenario.resolved.toml";
+        if (!fs::exists(marker, ec))
+            throw InputError(where, "the output folder exists and does not hold an ehmsph run; "
+                                    "use --force to overwrite it or --out to choose another");
+        const auto diff = scenario_differences(read_text(marker), resolved_text(sc));
+        if (!diff.empty())
+            throw InputError(
+                where,
+                fmt::format("the output folder holds a run of another scenario "
+                            "({}{}); use --force to overwrite it, --out to "
+                            "choose another folder, or --resume to continue it",
+                            diff.front(),
+                            diff.size() > 1 ? fmt::format(", and {} more", diff.size() - 1) : ""));
+    }
+    // A rerun of the same scenario (or --force) starts from an empty folder: no stale frames.
+    fs::remove_all(out, ec);
+    if (ec)
+        throw RunError(fmt::format("cannot clear {}: {}", out.string(), ec.message()));
+    fs::create_directories(out, ec);
+    if (ec)
+        throw RunError(fmt::format("cannot create {}: {}", out.string(), ec.message()));
+}
+
+fs::path latest_checkpoint(const fs::path &out, std::vector<std::string> *skipped) {
+    const auto dir = out / "checkpoints";
+    std::vector<fs::path> files;
+    std::error_code ec;
+    if (fs::is_directory(dir, ec))
+        for (const auto &e : fs::directory_iterator(dir, ec))
+            if (e.path().extension() == ".ckpt" &&
+                e.path().filename().string().rfind("step_", 0) == 0)
+                files.push_back(e.path());
+    std::sort(files.rbegin(), files.rend()); // zero-padded step numbers: newest first
+    for (const auto &f : files) {
+        try {
+            io::CheckpointReader probe(f);
+            return f;
+        } catch (const RunError &e) {
+            if (skipped)
+                skipped->push_back(e.what());
+        }
+    }
+    throw InputError({"--resume " + out.string(), 0, 0},
+                     files.empty() ? "no checkpoint in " + dir.string()
+                                   : "no readable checkpoint in " + dir.string());
+}
+
+void check_resume_scenario(const io::CheckpointReader &ck, const Scenario &sc) {
+    const auto diff = scenario_differences(ck.text("scenario"), resolved_text(sc));
+    std::vector<std::string> refused;
+    for (const auto &d : diff)
+        if (d.rfind("time.", 0) != 0)
+            refused.push_back(d);
+    if (refused.empty())
+        return;
+    std::string list;
+    for (const auto &d : refused)
+        list += "\n    " + d;
+    throw InputError(
+        {sc.source, 0, 0},
+        fmt::format("--resume: the scenario differs from the checkpoint's (only [time] "
+                    "may change):{}",
+                    list));
+}
+
+std::optional<io::CheckpointReader> open_output_folder(const RunOptions &opt, const Scenario &sc,
+                                                       const std::string &kind) {
+    if (!opt.resume) {
+        prepare_output_folder(opt.out, sc, opt.force);
+        return std::nullopt;
+    }
+    std::vector<std::string> skipped;
+    const auto path = latest_checkpoint(opt.out, &skipped);
+    for (const auto &w : skipped)
+        if (!opt.quiet)
+            fmt::print(stderr, "warning: skipped {}\n", w);
+    std::optional<io::CheckpointReader> ck(std::in_place, path);
+    check_resume_scenario(*ck, sc);
+    if (ck->text("kind") != kind)
+        throw InputError({"--resume " + opt.out.string(), 0, 0},
+                         fmt::format("the checkpoint is from a {} run, this is a {} run",
+                                     ck->text("kind"), kind));
+    return ck;
+}
+
+CheckpointFiles::CheckpointFiles(fs::path out, long every, long keep)
+    : dir_(std::move(out) / "checkpoints"), every_(every), keep_(std::max(1L, keep)) {}
+
+void CheckpointFiles::write(const io::CheckpointWriter &writer, long step) const {
+    std::error_code ec;
+    fs::create_directories(dir_, ec);
+    writer.write(dir_ / fmt::format("step_{:012d}.ckpt", step));
+    std::vector<fs::path> files;
+    for (const auto &e : fs::directory_iterator(dir_, ec))
+        if (e.path().extension() == ".ckpt" && e.path().filename().string().rfind("step_", 0) == 0)
+            files.push_back(e.path());
+    std::sort(files.rbegin(), files.rend());
+    for (std::size_t k = static_cast<std::size_t>(keep_); k < files.size(); ++k)
+        fs::remove(files[k], ec);
+}
+
+void CheckpointFiles::write_named(const io::CheckpointWriter &writer,
+                                  const std::string &name) const {
+    std::error_code ec;
+    fs::create_directories(dir_, ec);
+    writer.write(dir_ / name);
+}
+
+InterruptWatch::InterruptWatch() {
+    g_signal = 0;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+}
+
+InterruptWatch::~InterruptWatch() {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+}
+
+int InterruptWatch::signal() const {
+    return g_signal;
+}
+
+double memory_estimate(const Scenario &sc) {
+    double particles = 1.0, cross = 1.0;
+    const int up = sc.dimension - 1;
+    for (int d = 0; d < sc.dimension; ++d) {
+        const double n = std::floor((sc.box_hi[d] - sc.box_lo[d]) / sc.spacing + 1e-9);
+        particles *= n;
+        if (d != up)
+            cross *= n;
+    }
+    if (sc.platens.any())
+        particles += 2.0 * std::ceil(sc.horizon) * cross;
+    const double h = sc.horizon;
+    const double links = sc.dimension == 2 ? M_PI * h * h : 4.0 / 3.0 * M_PI * h * h * h;
+    // Per link: the CSR arrays (partner, reverse, r0, w, dW/dr, gradient, f_ij) and, for the
+    // solid, its gradients and hourglass weight; per particle: state and tensors. Checked
+    // against max RSS (bench/README.md): 2.3-2.6 KB per particle for 2D seepage.
+    const double vec = 8.0 * sc.dimension;
+    double per_link = 4 + 8 + 3 * vec + 3 * 8;
+    double per_particle = 200;
+    if (sc.has_material)
+        per_link += 2 * vec + 8, per_particle += 8 * 8.0 * sc.dimension * sc.dimension + 6 * vec;
+    if (sc.has_hydraulics && sc.seepage.integration != Integration::Explicit)
+        per_link += (sc.seepage.scheme == SeepageScheme::Paper ? 4.0 : 1.0) * 2 * 12;
+    return particles * (per_particle + links * per_link);
+}
+
+void check_memory(const Scenario &sc, double bytes) {
+    std::ifstream in("/proc/meminfo");
+    std::string key;
+    double kib = 0;
+    std::string unit;
+    while (in >> key >> kib >> unit)
+        if (key == "MemAvailable:")
+            break;
+    if (key != "MemAvailable:" || kib <= 0)
+        return; // not Linux, or unreadable: no check
+    const double available = kib * 1024.0;
+    if (bytes > available)
+        throw InputError(sc.spacing_place,
+                         fmt::format("key 'domain.spacing': the run needs about {:.3g} GiB, more "
+                                     "than the {:.3g} GiB of memory available; use a coarser "
+                                     "spacing or a smaller domain",
+                                     bytes / (1u << 30), available / (1u << 30)));
+}
+
+} // namespace ehm

@@ -1,0 +1,99 @@
+// A run of N steps equals a run of N/2 steps resumed to N from its checkpoint, bit for bit:
+// fields, history and crack log (docs/reliability.md). The split point is an output step of
+// both runs, so their output lists agree too.
+#include "run_helpers.hpp"
+#include "scenario_text.hpp"
+
+#include <fstream>
+#include <gtest/gtest.h>
+#include <iterator>
+
+using namespace ehm;
+
+namespace {
+
+std::string slurp(const std::filesystem::path &p) {
+    std::ifstream in(p, std::ios::binary);
+    EXPECT_TRUE(in.good()) << p;
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Runs `text` for `steps`, then the same run split at steps / 2 and resumed.
+// `tag` keeps the output folders of tests that run at the same time apart.
+void expect_split_run_identical(const std::string &tag, const std::string &text, long steps,
+                                const std::vector<std::string> &files) {
+    auto with_steps = [&](const std::string &name, long n) {
+        auto t = text;
+        t.replace(t.find("NAME"), 4, name);
+        t.replace(t.find("STEPS"), 5, std::to_string(n));
+        return ehm::testing::scenario_from(t);
+    };
+    const auto whole = ehm::testing::run_quietly(with_steps(tag + "-whole", steps));
+    const auto split_sc = with_steps(tag + "-split", steps / 2);
+    const auto split = ehm::testing::run_quietly(split_sc);
+    RunOptions opt;
+    opt.out = split;
+    opt.quiet = true;
+    opt.resume = true;
+    auto resumed_sc = with_steps(tag + "-split", steps);
+    const auto summary = run_scenario(resumed_sc, opt);
+    EXPECT_EQ(summary["status"], "completed");
+    EXPECT_EQ(summary["resumed_from_step"].get<long>(), steps / 2);
+    for (const auto &f : files)
+        EXPECT_EQ(slurp(whole / f), slurp(split / f)) << f;
+}
+
+} // namespace
+
+TEST(Restart, SeepageImplicitWithGrowingStepsResumesBitIdentically) {
+    expect_split_run_identical("restart-seepage", R"(
+name = "NAME"
+[domain]
+box = [[0, 0], [30, 20]]
+spacing = 1.0
+[hydraulics]
+permeability = 1e-6
+specific_storage = 1e-5
+[[hydraulics.boundaries]]
+where = { edge = "left" }
+pressure = "2 MPa"
+[[flaws]]
+center = [15, 10]
+length = 8
+angle = "30 deg"
+[seepage]
+integration = "implicit"
+dt = 0.5
+dt_growth = 1.3
+[time]
+steps = STEPS
+[output]
+every = 6
+images = false
+checkpoint = { every = 4 }
+fields = ["pressure", "darcy_velocity"]
+lines = [{ name = "mid", from = [0, 10], to = [30, 10], points = 31 }]
+)",
+                               24,
+                               {"history.csv", "lines/mid.csv", "fields/frame_000024.vtu",
+                                "fields/frame_000018.vtu", "fields.pvd"});
+}
+
+TEST(Restart, SolidFractureResumesBitIdentically) {
+    const std::string file = std::string(EHM_SOURCE_DIR) + "/tests/data/small_crack.toml";
+    auto scenario = [&](const std::string &name, long steps) {
+        return load_scenario(file, {"name=" + name, "time.steps=" + std::to_string(steps),
+                                    "output.every=300", "output.checkpoint.every=1000"});
+    };
+    const auto whole = ehm::testing::run_quietly(scenario("restart-solid-whole", 1800));
+    const auto split = ehm::testing::run_quietly(scenario("restart-solid-split", 900));
+    RunOptions opt;
+    opt.out = split;
+    opt.quiet = true;
+    opt.resume = true;
+    const auto summary = run_scenario(scenario("restart-solid-split", 1800), opt);
+    EXPECT_EQ(summary["resumed_from_step"].get<long>(), 900);
+    for (const char *f :
+         {"history.csv", "cracks.csv", "probes/tip.csv", "fields/frame_001800.vtu", "fields.pvd"})
+        EXPECT_EQ(slurp(whole / f), slurp(split / f)) << f;
+}
