@@ -64,8 +64,23 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
         extended.hi[up] += s.platen_layers * sc.spacing;
     }
     s.lattice = make_lattice(extended, sc.spacing);
-    for (const auto &f : sc.flaws)
-        s.slots.push_back(make_slot<Dim>(f, s.sample));
+    for (std::size_t k = 0; k < sc.flaws.size(); ++k) {
+        s.slots.push_back(make_slot<Dim>(sc.flaws[k], s.sample));
+        // A flaw that reaches beyond the loading faces would cut into the platens.
+        const auto &slot = s.slots.back();
+        double reach = 0.0; // extent of the slot along the loading axis from its centre
+        if (slot.circle)
+            reach = slot.half[0];
+        else
+            for (int a = 0; a < Dim; ++a)
+                reach += slot.half[a] * std::abs(slot.axes(up, a));
+        if (sc.platens.any() && (slot.center[up] + reach > s.sample.hi[up] + 1e-9 * sc.spacing ||
+                                 slot.center[up] - reach < s.sample.lo[up] - 1e-9 * sc.spacing))
+            throw InputError(sc.flaws[k].place,
+                             fmt::format("flaws.{}: the flaw reaches beyond the sample's {} "
+                                         "edge, into the platen",
+                                         k, Dim == 2 ? "top or bottom" : "top or bottom face"));
+    }
     s.particles = fill_lattice(s.lattice, s.slots);
     const double radius = sc.horizon * sc.spacing;
     s.links = build_links(s.particles, radius, s.slots, s.lattice.box);
