@@ -46,6 +46,7 @@ add_library(ehm
     src/fracture/weibull.cpp
     src/fracture/link_fracture.cpp
     src/sim/crack_analysis.cpp
+    src/coupling/seepage_force.cpp
     src/sim/model_setup.cpp
     src/sim/seepage_run.cpp
     src/sim/output_writer.cpp

@@ -10,6 +10,7 @@ add_executable(ehm_unit_tests
     unit/test_mechanics_kinematics.cpp
     unit/test_solid_dynamics.cpp
     unit/test_fracture.cpp
+    unit/test_coupling.cpp
 )
 target_link_libraries(ehm_unit_tests PRIVATE ehm GTest::gtest_main PNG::PNG)
 target_include_directories(ehm_unit_tests PRIVATE support)

@@ -1,0 +1,48 @@
+#pragma once
+// The seepage ("osmotic") force of the pore water on the rock skeleton, paper Eq 16, and the
+// stress-dependent permeability of Eq 20: the first pieces of the hydro-mechanical coupling.
+//
+// Eq 16, per unit volume (N/m^3), guide "Mechanics":
+//     F_s,i = n^2 (rho_w g / kappa_i) (<v_w>_i - <v_s>_i),     F_w,i = -F_s,i,
+// with <.>_i the kernel (Shepard) average sum_j V_j phi_j W_ij / sum_j V_j W_ij over i and its
+// links (Eq 27's last term: the body force enters the momentum equation kernel-averaged). With
+// Darcy's law v_w = -kappa grad H and a still skeleton, F_s = -n^2 rho_w g grad H = -n^2 grad p.
+//
+// Eq 20 is written compression positive, kappa = kappa_0 exp(-a (sigma_m - alpha p) / H')
+// (guide). With the tension-positive total stress sigma of this code, sigma_m = -tr(sigma)/3,
+// and the same law reads
+//     kappa = kappa_0 exp(a (tr(sigma)/3 + alpha p) / H'),
+// the exponent being a times the tension-positive effective mean stress over H': a compressive
+// effective mean stress lowers the permeability. a = 0 disables it.
+#include "ehm/geom/particles.hpp"
+#include "ehm/links/link_list.hpp"
+
+#include <cmath>
+#include <span>
+
+namespace ehm {
+
+// The kernel average of a per-particle vector over each owned particle and its links
+// (ghost partners included: they carry their sources' values), self term included.
+template <int Dim>
+void kernel_average(const Particles<Dim> &particles, const LinkList<Dim> &links,
+                    double kernel_at_zero, std::span<const Vec<Dim>> value,
+                    std::span<Vec<Dim>> average);
+
+// Eq 16 for every owned particle: F_s from the Darcy velocity and the skeleton velocity
+// (both per particle, ghosts included for the Darcy velocity; the skeleton velocity may be
+// empty for a still skeleton), porosity n and the particles' permeabilities (m/s). A particle
+// with zero permeability (a sealed one) gets no force.
+template <int Dim>
+void seepage_force(const Particles<Dim> &particles, const LinkList<Dim> &links,
+                   double kernel_at_zero, double porosity, std::span<const double> permeability,
+                   std::span<const Vec<Dim>> darcy, std::span<const Vec<Dim>> skeleton_velocity,
+                   std::span<Vec<Dim>> force);
+
+// Eq 20, tension positive: kappa_0 exp(a (tr sigma / 3 + alpha p) / H').
+inline double stress_permeability(double kappa0, double a, double modulus, double mean_stress,
+                                  double biot, double pressure) {
+    return a == 0.0 ? kappa0 : kappa0 * std::exp(a * (mean_stress + biot * pressure) / modulus);
+}
+
+} // namespace ehm

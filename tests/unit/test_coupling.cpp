@@ -1,0 +1,59 @@
+// Coupling pieces against independent expectations: the seepage force of steady flow through a
+// block is -n^2 grad p (guide, Eq 16 with Darcy's law), and Eq 20's sign.
+#include "ehm/coupling/seepage_force.hpp"
+#include "ehm/links/kernel.hpp"
+#include "ehm/seepage/implicit_solver.hpp"
+#include "ehm/sim/model_setup.hpp"
+#include "scenario_text.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+
+using namespace ehm;
+
+TEST(SeepageForce, SteadyFlowThroughABlockGivesMinusPorositySquaredTimesThePressureGradient) {
+    // 40 x 20 m block, left edge at 2 MPa, right edge at 0, top and bottom no-flow; steady.
+    const auto sc = ehm::testing::scenario_from(ehm::testing::box_scenario(
+        40, 20, 0,
+        "porosity = 0.2\n"
+        "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\npressure = \"2 MPa\"\n"
+        "[[hydraulics.boundaries]]\nwhere = { edge = \"right\" }\npressure = \"0 MPa\"\n"
+        "[seepage]\nscheme = \"brookshaw\"\nintegration = \"steady\"\ntolerance = 1e-13\n"));
+    auto m = build_model<2>(sc);
+    std::vector<double> head(m->initial_head);
+    ImplicitSeepage<2> solver(*m->seepage, 1e-13);
+    solver.steady(head);
+    std::vector<Vec<2>> darcy(m->particles.size());
+    m->seepage->darcy_velocity(head, darcy);
+    std::vector<Vec<2>> force(m->particles.owned);
+    const double w0 = CubicSpline<2>(sc.horizon * sc.spacing).value(0.0);
+    seepage_force<2>(m->particles, m->links, w0, 0.2, m->seepage->permeability(), darcy, {}, force);
+    // Independent expectation: p falls linearly by 2 MPa over the 40 m between the held edges.
+    const double expected = -0.2 * 0.2 * (0.0 - 2e6) / 40.0; // N/m^3, along +x
+    double worst = 0.0;
+    for (Index i = 0; i < m->particles.owned; ++i) {
+        worst = std::max(worst, std::abs(force[i].x() / expected - 1.0));
+        EXPECT_LT(std::abs(force[i].y()), 1e-6 * expected) << i;
+    }
+    EXPECT_LT(worst, 0.02);
+    RecordProperty("worst_relative_error", std::to_string(worst));
+    // The skeleton's own velocity counts against the water's: a skeleton moving with the
+    // Darcy velocity feels no force.
+    std::vector<Vec<2>> moving(m->particles.owned);
+    for (Index i = 0; i < m->particles.owned; ++i)
+        moving[i] = darcy[i];
+    seepage_force<2>(m->particles, m->links, w0, 0.2, m->seepage->permeability(), darcy, moving,
+                     force);
+    for (Index i = 0; i < m->particles.owned; ++i)
+        EXPECT_LT(force[i].norm(), 1e-9 * expected) << i;
+}
+
+TEST(SeepageForce, StressPermeabilityFallsUnderCompressiveEffectiveMeanStress) {
+    const double k0 = 1e-8;
+    EXPECT_EQ(stress_permeability(k0, 0.0, 1e9, -50e6, 1.0, 0.0), k0); // a = 0: off
+    // Compression-positive Eq 20: sigma_m = 10 MPa, p = 2 MPa, alpha = 1, a = 1, H' = 100 MPa:
+    // kappa = k0 exp(-(10 - 2) / 100).
+    EXPECT_NEAR(stress_permeability(k0, 1.0, 100e6, -10e6, 1.0, 2e6), k0 * std::exp(-0.08),
+                1e-15 * k0);
+    EXPECT_GT(stress_permeability(k0, 1.0, 100e6, +5e6, 1.0, 0.0), k0); // tension opens
+}
