@@ -343,6 +343,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
     long history_every = std::max<long>(1, steps / 2000);
     std::vector<Index> everyone(static_cast<std::size_t>(n));
     std::iota(everyone.begin(), everyone.end(), Index{0});
+    double kinetic0 = 0.0; // the guard's reference: the initial kinetic energy
     // Everything the next step depends on, and everything written so far (docs/reliability.md).
     auto save_checkpoint = [&](long step, const std::string &name) {
         history.flush(); // the files on disk agree with the checkpoint
@@ -354,6 +355,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         w.add_value<long>("step", step);
         w.add_value<long>("history_every", history_every);
         w.add_value<double>("external_work", external_work);
+        w.add_value<double>("initial_kinetic_energy", kinetic0);
         w.add<double>("curve_strain", curve_strain);
         w.add<double>("curve_stress", curve_stress);
         w.add_vectors<Dim>("position", solid.position());
@@ -379,6 +381,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         const long at = ck.value<long>("step");
         history_every = ck.value<long>("history_every");
         external_work = ck.value<double>("external_work");
+        kinetic0 = ck.value<double>("initial_kinetic_energy");
         curve_strain = ck.get<double>("curve_strain");
         curve_stress = ck.get<double>("curve_stress");
         ck.fill_vectors<Dim>("position", solid.position());
@@ -402,6 +405,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         if (sc.platens.ramp > 0.0)
             solid.set_prescribed_scale(0.0);
         solid.evaluate_forces();
+        kinetic0 = solid.kinetic_energy();
         log_history(0);
         write_frame(0);
     }
@@ -409,7 +413,6 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
     // diagonals, kinetic energy below 1000 times the energy put in. A failure writes the frame
     // and a checkpoint of the state for diagnosis, then stops with exit 1.
     const double diagonal = s.sample.size().norm();
-    const double kinetic0 = solid.kinetic_energy();
     auto guard = [&](long step) {
         std::string what;
         Index bad = -1;
