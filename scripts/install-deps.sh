@@ -5,6 +5,7 @@ export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends \
     build-essential cmake ninja-build pkg-config \
+    clang-14 libclang-rt-14-dev libomp-14-dev \
     libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libpng-dev \
     libgtest-dev libgmock-dev libbenchmark-dev \
     python3 python3-numpy python3-matplotlib >/dev/null
