@@ -1,5 +1,6 @@
 #include "ehm/coupling/seepage_force.hpp"
 
+#include "ehm/boundary/ghosts.hpp"
 #include "ehm/core/types.hpp"
 
 namespace ehm {
@@ -22,27 +23,46 @@ void kernel_average(const Particles<Dim> &p, const LinkList<Dim> &links, double 
 }
 
 template <int Dim>
-void seepage_force(const Particles<Dim> &p, const LinkList<Dim> &links, double w0, double porosity,
-                   std::span<const double> permeability, std::span<const Vec<Dim>> darcy,
-                   std::span<const Vec<Dim>> skeleton, std::span<Vec<Dim>> force) {
-    kernel_average(p, links, w0, darcy, force); // <v_w>, into the output
-    std::vector<Vec<Dim>> solid;
-    if (!skeleton.empty()) {
-        solid.resize(static_cast<std::size_t>(p.owned));
-        // The skeleton velocity of ghosts is not tracked: average over the real partners only.
-        std::vector<Vec<Dim>> padded(static_cast<std::size_t>(p.size()), Vec<Dim>::Zero());
-        std::copy(skeleton.begin(), skeleton.begin() + p.owned, padded.begin());
-        for (Index g = 0; g < p.ghosts(); ++g)
-            padded[p.owned + g] = skeleton[p.ghost[g].source];
-        kernel_average(p, links, w0, std::span<const Vec<Dim>>(padded), std::span<Vec<Dim>>(solid));
+void seepage_force(const Particles<Dim> &p, const LinkList<Dim> &links, double w0,
+                   double porosity, std::span<const double> permeability,
+                   std::span<const double> head, std::span<const Vec<Dim>> skeleton,
+                   std::span<Vec<Dim>> force) {
+    // -grad H at every particle (ghosts: their sources' value, mirrored), from the corrected
+    // gradient of the seepage (exact for a linear head, whatever the permeabilities).
+    const Index all = p.size();
+    std::vector<Vec<Dim>> minus_grad(static_cast<std::size_t>(all), Vec<Dim>::Zero());
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < p.owned; ++i) {
+        Vec<Dim> g = Vec<Dim>::Zero();
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k)
+            g += p.volume[links.partner[k]] * (head[i] - head[links.partner[k]]) * links.grad[k];
+        minus_grad[i] = g;
     }
+    update_ghost_vectors(p, std::span<Vec<Dim>>(minus_grad));
+    kernel_average(p, links, w0, std::span<const Vec<Dim>>(minus_grad), force);
     const double n2 = porosity * porosity;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < p.owned; ++i) {
-        const double kappa = permeability[i];
-        const Vec<Dim> relative = skeleton.empty() ? force[i] : Vec<Dim>(force[i] - solid[i]);
-        force[i] = kappa > 0 ? Vec<Dim>(n2 * water_unit_weight / kappa * relative)
-                             : Vec<Dim>(Vec<Dim>::Zero());
+        if (!(permeability[i] > 0)) {
+            force[i].setZero();
+            continue;
+        }
+        Vec<Dim> relative = force[i]; // <v_w / kappa> = <-grad H>
+        if (!skeleton.empty()) {
+            // The skeleton exists only at real particles: its average skips the ghosts.
+            double weight = p.volume[i] * w0;
+            Vec<Dim> sum = weight * skeleton[i] / permeability[i];
+            for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+                const Index j = links.partner[k];
+                if (j >= p.owned || !(permeability[j] > 0))
+                    continue;
+                const double w = p.volume[j] * links.w[k];
+                weight += w;
+                sum += w * skeleton[j] / permeability[j];
+            }
+            relative -= sum / weight;
+        }
+        force[i] = n2 * water_unit_weight * relative;
     }
 }
 
@@ -50,7 +70,7 @@ void seepage_force(const Particles<Dim> &p, const LinkList<Dim> &links, double w
     template void kernel_average(const Particles<D> &, const LinkList<D> &, double,                \
                                  std::span<const Vec<D>>, std::span<Vec<D>>);                      \
     template void seepage_force(const Particles<D> &, const LinkList<D> &, double, double,         \
-                                std::span<const double>, std::span<const Vec<D>>,                  \
+                                std::span<const double>, std::span<const double>,                  \
                                 std::span<const Vec<D>>, std::span<Vec<D>>);
 EHM_INSTANTIATE(2)
 EHM_INSTANTIATE(3)

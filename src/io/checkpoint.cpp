@@ -73,7 +73,7 @@ CheckpointReader::CheckpointReader(const std::filesystem::path &path) : path_(pa
         throw RunError(fmt::format("checkpoint {} is damaged (checksum mismatch)", path.string()));
     std::size_t at = 0;
     auto need = [&](std::size_t n) {
-        if (at + n > body.size())
+        if (n > body.size() - at)
             throw RunError(fmt::format("checkpoint {} is truncated", path.string()));
     };
     for (std::uint32_t s = 0; s < count; ++s) {
@@ -89,7 +89,9 @@ CheckpointReader::CheckpointReader(const std::filesystem::path &path) : path_(pa
         std::memcpy(&size, body.data() + at, 4);
         std::memcpy(&n, body.data() + at + 4, 8);
         at += 12;
-        need(size * n);
+        // size * n could overflow for a crafted file: compare by division instead.
+        if (size == 0 || n > (body.size() - at) / size)
+            throw RunError(fmt::format("checkpoint {} is truncated", path.string()));
         sections_[name] = Section{size, n, body.substr(at, size * n)};
         at += size * n;
     }

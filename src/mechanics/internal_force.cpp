@@ -1,5 +1,7 @@
 #include "ehm/mechanics/internal_force.hpp"
 
+#include <Eigen/LU>
+
 namespace ehm {
 
 template <int Dim>
@@ -20,6 +22,9 @@ void link_forces(const Particles<Dim> &p, const LinkList<Dim> &links,
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < p.owned; ++i) {
         Vec<Dim> f = Vec<Dim>::Zero();
+        // A detached particle (zero gradients, F = 0; kinematics.hpp) predicts no motion: the
+        // hourglass term would read its F = 0 as a link to be pulled shut. Skip it on both sides.
+        const bool attached_i = hourglass && deformation[i].determinant() > 0.0;
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
             const double fij = links.factor[k];
@@ -39,7 +44,8 @@ void link_forces(const Particles<Dim> &p, const LinkList<Dim> &links,
                          (cofactor[i] * gradient[k] - cofactor[j] * reverse_gradient[k]);
                 }
             }
-            if (hourglass) { // Ganzenmueller 2015: the link's deviation from the predicted motion
+            if (attached_i && deformation[j].determinant() > 0.0) {
+                // Ganzenmueller 2015: the link's deviation from the predicted motion
                 const Vec<Dim> xij = x[j] - x[i];
                 const double inv_len = 1.0 / xij.norm();
                 const double deviation =

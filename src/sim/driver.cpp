@@ -180,12 +180,15 @@ template <int Dim> nlohmann::json run_dim(const Scenario &sc, const RunOptions &
             }
             const bool checkpointing = sc.output.checkpoint_every > 0;
             const bool due = checkpoints.due(run.steps()) || (checkpointing && last);
-            if (due)
-                save_checkpoint("");
-            if (const int sig = watch.signal()) {
+            if (due) { // only of a state that passed the guard
                 guard();
-                if (!due)
+                save_checkpoint("");
+            }
+            if (const int sig = watch.signal()) {
+                if (!due) {
+                    guard();
                     save_checkpoint("");
+                }
                 progress.finish();
                 writer.finish(summary_json("interrupted"));
                 throw Interrupted(sig,

@@ -16,7 +16,9 @@ namespace fs = std::filesystem;
 namespace {
 
 // Written only by the handler, read by the run loop: the one process-wide state (see header).
-volatile std::sig_atomic_t g_signal = 0;
+// A lock-free atomic, so that the handler may run on any thread.
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
 
 extern "C" void on_signal(int s) {
     g_signal = s;
@@ -78,6 +80,12 @@ std::vector<std::string> scenario_differences(const std::string &before, const s
     return out;
 }
 
+// What a run writes into its folder: with --force or a rerun only these are removed, so that a
+// mistaken --out never deletes anything else.
+constexpr const char *run_artefacts[] = {
+    "checkpoints", "fields",      "images",     "probes",       "lines",
+    "fields.pvd",  "history.csv", "cracks.csv", "summary.json", "scenario.resolved.toml"};
+
 void prepare_output_folder(const fs::path &out, const Scenario &sc, bool force) {
     std::error_code ec;
     const SourcePlace where{"--out " + out.string(), 0, 0};
@@ -87,7 +95,8 @@ void prepare_output_folder(const fs::path &out, const Scenario &sc, bool force) 
         const auto marker = out / "scenario.resolved.toml";
         if (!fs::exists(marker, ec))
             throw InputError(where, "the output folder exists and does not hold an ehmsph run; "
-                                    "use --force to overwrite it or --out to choose another");
+                                    "use --force to write the run into it (only the run's own "
+                                    "files are replaced) or --out to choose another");
         const auto diff = scenario_differences(read_text(marker), resolved_text(sc));
         if (!diff.empty())
             throw InputError(
@@ -97,11 +106,20 @@ void prepare_output_folder(const fs::path &out, const Scenario &sc, bool force) 
                             "choose another folder, or --resume to continue it",
                             diff.front(),
                             diff.size() > 1 ? fmt::format(", and {} more", diff.size() - 1) : ""));
+        // The same scenario: a rerun, unless the run there can still be continued.
+        const auto summary = read_text(out / "summary.json");
+        if (fs::exists(out / "checkpoints", ec) &&
+            summary.find("\"status\": \"completed\"") == std::string::npos)
+            throw InputError(where, "the output folder holds an unfinished run of this scenario "
+                                    "with checkpoints; use --resume to continue it or --force "
+                                    "to start again");
     }
-    // A rerun of the same scenario (or --force) starts from an empty folder: no stale frames.
-    fs::remove_all(out, ec);
-    if (ec)
-        throw RunError(fmt::format("cannot clear {}: {}", out.string(), ec.message()));
+    // A rerun of the same scenario (or --force) starts without the old run's files.
+    for (const char *name : run_artefacts) {
+        fs::remove_all(out / name, ec);
+        if (ec)
+            throw RunError(fmt::format("cannot clear {}: {}", (out / name).string(), ec.message()));
+    }
     fs::create_directories(out, ec);
     if (ec)
         throw RunError(fmt::format("cannot create {}: {}", out.string(), ec.message()));
@@ -183,6 +201,10 @@ void CheckpointFiles::write(const io::CheckpointWriter &writer, long step) const
     std::sort(files.rbegin(), files.rend());
     for (std::size_t k = static_cast<std::size_t>(keep_); k < files.size(); ++k)
         fs::remove(files[k], ec);
+    // Temporaries of writes a killed run left half done.
+    for (const auto &e : fs::directory_iterator(dir_, ec))
+        if (e.path().filename().string().find(".tmp-") != std::string::npos)
+            fs::remove(e.path(), ec);
 }
 
 void CheckpointFiles::write_named(const io::CheckpointWriter &writer,
@@ -194,17 +216,17 @@ void CheckpointFiles::write_named(const io::CheckpointWriter &writer,
 
 InterruptWatch::InterruptWatch() {
     g_signal = 0;
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    previous_int_ = std::signal(SIGINT, on_signal);
+    previous_term_ = std::signal(SIGTERM, on_signal);
 }
 
 InterruptWatch::~InterruptWatch() {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
+    std::signal(SIGINT, previous_int_ == SIG_ERR ? SIG_DFL : previous_int_);
+    std::signal(SIGTERM, previous_term_ == SIG_ERR ? SIG_DFL : previous_term_);
 }
 
 int InterruptWatch::signal() const {
-    return g_signal;
+    return g_signal.load();
 }
 
 double memory_estimate(const Scenario &sc) {

@@ -572,14 +572,18 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
             output_seconds +=
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
+        // A checkpoint is only written of a state that passed the guard.
         const bool checkpointing = sc.output.checkpoint_every > 0;
-        if (checkpoints.due(step) || (checkpointing && step == steps))
+        const bool due = checkpoints.due(step) || (checkpointing && step == steps);
+        if (due) {
+            guard(step);
             save_checkpoint(step, "");
+        }
         if (const int sig = watch.signal()) {
-            if (crack_log)
-                crack_log->flush();
-            if (!checkpoints.due(step) && !(checkpointing && step == steps))
+            if (!due) {
+                guard(step);
                 save_checkpoint(step, "");
+            }
             progress.finish();
             auto j = summary_json("interrupted", step);
             io::write_file_atomic(opt.out / "summary.json", j.dump(2) + "\n");

@@ -432,8 +432,8 @@ ehm run crack.toml --quiet --out notarun
 check "a folder that is not a run is refused without --force (exit 2), its files kept" \
     "$([[ $RC -eq 2 && -f notarun/keep.txt ]]; echo $?)" "$(last)"
 ehm run crack.toml --quiet --out notarun --force --set time.steps=10
-check "--force overwrites it" \
-    "$([[ $RC -eq 0 && ! -e notarun/keep.txt && -f notarun/summary.json ]]; echo $?)" "$(last)"
+check "--force writes the run into it and removes nothing but run files" \
+    "$([[ $RC -eq 0 && -f notarun/keep.txt && -f notarun/summary.json ]]; echo $?)" "$(last)"
 
 # wait_for_checkpoint DIR: until the run in DIR has written its first checkpoint.
 wait_for_checkpoint() {
@@ -473,6 +473,11 @@ for sig in INT TERM; do
     check "SIG$sig: exit $expected within 5 s with an 'interrupted' summary and a checkpoint" \
         "$([[ $rc -eq $expected && $((SECONDS - t0)) -le 5 ]] && grep -q '"status": "interrupted"' "sig$sig/summary.json"; echo $?)" \
         "exit $rc" "$(cat "$CAP/sigerr")"
+    if [[ $sig == INT ]]; then
+        ehm run crack.toml --quiet --out "sig$sig"
+        check "a fresh run over the interrupted one is refused (exit 2, suggests --resume)" \
+            "$([[ $RC -eq 2 && $ERR == *"--resume"* && -d sigINT/checkpoints ]]; echo $?)" "$(last)"
+    fi
     ehm run crack.toml --quiet --resume "sig$sig"
     check "... --resume completes it to the same files" \
         "$([[ $RC -eq 0 ]] && same_run "sig$sig" && grep -q '"status": "completed"' "sig$sig/summary.json"; echo $?)" \

@@ -7,6 +7,7 @@
 #include "scenario_text.hpp"
 
 #include <cmath>
+#include <functional>
 #include <gtest/gtest.h>
 
 using namespace ehm;
@@ -27,7 +28,7 @@ TEST(SeepageForce, SteadyFlowThroughABlockGivesMinusPorositySquaredTimesThePress
     m->seepage->darcy_velocity(head, darcy);
     std::vector<Vec<2>> force(m->particles.owned);
     const double w0 = CubicSpline<2>(sc.horizon * sc.spacing).value(0.0);
-    seepage_force<2>(m->particles, m->links, w0, 0.2, m->seepage->permeability(), darcy, {}, force);
+    seepage_force<2>(m->particles, m->links, w0, 0.2, m->seepage->permeability(), head, {}, force);
     // Independent expectation: p falls linearly by 2 MPa over the 40 m between the held edges.
     const double expected = -0.2 * 0.2 * (0.0 - 2e6) / 40.0; // N/m^3, along +x
     double worst = 0.0;
@@ -35,17 +36,87 @@ TEST(SeepageForce, SteadyFlowThroughABlockGivesMinusPorositySquaredTimesThePress
         worst = std::max(worst, std::abs(force[i].x() / expected - 1.0));
         EXPECT_LT(std::abs(force[i].y()), 1e-6 * expected) << i;
     }
-    EXPECT_LT(worst, 0.02);
-    RecordProperty("worst_relative_error", std::to_string(worst));
+    EXPECT_LT(worst, 1e-6); // the issue asks for 2 %; linear heads make it exact
+
     // The skeleton's own velocity counts against the water's: a skeleton moving with the
-    // Darcy velocity feels no force.
+    // Darcy velocity (uniform here) feels no force.
     std::vector<Vec<2>> moving(m->particles.owned);
     for (Index i = 0; i < m->particles.owned; ++i)
         moving[i] = darcy[i];
-    seepage_force<2>(m->particles, m->links, w0, 0.2, m->seepage->permeability(), darcy, moving,
+    seepage_force<2>(m->particles, m->links, w0, 0.2, m->seepage->permeability(), head, moving,
                      force);
     for (Index i = 0; i < m->particles.owned; ++i)
         EXPECT_LT(force[i].norm(), 1e-9 * expected) << i;
+}
+
+namespace {
+// Steady flow left (2 MPa) to right (0) through a 40 x 20 m block whose permeability is
+// 1e-6 m/s except where `low` says 1e-8; returns the model, its heads and the seepage force.
+struct LayeredFlow {
+    std::unique_ptr<Model<2>> m;
+    std::vector<double> head;
+    std::vector<Vec<2>> force;
+};
+LayeredFlow layered_flow(const std::function<bool(const Vec<2> &)> &low) {
+    const auto sc = ehm::testing::scenario_from(ehm::testing::box_scenario(
+        40, 20, 0,
+        "porosity = 0.2\n"
+        "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\npressure = \"2 MPa\"\n"
+        "[[hydraulics.boundaries]]\nwhere = { edge = \"right\" }\npressure = \"0 MPa\"\n"
+        "[seepage]\nscheme = \"brookshaw\"\nintegration = \"steady\"\ntolerance = 1e-13\n"));
+    LayeredFlow f;
+    f.m = build_model<2>(sc);
+    auto &m = *f.m;
+    std::vector<double> kappa(m.particles.owned);
+    for (Index i = 0; i < m.particles.owned; ++i)
+        kappa[i] = low(m.particles.position[i]) ? 1e-8 : 1e-6;
+    m.seepage->set_permeability(kappa);
+    f.head = m.initial_head;
+    ImplicitSeepage<2> solver(*m.seepage, 1e-13);
+    solver.steady(f.head);
+    std::vector<Vec<2>> darcy(m.particles.size());
+    m.seepage->darcy_velocity(f.head, darcy);
+    f.force.resize(m.particles.owned);
+    const double w0 = CubicSpline<2>(sc.horizon * sc.spacing).value(0.0);
+    seepage_force<2>(m.particles, m.links, w0, 0.2, m.seepage->permeability(), f.head, {},
+                     f.force);
+    return f;
+}
+} // namespace
+
+TEST(SeepageForce, FlowAlongAPermeableChannelGivesTheSameForceInsideAndBesideIt) {
+    // A channel 100 times more permeable than the rock, along the flow (y in [8, 12] m low
+    // everywhere else): the head is still linear in x, so -n^2 grad p is uniform. Dividing an
+    // averaged Darcy velocity by the rock's permeability would inflate the force beside the
+    // channel 6.5-fold (the discrete Darcy velocity carries the link permeability average);
+    // the head gradient does not.
+    const auto f = layered_flow([](const Vec<2> &x) { return x.y() < 8 || x.y() > 12; });
+    const double expected = 0.2 * 0.2 * 2e6 / 40.0;
+    double worst = 0.0;
+    for (Index i = 0; i < f.m->particles.owned; ++i)
+        worst = std::max(worst, std::abs(f.force[i].x() / expected - 1.0));
+    EXPECT_LT(worst, 0.02);
+}
+
+TEST(SeepageForce, FlowAcrossAPermeabilityJumpMatchesTheLocalPressureGradient) {
+    // The right half 100 times less permeable: the gradient jumps at x = 20 m. Beyond two
+    // horizons from the jump the force is -n^2 grad p of the computed heads (central
+    // differences along x, independent of the SPH gradients); within them the kernel average
+    // blends the two sides (documented in docs/model.md).
+    const auto f = layered_flow([](const Vec<2> &x) { return x.x() > 20; });
+    const auto &p = f.m->particles;
+    auto at = [&](int ix, int iy) { return static_cast<Index>(iy * 40 + ix); };
+    double worst = 0.0;
+    for (int iy = 0; iy < 20; ++iy)
+        for (int ix = 1; ix < 39; ++ix) {
+            const Index i = at(ix, iy);
+            if (std::abs(p.position[i].x() - 20.0) < 2 * 3.015)
+                continue;
+            const double grad_p = water_unit_weight *
+                                  (f.head[at(ix + 1, iy)] - f.head[at(ix - 1, iy)]) / 2.0;
+            worst = std::max(worst, std::abs(f.force[i].x() / (-0.04 * grad_p) - 1.0));
+        }
+    EXPECT_LT(worst, 0.02);
 }
 
 TEST(SeepageForce, StressPermeabilityFallsUnderCompressiveEffectiveMeanStress) {

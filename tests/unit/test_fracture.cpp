@@ -278,3 +278,39 @@ TEST(LinkFracture, NearestRingModeKeepsEightMechanicalLinksAndAnExactAffinePatch
     for (Index i = 0; i < n; ++i)
         EXPECT_LT((s->solid->deformation()[i] - a).norm(), 1e-12) << i;
 }
+
+TEST(LinkFracture, DetachedParticleFeelsNoHourglassForceUnderAffineMotion) {
+    // Particle 210 keeps only its links to the three partners to its right on its row: its
+    // correction matrix has rank one, so it is detached (zero gradients, F = 0).
+    auto s = tension_block("detached", 0.02);
+    auto &links = s->links;
+    const Index i = 210;
+    std::vector<Index> touched{i};
+    for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+        const auto &r = links.r0[k];
+        if (std::abs(r.y()) < 1e-12 && r.x() > 0)
+            continue;
+        links.factor[k] = links.factor[links.reverse[k]] = 0.0;
+        touched.push_back(links.partner[k]);
+    }
+    std::sort(touched.begin(), touched.end());
+    s->solid->links_changed(touched);
+    auto with = s->solid->parameters(), without = with;
+    ASSERT_GT(with.hourglass, 0.0);
+    without.hourglass = 0.0;
+    SolidModel<2> a(s->particles, links, with), b(s->particles, links, without);
+    Mat<2> m;
+    m << 1.001, 0.0003, -0.0002, 0.9995;
+    for (Index q = 0; q < s->particles.owned; ++q)
+        a.position()[q] = b.position()[q] = m * s->particles.position[q];
+    a.evaluate_forces();
+    b.evaluate_forces();
+    EXPECT_EQ(a.deformation()[i].determinant(), 0.0);
+    double scale = 0.0, diff = 0.0;
+    for (Index q = 0; q < s->particles.owned; ++q) {
+        scale = std::max(scale, b.force()[q].norm());
+        diff = std::max(diff, (a.force()[q] - b.force()[q]).norm());
+    }
+    EXPECT_GT(scale, 0.0);
+    EXPECT_LE(diff, 1e-9 * scale); // the hourglass term vanishes for affine motion, here too
+}

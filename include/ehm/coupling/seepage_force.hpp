@@ -3,10 +3,16 @@
 // stress-dependent permeability of Eq 20: the first pieces of the hydro-mechanical coupling.
 //
 // Eq 16, per unit volume (N/m^3), guide "Mechanics":
-//     F_s,i = n^2 (rho_w g / kappa_i) (<v_w>_i - <v_s>_i),     F_w,i = -F_s,i,
-// with <.>_i the kernel (Shepard) average sum_j V_j phi_j W_ij / sum_j V_j W_ij over i and its
-// links (Eq 27's last term: the body force enters the momentum equation kernel-averaged). With
-// Darcy's law v_w = -kappa grad H and a still skeleton, F_s = -n^2 rho_w g grad H = -n^2 grad p.
+//     F_s = n^2 (rho_w g / kappa) (v_w - v_s),     F_w = -F_s,
+// evaluated with Darcy's law in its continuum form, v_w / kappa = -grad H:
+//     F_s,i = n^2 rho_w g ( <-grad H>_i - <v_s / kappa>_i ),
+// <.>_i the kernel (Shepard) average sum_j V_j phi_j W_ij / sum_j V_j W_ij over i and its links
+// (Eq 27's last term enters the body force kernel-averaged), grad H the corrected SPH gradient.
+// Choice: the discrete Darcy velocity of Eq 4 carries the per-link permeability average of
+// Eq 8, so beside a permeability jump (intact rock along a crack) v_i / kappa_i is far from
+// -grad H_i (6.5 times too large beside a channel 100 times more permeable, measured); the
+// head gradient is not. With uniform permeability the two agree; with a still skeleton
+// F_s = -n^2 grad p.
 //
 // Eq 20 is written compression positive, kappa = kappa_0 exp(-a (sigma_m - alpha p) / H')
 // (guide). With the tension-positive total stress sigma of this code, sigma_m = -tr(sigma)/3,
@@ -29,14 +35,13 @@ void kernel_average(const Particles<Dim> &particles, const LinkList<Dim> &links,
                     double kernel_at_zero, std::span<const Vec<Dim>> value,
                     std::span<Vec<Dim>> average);
 
-// Eq 16 for every owned particle: F_s from the Darcy velocity and the skeleton velocity
-// (both per particle, ghosts included for the Darcy velocity; the skeleton velocity may be
-// empty for a still skeleton), porosity n and the particles' permeabilities (m/s). A particle
-// with zero permeability (a sealed one) gets no force.
+// Eq 16 for every owned particle: F_s from the heads (per particle, ghosts current), the
+// skeleton velocity (owned particles only; empty for a still skeleton), the porosity n and the
+// permeabilities (m/s, ghosts included). Sealed particles (zero permeability) get no force.
 template <int Dim>
 void seepage_force(const Particles<Dim> &particles, const LinkList<Dim> &links,
                    double kernel_at_zero, double porosity, std::span<const double> permeability,
-                   std::span<const Vec<Dim>> darcy, std::span<const Vec<Dim>> skeleton_velocity,
+                   std::span<const double> head, std::span<const Vec<Dim>> skeleton_velocity,
                    std::span<Vec<Dim>> force);
 
 // Eq 20, tension positive: kappa_0 exp(a (tr sigma / 3 + alpha p) / H').

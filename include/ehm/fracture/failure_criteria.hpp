@@ -2,7 +2,10 @@
 // The two failure criteria of a virtual link (paper 3.4, Eqs 25-26, guide "Damage"), written
 // with tension-positive principal stresses s_max >= s_min of the link stress (the mean of its
 // two particles' effective stresses, Eq 26). In 2D the in-plane principal stresses are used
-// (the out-of-plane stress of plane strain is intermediate in every case the examples pose).
+// (choice): the out-of-plane stress of plane strain, nu (s_xx + s_yy), is ignored. It is the
+// intermediate one in uniaxial loading, but under strong biaxial compression (lateral over
+// axial above nu / (1 - nu), 0.16 for nu = 0.14) it is the least compressive, and a 3D
+// Mohr-Coulomb test would use it.
 //
 //   tension: s_max >= sigma_t
 //   shear (Eq 25, with sigma_1 = -s_min >= sigma_3 = -s_max compression positive):

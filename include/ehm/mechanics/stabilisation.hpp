@@ -13,7 +13,8 @@
 // deformation gradients predict, delta_ij = ((F_i + F_j) X_ij - 2 x_ij) . x_ij / |x_ij|
 // (X_ij = X_j - X_i, x_ij = x_j - x_i), pulls it back:
 //     f_i -= (C / 2) sum_j f_ij V_j (W_ij / W(0)) E delta_ij / |X_ij|^2 x_ij / |x_ij|.
-// Zero for any affine motion, so it only acts on zero-energy (hourglass) modes.
+// Zero for any affine motion, so it only acts on zero-energy (hourglass) modes. Links to a
+// detached particle (F = 0, see kinematics.hpp) carry no hourglass force.
 #include "ehm/geom/particles.hpp"
 #include "ehm/links/link_list.hpp"
 

@@ -21,9 +21,11 @@ std::string resolved_text(const Scenario &sc);
 // Keys whose values differ between two resolved scenarios: "key: A -> B", in key order.
 std::vector<std::string> scenario_differences(const std::string &before, const std::string &now);
 
-// Makes the output folder ready for a fresh run: creates it, or clears one that holds a run of
-// the same scenario. A folder with a run of another scenario, or with files that are not a
-// run, is refused (InputError naming the folder and the first differing key) unless `force`.
+// Makes the output folder ready for a fresh run: creates it, or removes the run files of a
+// finished run of the same scenario. A folder with a run of another scenario, an unfinished
+// run with checkpoints (--resume continues it), or files that are not a run is refused
+// (InputError naming the folder and the first differing key) unless `force`; even then only
+// the files a run writes are removed.
 void prepare_output_folder(const std::filesystem::path &out, const Scenario &sc, bool force);
 
 // The newest checkpoint in out/checkpoints that reads back whole; damaged ones are skipped
@@ -66,6 +68,10 @@ public:
     InterruptWatch(const InterruptWatch &) = delete;
     InterruptWatch &operator=(const InterruptWatch &) = delete;
     [[nodiscard]] int signal() const; // 0 while none arrived
+
+private:
+    void (*previous_int_)(int) = SIG_DFL; // restored on destruction
+    void (*previous_term_)(int) = SIG_DFL;
 };
 
 // Refuses (InputError at domain.spacing) a scenario whose memory estimate exceeds the
