@@ -12,43 +12,6 @@
 
 using namespace ehm;
 
-TEST(SeepageForce, SteadyFlowThroughABlockGivesMinusPorositySquaredTimesThePressureGradient) {
-    // 40 x 20 m block, left edge at 2 MPa, right edge at 0, top and bottom no-flow; steady.
-    const auto sc = ehm::testing::scenario_from(ehm::testing::box_scenario(
-        40, 20, 0,
-        "porosity = 0.2\n"
-        "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\npressure = \"2 MPa\"\n"
-        "[[hydraulics.boundaries]]\nwhere = { edge = \"right\" }\npressure = \"0 MPa\"\n"
-        "[seepage]\nscheme = \"brookshaw\"\nintegration = \"steady\"\ntolerance = 1e-13\n"));
-    auto m = build_model<2>(sc);
-    std::vector<double> head(m->initial_head);
-    ImplicitSeepage<2> solver(*m->seepage, 1e-13);
-    solver.steady(head);
-    std::vector<Vec<2>> darcy(m->particles.size());
-    m->seepage->darcy_velocity(head, darcy);
-    std::vector<Vec<2>> force(m->particles.owned);
-    const double w0 = CubicSpline<2>(sc.horizon * sc.spacing).value(0.0);
-    seepage_force<2>(m->particles, m->links, w0, 0.2, m->seepage->permeability(), head, {}, force);
-    // Independent expectation: p falls linearly by 2 MPa over the 40 m between the held edges.
-    const double expected = -0.2 * 0.2 * (0.0 - 2e6) / 40.0; // N/m^3, along +x
-    double worst = 0.0;
-    for (Index i = 0; i < m->particles.owned; ++i) {
-        worst = std::max(worst, std::abs(force[i].x() / expected - 1.0));
-        EXPECT_LT(std::abs(force[i].y()), 1e-6 * expected) << i;
-    }
-    EXPECT_LT(worst, 1e-6); // the issue asks for 2 %; linear heads make it exact
-
-    // The skeleton's own velocity counts against the water's: a skeleton moving with the
-    // Darcy velocity (uniform here) feels no force.
-    std::vector<Vec<2>> moving(m->particles.owned);
-    for (Index i = 0; i < m->particles.owned; ++i)
-        moving[i] = darcy[i];
-    seepage_force<2>(m->particles, m->links, w0, 0.2, m->seepage->permeability(), head, moving,
-                     force);
-    for (Index i = 0; i < m->particles.owned; ++i)
-        EXPECT_LT(force[i].norm(), 1e-9 * expected) << i;
-}
-
 namespace {
 // Steady flow left (2 MPa) to right (0) through a 40 x 20 m block whose permeability is
 // 1e-6 m/s except where `low` says 1e-8; returns the model, its heads and the seepage force.
@@ -78,11 +41,33 @@ LayeredFlow layered_flow(const std::function<bool(const Vec<2> &)> &low) {
     m.seepage->darcy_velocity(f.head, darcy);
     f.force.resize(m.particles.owned);
     const double w0 = CubicSpline<2>(sc.horizon * sc.spacing).value(0.0);
-    seepage_force<2>(m.particles, m.links, w0, 0.2, m.seepage->permeability(), f.head, {},
-                     f.force);
+    seepage_force<2>(m.particles, m.links, w0, 0.2, m.seepage->permeability(), f.head, {}, f.force);
     return f;
 }
 } // namespace
+
+TEST(SeepageForce, SteadyFlowThroughABlockGivesMinusPorositySquaredTimesThePressureGradient) {
+    // Uniform permeability: p falls linearly by 2 MPa over the 40 m between the held edges.
+    auto f = layered_flow([](const Vec<2> &) { return false; });
+    const auto &m = *f.m;
+    const double expected = -0.2 * 0.2 * (0.0 - 2e6) / 40.0; // N/m^3, along +x
+    double worst = 0.0;
+    for (Index i = 0; i < m.particles.owned; ++i) {
+        worst = std::max(worst, std::abs(f.force[i].x() / expected - 1.0));
+        EXPECT_LT(std::abs(f.force[i].y()), 1e-6 * expected) << i;
+    }
+    EXPECT_LT(worst, 1e-6); // the issue asks for 2 %; linear heads make it exact
+    // The skeleton's own velocity counts against the water's: a skeleton moving with the
+    // Darcy velocity (uniform here) feels no force.
+    std::vector<Vec<2>> darcy(m.particles.size());
+    m.seepage->darcy_velocity(f.head, darcy);
+    std::vector<Vec<2>> moving(darcy.begin(), darcy.begin() + m.particles.owned);
+    const double w0 = CubicSpline<2>(3.015).value(0.0);
+    seepage_force<2>(m.particles, m.links, w0, 0.2, m.seepage->permeability(), f.head, moving,
+                     f.force);
+    for (Index i = 0; i < m.particles.owned; ++i)
+        EXPECT_LT(f.force[i].norm(), 1e-9 * expected) << i;
+}
 
 TEST(SeepageForce, FlowAlongAPermeableChannelGivesTheSameForceInsideAndBesideIt) {
     // A channel 100 times more permeable than the rock, along the flow (y in [8, 12] m low
@@ -112,8 +97,8 @@ TEST(SeepageForce, FlowAcrossAPermeabilityJumpMatchesTheLocalPressureGradient) {
             const Index i = at(ix, iy);
             if (std::abs(p.position[i].x() - 20.0) < 2 * 3.015)
                 continue;
-            const double grad_p = water_unit_weight *
-                                  (f.head[at(ix + 1, iy)] - f.head[at(ix - 1, iy)]) / 2.0;
+            const double grad_p =
+                water_unit_weight * (f.head[at(ix + 1, iy)] - f.head[at(ix - 1, iy)]) / 2.0;
             worst = std::max(worst, std::abs(f.force[i].x() / (-0.04 * grad_p) - 1.0));
         }
     EXPECT_LT(worst, 0.02);
