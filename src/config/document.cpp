@@ -9,11 +9,16 @@
 namespace ehm {
 namespace {
 
-// Finds the first non-ASCII byte outside strings and comments; returns its offset or npos.
+// Finds the first non-ASCII byte outside comments; returns its offset or npos. toml++ 3.3 reads
+// some UTF-8 sequences past their end (upstream issue 295): outside strings, and, as the fuzzer
+// found, inside strings after a line-ending backslash or a stray quote (fuzz/findings). Scenario
+// files are therefore ASCII except in comments.
 std::size_t first_stray_byte(const std::string &s) {
     enum class In { Code, Comment, Basic, Literal, MultiBasic, MultiLiteral } in = In::Code;
     for (std::size_t i = 0; i < s.size(); ++i) {
         const char c = s[i];
+        if (in != In::Comment && static_cast<unsigned char>(c) >= 0x80)
+            return i;
         const bool triple_dq = s.compare(i, 3, "\"\"\"") == 0;
         const bool triple_sq = s.compare(i, 3, "'''") == 0;
         switch (in) {
@@ -72,7 +77,7 @@ toml::table parse_document(const std::string &text, const std::string &source_na
                 ++col;
         }
         throw InputError({source_name, line, col},
-                         "non-ASCII character outside a string or comment");
+                         "non-ASCII character (scenario files are ASCII outside comments)");
     }
     try {
         return toml::parse(text, source_name);

@@ -89,7 +89,9 @@ std::optional<Quantity> parse_factor(std::string_view f, std::string *why) {
     if (end < f.size()) {
         const auto digits = f.substr(end);
         auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), power);
-        if (ec != std::errc{} || ptr != digits.data() + digits.size() || power == 0) {
+        // |power| <= 12 keeps every exponent sum far from int overflow (fuzz/findings).
+        if (ec != std::errc{} || ptr != digits.data() + digits.size() || power == 0 ||
+            power > 12 || power < -12) {
             if (why)
                 *why = fmt::format("bad power in unit '{}'", f);
             return std::nullopt;
