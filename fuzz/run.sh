@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the scenario fuzzer with clang and runs it for a bounded time.
+# Builds the scenario fuzzer with clang, replays the saved findings (each must now be refused
+# cleanly) and fuzzes for a bounded time.
 #     bash fuzz/run.sh [SECONDS]        (default 120)
 # The seeds (fuzz/corpus) are read, never written; the inputs the fuzzer adds are kept in
 # build/fuzz/corpus, so repeated runs carry on from where the last one stopped. Exits non-zero
@@ -21,13 +22,25 @@ if [[ ! -f $build/build.ninja ]]; then
 fi
 cmake --build "$build" --target ehm_fuzz_scenario -j 2
 
+fuzzer=$build/fuzz/ehm_fuzz_scenario
 mkdir -p "$build/corpus" "$build/artifacts"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+
+shopt -s nullglob
+findings=(fuzz/findings/*.toml)
+if ((${#findings[@]} > 0)) &&
+    ! "$fuzzer" -artifact_prefix="$build/artifacts/" "${findings[@]}" >"$build/replay.log" 2>&1; then
+    tail -n 40 "$build/replay.log" >&2
+    echo "fuzz: a saved finding under fuzz/findings/ still fails (above)" >&2
+    exit 1
+fi
+echo "fuzz: ${#findings[@]} saved findings replayed cleanly"
+
 # -max_len: twice the largest example; -timeout: a scenario is read in microseconds, so 10 s
 # per input is a hang; -rss_limit_mb: well under the memory of a small CI machine.
 rc=0
-"$build/fuzz/ehm_fuzz_scenario" "$build/corpus" fuzz/corpus \
+"$fuzzer" "$build/corpus" fuzz/corpus \
     -dict=fuzz/scenario.dict -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
     -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$build/artifacts/" || rc=$?
 if ((rc != 0)); then
