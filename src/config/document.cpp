@@ -9,22 +9,27 @@
 namespace ehm {
 namespace {
 
-// Finds the first non-ASCII byte outside comments; returns its offset or npos. toml++ 3.3 reads
-// some UTF-8 sequences past their end (upstream issue 295): outside strings, and, as the fuzzer
-// found, inside strings after a line-ending backslash or a stray quote (fuzz/findings). Scenario
-// files are therefore ASCII except in comments.
-std::size_t first_stray_byte(const std::string &s) {
+// Finds the first non-ASCII byte outside comments; returns its offset or npos, and replaces every
+// non-ASCII byte inside a comment by '?'. toml++ 3.3 reads some UTF-8 sequences past their end
+// (upstream issue 295): outside strings, and, as the fuzzer found, inside strings after a
+// line-ending backslash or a stray quote; and its whitespace table reaches an "unreachable"
+// branch for some code points (U+2D6E..U+3168, U+FB36..U+FEFE) when a number or date scan runs
+// into a comment glued to it (fuzz/findings). Scenario files are therefore ASCII except in
+// comments, and toml++ sees comments only as ASCII.
+std::size_t first_stray_byte(std::string &s) {
     enum class In { Code, Comment, Basic, Literal, MultiBasic, MultiLiteral } in = In::Code;
     for (std::size_t i = 0; i < s.size(); ++i) {
         const char c = s[i];
-        if (in != In::Comment && static_cast<unsigned char>(c) >= 0x80)
-            return i;
+        if (static_cast<unsigned char>(c) >= 0x80) {
+            if (in != In::Comment)
+                return i;
+            s[i] = '?';
+            continue;
+        }
         const bool triple_dq = s.compare(i, 3, "\"\"\"") == 0;
         const bool triple_sq = s.compare(i, 3, "'''") == 0;
         switch (in) {
         case In::Code:
-            if (static_cast<unsigned char>(c) >= 0x80)
-                return i;
             if (c == '#')
                 in = In::Comment;
             else if (triple_dq)
@@ -67,7 +72,8 @@ std::size_t first_stray_byte(const std::string &s) {
 
 } // namespace
 
-toml::table parse_document(const std::string &text, const std::string &source_name) {
+toml::table parse_document(const std::string &original, const std::string &source_name) {
+    std::string text = original;
     if (const auto at = first_stray_byte(text); at != std::string::npos) {
         int line = 1, col = 1;
         for (std::size_t i = 0; i < at; ++i) {

@@ -70,3 +70,18 @@ TEST(Scenario, DocsScenarioMdIsGeneratedFromTheSchema) {
     EXPECT_EQ(text.str(), schema_markdown())
         << "docs/scenario.md is stale: run `ehmsph schema > docs/scenario.md`";
 }
+
+TEST(Scenario, NonAsciiIsAcceptedInCommentsOnly) {
+    // Comments may hold any UTF-8, also glued to a value (a toml++ 3.3 scan of a date or number
+    // runs into such a comment; fuzz/findings/f3-*).
+    const auto base = box_scenario(4, 4);
+    EXPECT_NO_THROW(parse_document(base + "# \xcf\x83 = 4 MPa, 30\xc2\xb0\n", "t.toml"));
+    EXPECT_NO_THROW(parse_document("b = 1#\xef\xb8\xbf\xe2\xb8\x80\n", "t.toml"));
+    EXPECT_THROW(parse_document("a = 2000-01-01 1#\xef\xb8\xbf\n", "t.toml"), InputError);
+    try {
+        parse_document(base + "name2 = \"\xcf\x83\"\n", "t.toml");
+        FAIL() << "non-ASCII inside a string was accepted";
+    } catch (const InputError &e) {
+        EXPECT_NE(e.formatted().find("non-ASCII"), std::string::npos) << e.formatted();
+    }
+}
