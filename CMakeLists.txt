@@ -48,11 +48,13 @@ add_library(ehm
     src/fracture/link_fracture.cpp
     src/sim/crack_analysis.cpp
     src/coupling/seepage_force.cpp
+    src/coupling/pore_pressure_force.cpp
     src/sim/model_setup.cpp
     src/sim/seepage_run.cpp
     src/sim/output_writer.cpp
     src/sim/frame_helpers.cpp
     src/sim/solid_setup.cpp
+    src/sim/hydro_coupling.cpp
     src/sim/solid_driver.cpp
     src/sim/progress.cpp
     src/sim/run_control.cpp

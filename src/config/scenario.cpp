@@ -132,6 +132,7 @@ void read_hydraulics(Scenario &sc, const toml::table &doc) {
     h.initial_pressure = get_or(hy, "initial_pressure", 0.0);
     h.aperture = get_or(hy, "aperture", 2.5e-5);
     h.viscosity = get_or(hy, "viscosity", 1e-3);
+    h.biot = get_or(hy, "biot_coefficient", 1.0);
 
     const auto *storage = hy.get("specific_storage");
     if (storage && !(storage->is_string() && storage->as_string()->get() == "auto")) {
@@ -412,6 +413,31 @@ void read_seepage_and_time(Scenario &sc, const toml::table &doc) {
                          "missing key 'time.end_time' or 'time.steps'");
 }
 
+void read_coupling(Scenario &sc, const toml::table &doc) {
+    const auto *ct = doc.get("coupling");
+    if (ct && !sc.coupled())
+        throw InputError(place_of(*ct), "table 'coupling': needs both [hydraulics] and [material]");
+    if (!sc.coupled())
+        return;
+    const auto &c = sub(doc, "coupling");
+    if (const auto *o = c.get("osmotic_force"))
+        sc.coupling.osmotic_force = o->as_boolean()->get();
+    if (const auto *dt = c.get("seepage_dt")) {
+        if (sc.seepage.dt)
+            throw InputError(place_of(*dt), "key 'coupling.seepage_dt': seepage.dt is given too; "
+                                            "a coupled run takes its seepage step from here");
+        sc.seepage.dt = si(*dt);
+        sc.seepage.dt_place = place_of(*dt);
+    }
+    if (sc.seepage.integration != Integration::Explicit)
+        throw InputError(place_of(*sub(doc, "seepage").get("integration")),
+                         "key 'seepage.integration': a coupled run integrates the seepage "
+                         "explicitly (its permeability changes as links break)");
+    if (sc.seepage.dt_growth != 1.0)
+        throw InputError(place_of(*sub(doc, "seepage").get("dt_growth")),
+                         "key 'seepage.dt_growth': not used by a coupled run");
+}
+
 void read_output(Scenario &sc, const toml::table &doc) {
     const auto &out = sub(doc, "output");
     if (const auto *c = out.get("checkpoint")) {
@@ -441,7 +467,11 @@ void read_output(Scenario &sc, const toml::table &doc) {
         else
             sc.output.every_time = si(*e);
     }
-    if (sc.has_hydraulics)
+    if (sc.coupled())
+        sc.output.fields = {"displacement",         "stress",   "effective_stress",
+                            "max_principal_stress", "pressure", "darcy_velocity",
+                            "osmotic_force",        "damage"};
+    else if (sc.has_hydraulics)
         sc.output.fields = {"pressure", "darcy_velocity", "damage"};
     else
         sc.output.fields = {"displacement", "stress", "max_principal_stress", "von_mises"};
@@ -450,14 +480,20 @@ void read_output(Scenario &sc, const toml::table &doc) {
         for (auto &e : *f->as_array())
             sc.output.fields.push_back(e.as_string()->get());
     }
-    static constexpr std::array seepage_fields{"pressure", "head", "darcy_velocity", "damage",
-                                               "permeability"};
+    static constexpr std::array seepage_fields{"pressure", "head",         "darcy_velocity",
+                                               "damage",   "permeability", "osmotic_force"};
     if (const auto *f = out.get("fields"))
         for (auto &e : *f->as_array()) {
             const auto &name = e.as_string()->get();
             const bool is_seepage = std::find(seepage_fields.begin(), seepage_fields.end(), name) !=
                                     seepage_fields.end();
-            if (is_seepage != sc.has_hydraulics && name != "damage")
+            if (name == "effective_stress" && !sc.coupled())
+                throw InputError(place_of(e), "key 'output.fields': 'effective_stress' is a field "
+                                              "of a coupled run ([hydraulics] and [material])");
+            if (sc.coupled() && name == "head")
+                throw InputError(place_of(e), "key 'output.fields': a coupled run writes "
+                                              "'pressure', not 'head'");
+            if (!sc.coupled() && is_seepage != sc.has_hydraulics && name != "damage")
                 throw InputError(place_of(e), fmt::format("key 'output.fields': '{}' is a {} field "
                                                           "and this scenario has no [{}] table",
                                                           name, is_seepage ? "seepage" : "solid",
@@ -558,16 +594,12 @@ Scenario read_scenario(const toml::table &doc, const std::string &source) {
     read_domain(sc, doc);
     read_hydraulics(sc, doc);
     read_solid(sc, doc);
-    if (sc.has_hydraulics == sc.has_material)
-        throw InputError(
-            place_of(sc.has_material ? *doc.get("material") : static_cast<const toml::node &>(doc)),
-            sc.has_material
-                ? "a scenario with both [hydraulics] and [material] needs the hydro-mechanical "
-                  "coupling, which is not implemented yet"
-                : "the scenario needs a [hydraulics] table (seepage) or a [material] table "
-                  "(solid)");
+    if (!sc.has_hydraulics && !sc.has_material)
+        throw InputError(place_of(doc), "the scenario needs a [hydraulics] table (seepage), a "
+                                        "[material] table (solid), or both (coupled)");
     read_flaws(sc, doc);
     read_seepage_and_time(sc, doc);
+    read_coupling(sc, doc);
     read_output(sc, doc);
 
     sc.resolved = resolved_document(doc);

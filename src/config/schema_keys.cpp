@@ -22,9 +22,8 @@ constexpr KeySpec keys[] = {
      false, R::Positive},
 
     {"hydraulics", K::Table, "", "",
-     "Pore water and its flow through the links (paper section 2). A scenario has [hydraulics] "
-     "(seepage) or [material] (solid mechanics); both together need the coupling, not implemented "
-     "yet."},
+     "Pore water and its flow through the links (paper section 2). With [material] too, the run "
+     "is hydro-mechanically coupled (paper section 3.3)."},
     {"hydraulics.permeability", K::QuantityAuto, "m/s", "",
      "Intact (storage-domain) permeability kappa_s; \"auto\" = Eq 5 from flaw_density and "
      "aperture.",
@@ -49,6 +48,9 @@ constexpr KeySpec keys[] = {
      R::Positive},
     {"hydraulics.damage_thresholds", K::NumberList, "", "[0.0, 0.5]",
      "c1, c2 of Eq 6: psi_d = (D - c1)/(c2 - c1), clamped to [0, 1].", false},
+    {"hydraulics.biot_coefficient", K::Number, "", "1.0",
+     "alpha of Eq 13: the share of the pore pressure in the total stress (coupled runs).", false,
+     R::Fraction},
     {"hydraulics.boundaries", K::TableArray, "", "",
      "Fixed-pressure boundaries; edges not listed are no-flow walls (mirror ghosts)."},
     {"hydraulics.boundaries[].where", K::Table, "", "",
@@ -165,6 +167,14 @@ constexpr KeySpec keys[] = {
      "slot is empty.",
      false},
 
+    {"coupling", K::Table, "", "",
+     "The hydro-mechanical coupling (a scenario with [hydraulics] and [material])."},
+    {"coupling.osmotic_force", K::Boolean, "", "true",
+     "Apply the seepage (osmotic) force of Eq 16 to the skeleton, besides the pore pressure's "
+     "-alpha grad p (docs/model.md)."},
+    {"coupling.seepage_dt", K::Quantity, "s", "",
+     "Seepage step (explicit; default 0.9 x the stable step, shortened as cracks raise the "
+     "permeability). Longer or shorter than mechanics.dt: the seepage subcycles."},
     {"seepage", K::Table, "", "", "The seepage solver."},
     {"seepage.scheme", K::String, "", "\"paper\"",
      "paper = two-pass Eq 4/9 (gradient of Darcy velocity); brookshaw = single-pass Laplacian.",
@@ -196,10 +206,12 @@ constexpr KeySpec keys[] = {
      "Output every N steps (integer) or every interval of time (quantity)."},
     {"output.fields", K::StringList, "", "",
      "Fields in the VTU files and images. Default: pressure, darcy_velocity, damage (seepage); "
-     "displacement, stress, max_principal_stress, von_mises (solid).",
+     "displacement, stress, max_principal_stress, von_mises (solid); displacement, stress, "
+     "effective_stress, max_principal_stress, pressure, darcy_velocity, osmotic_force, damage "
+     "(coupled). stress is the total stress of Eq 13, effective_stress the skeleton's.",
      false, R::Any,
-     "pressure|head|darcy_velocity|damage|permeability|displacement|velocity|stress|strain|max_"
-     "principal_stress|von_mises"},
+     "pressure|head|darcy_velocity|damage|permeability|osmotic_force|displacement|velocity|stress|"
+     "effective_stress|strain|max_principal_stress|von_mises"},
     {"output.images", K::Boolean, "", "true", "Write images/<field>_<step>.png colour maps."},
     {"output.lines", K::TableArray, "", "", "Sampling lines, written to lines/<name>.csv."},
     {"output.lines[].name", K::String, "", "", "File name of the line.", true},

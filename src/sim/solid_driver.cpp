@@ -5,6 +5,7 @@
 #include "ehm/mechanics/kinematics.hpp"
 #include "ehm/sim/crack_analysis.hpp"
 #include "ehm/sim/frame_helpers.hpp"
+#include "ehm/sim/hydro_coupling.hpp"
 #include "ehm/sim/line_sampler.hpp"
 #include "ehm/sim/output_writer.hpp"
 #include "ehm/sim/progress.hpp"
@@ -96,6 +97,12 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
     auto &s = *setup;
     auto &solid = *s.solid;
     const auto [dt, stable] = mechanical_step(sc, solid);
+    // Coupled: the seepage model of the same sample (refuses an unstable seepage step here,
+    // before anything is written).
+    std::unique_ptr<HydroCoupling<Dim>> coupling;
+    if (sc.coupled())
+        coupling = std::make_unique<HydroCoupling<Dim>>(sc, s);
+    const char *run_kind = coupling ? "coupled" : "solid";
     const long steps = sc.steps ? *sc.steps : step_for(dt, *sc.end_time);
     std::vector<long> output_steps;
     for (double t : sc.output.times)
@@ -109,7 +116,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
 
     // Output folder, only now that the input is known to be good; on --resume the checkpoint
     // is read (and the scenario compared with its) before anything is written.
-    const auto resume_from = open_output_folder(opt, sc, "solid");
+    const auto resume_from = open_output_folder(opt, sc, run_kind);
     namespace fs = std::filesystem;
     std::error_code ec;
     for (const char *sub : {"fields", "images", "probes"}) {
@@ -191,9 +198,15 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         const double time = step * dt;
         if (fracture)
             link_damage(s.particles, s.links, std::span<double>(s.damage), s.damage_length);
-        std::vector<Eigen::Matrix3d> sig(n);
-        for (Index i = 0; i < n; ++i)
-            sig[i] = full_stress<Dim>(solid.cauchy()[i], solid.deformation()[i], sc, law);
+        // The skeleton's stress is the effective stress; the total stress of Eq 13 subtracts
+        // alpha p (coupled runs).
+        std::vector<Eigen::Matrix3d> effective(n), sig(n);
+        for (Index i = 0; i < n; ++i) {
+            effective[i] = full_stress<Dim>(solid.cauchy()[i], solid.deformation()[i], sc, law);
+            sig[i] = effective[i];
+            if (coupling)
+                sig[i] -= coupling->biot() * coupling->pressure(i) * Eigen::Matrix3d::Identity();
+        }
         std::vector<io::PointArray> arrays;
         auto vector_array = [&](const std::string &name, auto &&value) {
             io::PointArray a{name, 3, std::vector<double>(3 * n, 0.0)};
@@ -240,6 +253,18 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                              [&](Index i) { return Vec<Dim>(solid.velocity()[i]); });
             if (f == "stress")
                 tensor_array("stress_Pa", [&](Index i) { return sig[i]; });
+            if (f == "effective_stress")
+                tensor_array("effective_stress_Pa", [&](Index i) { return effective[i]; });
+            if (coupling && f == "pressure")
+                scalar_array("pressure_Pa", [&](Index i) { return coupling->pressure(i); });
+            if (coupling && f == "darcy_velocity")
+                vector_array("darcy_velocity_m_per_s", [&](Index i) { return coupling->darcy(i); });
+            if (coupling && f == "osmotic_force")
+                vector_array("osmotic_force_N_per_m3",
+                             [&](Index i) { return coupling->seepage_force(i); });
+            if (coupling && f == "permeability")
+                scalar_array("permeability_m_per_s",
+                             [&](Index i) { return coupling->permeability(i); });
             if (f == "strain")
                 tensor_array("almansi_strain", [&](Index i) {
                     Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
@@ -281,6 +306,12 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                     draw("displacement", "displacement (mm)", 1e3, [&](Index i) {
                         return (solid.position()[i] - s.particles.position[i]).norm();
                     });
+                if (coupling && f == "pressure")
+                    draw("pressure", "pore pressure (MPa)", 1e-6,
+                         [&](Index i) { return coupling->pressure(i); });
+                if (coupling && f == "osmotic_force")
+                    draw("osmotic_force", "osmotic force, magnitude (MN/m3)", 1e-6,
+                         [&](Index i) { return coupling->seepage_force(i).norm(); });
             }
         }
         if (sc.output.images && fracture) {
@@ -350,7 +381,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         if (crack_log)
             crack_log->flush();
         io::CheckpointWriter w;
-        w.add_text("kind", "solid");
+        w.add_text("kind", run_kind);
         w.add_text("scenario", resolved_text(sc));
         w.add_value<long>("step", step);
         w.add_value<long>("history_every", history_every);
@@ -370,6 +401,8 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         for (std::size_t k = 0; k < probe_logs.size(); ++k)
             w.add_text("probe." + sc.output.probes[k].name, probe_logs[k].text());
         w.add_text("frames", frames.text());
+        if (coupling)
+            coupling->save(w);
         if (name.empty())
             checkpoints.write(w, step);
         else
@@ -398,6 +431,8 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         for (std::size_t k = 0; k < probe_logs.size(); ++k)
             probe_logs[k].restore(ck.text("probe." + sc.output.probes[k].name));
         frames.restore(ck.text("frames"));
+        if (coupling)
+            coupling->restore(ck);
         first_step = at + 1;
         if (!opt.quiet)
             fmt::print(stderr, "resuming at step {} (t = {:.6g} s)\n", at, at * dt);
@@ -486,6 +521,21 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         j["elastic_modulus_Pa"] = curve.modulus;
         j["external_work_J"] = external_work;
         j["output_frames"] = frames.size();
+        if (coupling) {
+            const auto &run = coupling->run();
+            j["pore_pressure_peak_Pa"] = coupling->pressure_peak();
+            j["osmotic_force_peak_N_per_m3"] = coupling->seepage_force_peak();
+            j["coupling"] = {{"biot_coefficient", coupling->biot()},
+                             {"osmotic_force_applied", sc.coupling.osmotic_force},
+                             {"seepage_particles", coupling->model().particles.owned},
+                             {"reservoir_particles", coupling->model().reservoirs},
+                             {"near_flaw_particles", coupling->near_flaw_particles()},
+                             {"seepage_steps", run.steps()},
+                             {"seepage_time_s", run.time()},
+                             {"seepage_dt_s", coupling->seepage_dt()},
+                             {"smallest_seepage_dt_s", coupling->smallest_seepage_dt()},
+                             {"stable_seepage_dt_s", run.stable_dt()}};
+        }
         if (fracture) {
             Index free_particles = 0;
             for (Index i = 0; i < n; ++i) {
@@ -518,17 +568,21 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         return j;
     };
     for (long step = first_step; step <= steps; ++step) {
-        const double before = solid.external_power();
+        // External work: the platens' and, in a coupled run, the pore water's.
+        const double before = solid.external_power() + solid.load_power();
         if (sc.platens.ramp > 0.0) { // the velocity at the middle of the step
             const double t = (step - 0.5) * dt;
             solid.set_prescribed_scale(
                 t >= sc.platens.ramp ? 1.0 : 0.5 * (1.0 - std::cos(M_PI * t / sc.platens.ramp)));
         }
+        if (coupling) // Fig 13: the seepage first, then the skeleton under the new pressures
+            coupling->advance_to(step * dt);
         solid.step(dt);
-        external_work += 0.5 * dt * (before + solid.external_power());
+        external_work += 0.5 * dt * (before + solid.external_power() + solid.load_power());
         if (fracture) {
             const auto t0 = std::chrono::steady_clock::now();
-            // Eq 26 with the effective stress (no pore pressure yet: the Cauchy stress).
+            // Eq 26 with the effective stress: the skeleton's stress (the pore pressure acts
+            // as a load, hydro_coupling.hpp).
             const auto events = fracture->break_links(solid.cauchy());
             if (!events.empty()) {
                 std::vector<Index> touched;
@@ -553,6 +607,8 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                 std::sort(touched.begin(), touched.end());
                 touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
                 solid.links_changed(touched);
+                if (coupling)
+                    coupling->links_broke();
                 const auto [strain, stress] = nominal();
                 cracks.record({step, step * dt, stress, strain}, events, midpoints);
             }
@@ -625,7 +681,11 @@ template <int Dim> std::string check_solid(const Scenario &sc) {
     const auto [dt, stable] = mechanical_step(sc, *setup->solid);
     const auto &law = setup->solid->parameters().law;
     const double cp = std::sqrt(law.p_wave_modulus() / sc.material.density);
-    std::string out = fmt::format("scenario '{}' ({}D, solid) is valid\n", sc.name, Dim);
+    std::unique_ptr<HydroCoupling<Dim>> coupling; // refuses an unstable seepage step
+    if (sc.coupled())
+        coupling = std::make_unique<HydroCoupling<Dim>>(sc, *setup);
+    std::string out = fmt::format("scenario '{}' ({}D, {}) is valid\n", sc.name, Dim,
+                                  coupling ? "coupled" : "solid");
     for (const auto &w : setup->warnings)
         out += fmt::format("  warning: {}\n", w);
     out += fmt::format("  particles          {} rock, {} platen\n", setup->rock_particles,
@@ -656,6 +716,18 @@ template <int Dim> std::string check_solid(const Scenario &sc) {
                 "strength 2 c cos(phi) / (1 - sin(phi)) = {:.4g} MPa\n",
                 *m.cohesion * 1e-6, m.friction_angle * 180.0 / M_PI,
                 fr->criteria().compressive_strength(*m.cohesion) * 1e-6);
+    }
+    if (coupling) {
+        const auto &m = coupling->model();
+        out += fmt::format("  seepage            {} particles, {} of them flaw water\n",
+                           m.particles.owned, m.reservoirs);
+        if (std::isfinite(coupling->seepage_dt()))
+            out += fmt::format("  seepage step       {:.4g} s (stable {:.4g} s at the initial "
+                               "permeability; shortened as cracks raise it)\n",
+                               coupling->seepage_dt(), coupling->run().stable_dt());
+        else
+            out += "  seepage step       none: no permeability anywhere (the flaw water only "
+                   "pushes)\n";
     }
     const std::size_t bytes =
         setup->particles.owned * (8 * sizeof(Mat<Dim>) + 4 * sizeof(Vec<Dim>)) +

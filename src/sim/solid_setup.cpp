@@ -66,6 +66,9 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
     s.lattice = make_lattice(extended, sc.spacing);
     for (std::size_t k = 0; k < sc.flaws.size(); ++k) {
         s.slots.push_back(make_slot<Dim>(sc.flaws[k], s.sample));
+        // The skeleton has no particles in a flaw: its water lives in the seepage model
+        // (hydro_coupling.hpp) and pushes on the faces from there.
+        s.slots.back().has_water = false;
         // A flaw that reaches beyond the loading faces would cut into the platens.
         const auto &slot = s.slots.back();
         double reach = 0.0; // extent of the slot along the loading axis from its centre

@@ -1,5 +1,6 @@
 // Coupling pieces against independent expectations: the seepage force of steady flow through a
 // block is -n^2 grad p (guide, Eq 16 with Darcy's law), and Eq 20's sign.
+#include "ehm/coupling/pore_pressure_force.hpp"
 #include "ehm/coupling/seepage_force.hpp"
 #include "ehm/links/kernel.hpp"
 #include "ehm/seepage/implicit_solver.hpp"
@@ -112,4 +113,88 @@ TEST(SeepageForce, StressPermeabilityFallsUnderCompressiveEffectiveMeanStress) {
     EXPECT_NEAR(stress_permeability(k0, 1.0, 100e6, -10e6, 1.0, 2e6), k0 * std::exp(-0.08),
                 1e-15 * k0);
     EXPECT_GT(stress_permeability(k0, 1.0, 100e6, +5e6, 1.0, 0.0), k0); // tension opens
+}
+
+namespace {
+// A 30 x 20 m block (no-flow walls: mirror ghosts everywhere) whose particles left of x = 10 m
+// are taken as flaw water; the pore pressure force for a given pressure field.
+struct PressureBlock {
+    std::unique_ptr<Model<2>> m;
+    std::vector<std::uint8_t> water;
+    PressureBlock() {
+        m = build_model<2>(ehm::testing::scenario_from(ehm::testing::box_scenario(30, 20)));
+        const auto &p = m->particles;
+        water.resize(p.size());
+        for (Index i = 0; i < p.size(); ++i) {
+            const Index source = i < p.owned ? i : p.ghost[i - p.owned].source;
+            water[i] = p.position[source].x() < 10.0;
+        }
+    }
+    std::vector<Vec<2>> force(double biot, const std::function<double(const Vec<2> &, bool)> &pr,
+                              bool with_water = true) const {
+        const auto &p = m->particles;
+        std::vector<double> pressure(p.size());
+        std::vector<std::uint8_t> mask(p.size(), 0);
+        for (Index i = 0; i < p.size(); ++i) {
+            const Index source = i < p.owned ? i : p.ghost[i - p.owned].source;
+            mask[i] = with_water && water[i];
+            pressure[i] = pr(p.position[source], water[i]);
+        }
+        std::vector<Vec<2>> f(p.owned);
+        pore_pressure_force<2>(p, m->links, biot, pressure, mask, f);
+        return f;
+    }
+    // Sum of V_i f_i over the rock particles of the rows at least a horizon from the walls,
+    // per unit height, and the rows' extent.
+    [[nodiscard]] Vec<2> face_push(const std::vector<Vec<2>> &f) const {
+        const auto &p = m->particles;
+        Vec<2> sum = Vec<2>::Zero();
+        for (Index i = 0; i < p.owned; ++i) {
+            const double y = p.position[i].y();
+            if (!water[i] && y > 4.0 && y < 16.0)
+                sum += p.volume[i] * f[i];
+        }
+        return sum / 12.0;
+    }
+};
+} // namespace
+
+TEST(PorePressureForce, IsMinusAlphaTimesTheGradientOfALinearPressure) {
+    const PressureBlock b;
+    const auto f = b.force(
+        0.8, [](const Vec<2> &x, bool) { return 1e5 * x.x() - 3e4 * x.y(); }, false);
+    const auto &p = b.m->particles;
+    int checked = 0;
+    for (Index i = 0; i < p.owned; ++i) {
+        const auto &x = p.position[i];
+        if (x.x() < 4 || x.x() > 26 || x.y() < 4 || x.y() > 16)
+            continue; // interior: no ghost in the neighbourhood
+        EXPECT_NEAR(f[i].x(), -0.8 * 1e5, 1e-9 * 1e5) << i;
+        EXPECT_NEAR(f[i].y(), 0.8 * 3e4, 1e-9 * 1e5) << i;
+        ++checked;
+    }
+    EXPECT_GT(checked, 200);
+}
+
+TEST(PorePressureForce, FlawWaterPushesItsFaceWithItsFullPressure) {
+    const PressureBlock b;
+    // Impermeable rock (p = 0) beside water at 1 MPa: the face's rock particles together get
+    // 1 MPa per unit height, normal to the face, on the first two rows only.
+    const double pw = 1e6;
+    const auto f = b.force(1.0, [&](const Vec<2> &, bool water) { return water ? pw : 0.0; });
+    const auto push = b.face_push(f);
+    EXPECT_NEAR(push.x(), pw, 1e-9 * pw);
+    EXPECT_NEAR(push.y(), 0.0, 1e-9 * pw);
+    const auto &p = b.m->particles;
+    for (Index i = 0; i < p.owned; ++i)
+        if (!b.water[i] && p.position[i].x() > 12.0)
+            EXPECT_LT(f[i].norm(), 1e-4 * pw) << "beyond the first two rows (the third: 2e-5)";
+    // Water and rock at the same pressure, alpha = 1: nothing moves the face or the rock.
+    const auto same = b.force(1.0, [&](const Vec<2> &, bool) { return pw; });
+    for (Index i = 0; i < p.owned; ++i)
+        if (!b.water[i])
+            EXPECT_LT(same[i].norm(), 1e-9 * pw) << i;
+    // alpha = 0.6: the face keeps (1 - alpha) p, the effective-stress face condition.
+    const auto partial = b.force(0.6, [&](const Vec<2> &, bool) { return pw; });
+    EXPECT_NEAR(b.face_push(partial).x(), 0.4 * pw, 1e-9 * pw);
 }

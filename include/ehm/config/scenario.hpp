@@ -73,6 +73,7 @@ struct Scenario {
         double initial_pressure = 0.0;
         double aperture = 0.0, viscosity = 0.0;
         double c1 = 0.0, c2 = 0.5;
+        double biot = 1.0; // alpha of Eq 13 (coupled runs)
         std::vector<PressureBoundary> boundaries;
     } hydraulics;
 
@@ -80,6 +81,12 @@ struct Scenario {
 
     bool has_hydraulics = false; // [hydraulics]: the seepage model runs
     bool has_material = false;   // [material]: the solid model runs
+    // Both: the hydro-mechanical coupling (sim/hydro_coupling.hpp).
+    [[nodiscard]] bool coupled() const { return has_hydraulics && has_material; }
+
+    struct Coupling {
+        bool osmotic_force = true; // Eq 16 on the skeleton
+    } coupling;
 
     struct Material {
         double density = 0.0, young = 0.0, poisson = 0.0;

@@ -41,6 +41,12 @@ public:
 
     // A body force per unit volume on every particle that is not fully held.
     void set_body_force(const Vec<Dim> &b) { body_ = b; }
+    // A force per unit volume per particle (the pore water's push, hydro_coupling.hpp), added
+    // like the body force until the next call; empty clears it.
+    void set_particle_load(std::span<const Vec<Dim>> load) {
+        load_.assign(load.begin(), load.end());
+    }
+    [[nodiscard]] std::span<const Vec<Dim>> particle_load() const { return load_; }
 
     // After links of these particles broke (their f_ij changed): recomputes their corrected
     // gradients, the reverse gradients their partners read, and their hourglass weights.
@@ -64,6 +70,7 @@ public:
     [[nodiscard]] std::span<const Mat<Dim>> deformation() const { return f_; }
     [[nodiscard]] std::span<const Mat<Dim>> cauchy() const { return sigma_; }
     [[nodiscard]] std::span<const Vec<Dim>> gradients() const { return grad_; }
+    [[nodiscard]] std::span<const Vec<Dim>> reverse_gradients() const { return reverse_grad_; }
     [[nodiscard]] const SolidParameters &parameters() const { return params_; }
 
     // sum_i 1/2 rho0 V_i |v_i|^2
@@ -72,6 +79,8 @@ public:
     [[nodiscard]] double strain_energy() const;
     // Power of the prescribed motion: - sum over held components of V_i f_i,d v_i,d.
     [[nodiscard]] double external_power() const;
+    // Power of the particle load: sum over free components of V_i load_i,d v_i,d.
+    [[nodiscard]] double load_power() const;
 
 private:
     void apply_prescribed();
@@ -84,6 +93,7 @@ private:
     std::vector<Vec<Dim>> x_, v_, force_;
     std::vector<Mat<Dim>> f_, sigma_, piola_, cofactor_; // cofactor = J F^-T
     Vec<Dim> body_ = Vec<Dim>::Zero();
+    std::vector<Vec<Dim>> load_; // empty or one per owned particle
     std::vector<std::uint8_t> held_;
     std::vector<Vec<Dim>> held_value_;
     double held_scale_ = 1.0;

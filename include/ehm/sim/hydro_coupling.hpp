@@ -1,0 +1,83 @@
+#pragma once
+// The two-way hydro-mechanical coupling (paper section 3.3, Fig 13): the seepage model of the
+// sample and the TLSPH skeleton on the same lattice, matched particle by particle.
+//
+// The seepage model is built as for a seepage run (model_setup.hpp): water-filled flaws keep
+// their particles as fixed-pressure reservoirs, mirror ghosts at the walls carry the
+// hydraulic edge conditions. The skeleton (solid_setup.hpp) has the platen layers and no
+// particles in any flaw. A rock particle of one is the particle of the other in the same
+// lattice cell. Each mechanical step (order of docs/model.md, "Coupled step"):
+//   1. seepage: with the permeability of the current damage (Eqs 6-7, the larger of the
+//      flaw-cut damage of the seepage links and the skeleton's broken-link damage), the
+//      seepage takes its own steps while they fit before the mechanical time: several per
+//      mechanical step, or one every few of them (subcycling either way);
+//   2. the pore water's push on the skeleton for the new heads: -alpha div(p I) and the flaw
+//      water's pressure on the flaw faces (pore_pressure_force.hpp, Eq 13 in effective-stress
+//      form) plus, when asked, the seepage force of Eq 16 (seepage_force.hpp), set as the
+//      skeleton's particle load; the skeleton then steps, and its stress is the effective
+//      stress of Eq 26.
+#include "ehm/io/checkpoint.hpp"
+#include "ehm/sim/model_setup.hpp"
+#include "ehm/sim/seepage_run.hpp"
+#include "ehm/sim/solid_setup.hpp"
+
+#include <memory>
+
+namespace ehm {
+
+template <int Dim> class HydroCoupling {
+public:
+    // Refuses (InputError) a seepage step above the stable limit of the initial permeability.
+    HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid);
+
+    // Step 1: seepage steps up to `time`.
+    void advance_to(double time);
+    // Step 2: the pore water's force on the skeleton, from the current heads.
+    void push_skeleton();
+    // The skeleton's links changed (fracture): the damage and permeability follow at the
+    // next seepage step.
+    void links_broke() { damage_stale_ = true; }
+
+    // Per skeleton particle (platens: 0).
+    [[nodiscard]] double pressure(Index solid_index) const;
+    [[nodiscard]] Vec<Dim> darcy(Index solid_index);
+    [[nodiscard]] Vec<Dim> seepage_force(Index solid_index) const;
+    [[nodiscard]] double permeability(Index solid_index) const;
+    [[nodiscard]] double biot() const { return biot_; }
+
+    [[nodiscard]] double pressure_peak() const { return pressure_peak_; }
+    [[nodiscard]] double seepage_force_peak() const { return force_peak_; }
+    [[nodiscard]] Index near_flaw_particles() const { return Index(near_water_.size()); }
+    [[nodiscard]] const SeepageRun<Dim> &run() const { return *run_; }
+    [[nodiscard]] const Model<Dim> &model() const { return *model_; }
+    [[nodiscard]] double seepage_dt() const { return dt_; }
+    [[nodiscard]] double smallest_seepage_dt() const { return dt_smallest_; }
+
+    void save(io::CheckpointWriter &w) const;
+    void restore(const io::CheckpointReader &r);
+
+private:
+    void refresh_permeability();
+
+    const Scenario &sc_;
+    SolidSetup<Dim> &solid_;
+    std::unique_ptr<Model<Dim>> model_;
+    std::unique_ptr<SeepageRun<Dim>> run_;
+    std::vector<Index> solid_of_;         // per seepage owned particle; -1 for flaw water
+    std::vector<Index> seepage_of_;       // per skeleton particle; -1 for platens
+    std::vector<std::uint8_t> water_;     // per seepage particle (ghosts too): flaw water
+    std::vector<double> flaw_damage_;     // seepage damage of the flaw cuts alone
+    std::vector<double> damage_;          // seepage owned: the damage the permeability uses
+    std::vector<Vec<Dim>> seepage_force_; // per seepage owned particle (Eq 16), N/m^3
+    std::vector<Vec<Dim>> load_;          // per skeleton particle, N/m^3
+    std::vector<Index> near_water_;       // rock particles within 2 spacings of flaw water
+    double biot_ = 1.0;
+    double dt_ = 0.0;                 // seepage step in use
+    double dt_requested_ = 0.0;       // coupling.seepage_dt, or 0.9 x the stable step
+    double stable_times_kappa_ = 0.0; // stable step x largest permeability (explicit)
+    double dt_smallest_ = 0.0;
+    bool damage_stale_ = false;
+    double pressure_peak_ = 0.0, force_peak_ = 0.0;
+};
+
+} // namespace ehm

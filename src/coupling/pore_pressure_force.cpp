@@ -1,0 +1,32 @@
+#include "ehm/coupling/pore_pressure_force.hpp"
+
+namespace ehm {
+
+template <int Dim>
+void pore_pressure_force(const Particles<Dim> &p, const LinkList<Dim> &links, double biot,
+                         std::span<const double> pressure, std::span<const std::uint8_t> water,
+                         std::span<Vec<Dim>> force) {
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < p.owned; ++i) {
+        Vec<Dim> f = Vec<Dim>::Zero();
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const Index j = links.partner[k];
+            const LinkIndex back = links.reverse[k];
+            const Vec<Dim> g_ji = back >= 0 ? links.grad[back] : Vec<Dim>(-links.grad[k]);
+            if (water[j])
+                f += p.volume[j] * pressure[j] * (links.grad[k] - g_ji); // the water's traction
+            else
+                f += p.volume[j] * biot * (pressure[i] * links.grad[k] - pressure[j] * g_ji);
+        }
+        force[i] = -f; // Eq 13: -div(alpha p I), and -p_w n on flaw faces
+    }
+}
+
+template void pore_pressure_force(const Particles<2> &, const LinkList<2> &, double,
+                                  std::span<const double>, std::span<const std::uint8_t>,
+                                  std::span<Vec<2>>);
+template void pore_pressure_force(const Particles<3> &, const LinkList<3> &, double,
+                                  std::span<const double>, std::span<const std::uint8_t>,
+                                  std::span<Vec<3>>);
+
+} // namespace ehm

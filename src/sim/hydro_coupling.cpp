@@ -1,0 +1,200 @@
+#include "ehm/sim/hydro_coupling.hpp"
+
+#include "ehm/coupling/pore_pressure_force.hpp"
+#include "ehm/coupling/seepage_force.hpp"
+#include "ehm/links/kernel.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+
+namespace ehm {
+
+template <int Dim>
+HydroCoupling<Dim>::HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid)
+    : sc_(sc), solid_(solid), model_(build_model<Dim>(sc)), biot_(sc.hydraulics.biot) {
+    run_ = std::make_unique<SeepageRun<Dim>>(sc, *model_);
+    const auto &sp = model_->particles;
+    const auto &kp = solid.particles;
+    // Skeleton cells are the seepage cells shifted by the platen layers along the loading axis.
+    const auto &count = solid.lattice.count;
+    auto cell_index = [&](const std::array<int, Dim> &c) {
+        std::size_t k = 0;
+        for (int d = Dim - 1; d >= 0; --d)
+            k = k * static_cast<std::size_t>(count[d]) + static_cast<std::size_t>(c[d]);
+        return k;
+    };
+    std::size_t cells = 1;
+    for (int d = 0; d < Dim; ++d)
+        cells *= static_cast<std::size_t>(count[d]);
+    std::vector<Index> at_cell(cells, -1);
+    for (Index i = 0; i < kp.owned; ++i)
+        at_cell[cell_index(kp.cell[i])] = i;
+    solid_of_.assign(sp.owned, -1);
+    seepage_of_.assign(kp.owned, -1);
+    for (Index i = 0; i < sp.owned; ++i) {
+        auto c = sp.cell[i];
+        c[SolidSetup<Dim>::up()] += solid.platen_layers;
+        const Index j = at_cell[cell_index(c)];
+        if (j < 0)
+            continue; // water in a flaw
+        solid_of_[i] = j;
+        seepage_of_[j] = i;
+    }
+    for (Index j = 0; j < kp.owned; ++j)
+        if (solid.kind[j] == SolidKind::Rock && seepage_of_[j] < 0)
+            throw RunError(fmt::format("coupling: skeleton particle {} has no seepage particle "
+                                       "(the two lattices disagree)",
+                                       j));
+
+    water_.assign(sp.size(), 0);
+    for (Index i = 0; i < sp.size(); ++i) {
+        const Index source = i < sp.owned ? i : sp.ghost[i - sp.owned].source;
+        water_[i] = solid_of_[source] < 0;
+    }
+    flaw_damage_ = model_->damage;
+    damage_ = flaw_damage_;
+    seepage_force_.assign(sp.owned, Vec<Dim>::Zero());
+    load_.assign(kp.owned, Vec<Dim>::Zero());
+    const double near = 2.0 * sc.spacing * (1.0 + 1e-9);
+    const auto &links = model_->links;
+    for (Index i = 0; i < sp.owned; ++i) {
+        if (solid_of_[i] < 0)
+            continue;
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const Index j = links.partner[k];
+            if (j < sp.owned && solid_of_[j] < 0 && links.r0[k].norm() <= near) {
+                near_water_.push_back(i);
+                break;
+            }
+        }
+    }
+
+    // Explicit seepage: the stable step scales as 1 / (largest permeability); kept as their
+    // product so the step follows the permeability as cracks open (refresh_permeability).
+    const auto &kappa = model_->seepage->permeability();
+    const double kappa_max = *std::max_element(kappa.begin(), kappa.begin() + sp.owned);
+    stable_times_kappa_ = run_->stable_dt() * kappa_max;
+    dt_requested_ = run_->planned_dt();
+    dt_ = dt_requested_;
+    dt_smallest_ = dt_;
+    push_skeleton();
+}
+
+template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
+    const Index n = model_->particles.owned;
+    if (damage_stale_) {
+        link_damage(solid_.particles, solid_.links, std::span<double>(solid_.damage),
+                    solid_.damage_length);
+        for (Index i = 0; i < n; ++i)
+            damage_[i] = solid_of_[i] < 0 ? flaw_damage_[i]
+                                          : std::max(flaw_damage_[i], solid_.damage[solid_of_[i]]);
+        damage_stale_ = false;
+    }
+    const PermeabilityLaw law{sc_.hydraulics.permeability, damaged_permeability(sc_.hydraulics),
+                              sc_.hydraulics.c1, sc_.hydraulics.c2};
+    std::vector<double> kappa(n);
+    double kappa_max = 0.0;
+    for (Index i = 0; i < n; ++i) {
+        kappa[i] = law(damage_[i]); // Eqs 6-7
+        kappa_max = std::max(kappa_max, kappa[i]);
+    }
+    model_->seepage->set_permeability(kappa);
+    if (kappa_max > 0.0 && stable_times_kappa_ > 0.0)
+        dt_ = std::min(dt_requested_, 0.9 * stable_times_kappa_ / kappa_max);
+    dt_smallest_ = std::min(dt_smallest_, dt_);
+}
+
+template <int Dim> void HydroCoupling<Dim>::advance_to(double time) {
+    if (time - run_->time() < (1.0 - 1e-9) * dt_)
+        return; // the seepage step is longer than the mechanical one: not due yet
+    if (damage_stale_)
+        refresh_permeability();
+    while (time - run_->time() >= (1.0 - 1e-9) * dt_)
+        run_->step(run_->time() + dt_);
+    push_skeleton();
+}
+
+template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
+    const auto &sp = model_->particles;
+    run_->darcy(); // refreshes the ghost heads
+    const auto head = run_->head();
+    std::vector<double> p(head.size());
+    for (std::size_t k = 0; k < head.size(); ++k)
+        p[k] = water_unit_weight * head[k];
+    std::vector<Vec<Dim>> pore(sp.owned);
+    pore_pressure_force(sp, model_->links, biot_, std::span<const double>(p),
+                        std::span<const std::uint8_t>(water_), std::span<Vec<Dim>>(pore));
+    const double w0 = CubicSpline<Dim>(sc_.horizon * sc_.spacing).value(0.0);
+    ehm::seepage_force(sp, model_->links, w0, sc_.hydraulics.porosity,
+                       std::span<const double>(model_->seepage->permeability()),
+                       std::span<const double>(head), {}, std::span<Vec<Dim>>(seepage_force_));
+    const bool osmotic = sc_.coupling.osmotic_force;
+    for (std::size_t j = 0; j < load_.size(); ++j) {
+        const Index i = seepage_of_[j];
+        load_[j] = i < 0 ? Vec<Dim>::Zero() // platens: no pore water
+                         : Vec<Dim>(pore[i] + (osmotic ? seepage_force_[i] : Vec<Dim>::Zero()));
+    }
+    solid_.solid->set_particle_load(load_);
+    for (Index i = 0; i < sp.owned; ++i)
+        if (solid_of_[i] >= 0)
+            pressure_peak_ = std::max(pressure_peak_, p[i]);
+    for (Index i : near_water_)
+        force_peak_ = std::max(force_peak_, seepage_force_[i].norm());
+}
+
+template <int Dim> double HydroCoupling<Dim>::pressure(Index j) const {
+    const Index i = seepage_of_[j];
+    return i < 0 ? 0.0 : water_unit_weight * run_->head()[i];
+}
+
+template <int Dim> Vec<Dim> HydroCoupling<Dim>::darcy(Index j) {
+    const Index i = seepage_of_[j];
+    return i < 0 ? Vec<Dim>::Zero() : Vec<Dim>(run_->darcy()[i]);
+}
+
+template <int Dim> Vec<Dim> HydroCoupling<Dim>::seepage_force(Index j) const {
+    const Index i = seepage_of_[j];
+    return i < 0 ? Vec<Dim>::Zero() : seepage_force_[i];
+}
+
+template <int Dim> double HydroCoupling<Dim>::permeability(Index j) const {
+    const Index i = seepage_of_[j];
+    return i < 0 ? 0.0 : model_->seepage->permeability()[i];
+}
+
+template <int Dim> void HydroCoupling<Dim>::save(io::CheckpointWriter &w) const {
+    run_->save(w);
+    const Index n = model_->particles.owned;
+    const auto &kappa = model_->seepage->permeability();
+    w.add<double>("coupling_damage", damage_);
+    w.add<double>("coupling_permeability",
+                  std::span<const double>(kappa.data(), static_cast<std::size_t>(n)));
+    w.add_vectors<Dim>("coupling_seepage_force", std::span<const Vec<Dim>>(seepage_force_));
+    w.add_vectors<Dim>("coupling_load", std::span<const Vec<Dim>>(load_));
+    w.add_value<double>("coupling_dt", dt_);
+    w.add_value<double>("coupling_dt_smallest", dt_smallest_);
+    w.add_value<int>("coupling_damage_stale", damage_stale_ ? 1 : 0);
+    w.add_value<double>("coupling_pressure_peak", pressure_peak_);
+    w.add_value<double>("coupling_force_peak", force_peak_);
+}
+
+template <int Dim> void HydroCoupling<Dim>::restore(const io::CheckpointReader &r) {
+    run_->restore(r);
+    r.fill<double>("coupling_damage", std::span<double>(damage_));
+    std::vector<double> kappa(model_->particles.owned);
+    r.fill<double>("coupling_permeability", std::span<double>(kappa));
+    model_->seepage->set_permeability(kappa);
+    r.fill_vectors<Dim>("coupling_seepage_force", std::span<Vec<Dim>>(seepage_force_));
+    r.fill_vectors<Dim>("coupling_load", std::span<Vec<Dim>>(load_));
+    solid_.solid->set_particle_load(load_);
+    dt_ = r.value<double>("coupling_dt");
+    dt_smallest_ = r.value<double>("coupling_dt_smallest");
+    damage_stale_ = r.value<int>("coupling_damage_stale") != 0;
+    pressure_peak_ = r.value<double>("coupling_pressure_peak");
+    force_peak_ = r.value<double>("coupling_force_peak");
+}
+
+template class HydroCoupling<2>;
+template class HydroCoupling<3>;
+
+} // namespace ehm

@@ -1,0 +1,127 @@
+// End-to-end checks of the hydro-mechanical coupling (sim/hydro_coupling.hpp) against
+// independent solutions.
+#include "ehm/sim/hydro_coupling.hpp"
+#include "scenario_text.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+using namespace ehm;
+using ehm::testing::scenario_from;
+
+namespace {
+
+// A square plate with a water-filled circular hole; the rock is impermeable (kappa_s = 0 and no
+// damaged-domain permeability), so the hole's water acts on the plate only through the pore
+// pressure force on the particles next to it, and the plate relaxes (mass damping) to the
+// static state.
+std::string pressurised_hole(double radius_mm, double half_mm, double end_time,
+                             const std::string &extra = "") {
+    return fmt::format(R"(name = "lame"
+[domain]
+box = [["0 mm", "0 mm"], ["{0} mm", "{0} mm"]]
+spacing = "1 mm"
+[hydraulics]
+permeability = "0 m/s"
+aperture = "0 m"
+[material]
+density = "2500 kg/m3"
+young_modulus = "10 GPa"
+poisson_ratio = 0.25
+[mechanics]
+damping = "1e5 1/s"
+[[flaws]]
+shape = "circle"
+center = ["{1} mm", "{1} mm"]
+radius = "{2} mm"
+water_pressure = "1 MPa"
+[time]
+end_time = "{4} s"
+{3}
+)",
+                       2 * half_mm, half_mm, radius_mm, extra, end_time);
+}
+
+struct Relaxed {
+    std::unique_ptr<SolidSetup<2>> setup;
+    std::unique_ptr<HydroCoupling<2>> coupling;
+};
+
+Relaxed relax(const Scenario &sc) {
+    Relaxed r;
+    r.setup = build_solid<2>(sc);
+    r.coupling = std::make_unique<HydroCoupling<2>>(sc, *r.setup);
+    auto &solid = *r.setup->solid;
+    const double dt = 0.5 * solid.stable_step();
+    solid.evaluate_forces();
+    for (long s = 1; s * dt <= *sc.end_time; ++s) {
+        r.coupling->advance_to(s * dt);
+        solid.step(dt);
+    }
+    return r;
+}
+
+} // namespace
+
+// Lame: a hole of radius a under internal pressure p in a plate (outer radius b, free): in
+// plane strain sigma_theta = A + B / r^2, sigma_r = A - B / r^2, u_r = (1 + nu)/E ((1 - 2 nu) A r
+// + B / r), A = p a^2 / (b^2 - a^2), B = A b^2; at the edge sigma_theta = p (b^2 + a^2)/(b^2 -
+// a^2). The square plate of half-width b is read as a circle of radius b (the difference is
+// of order a^2 / b^2 = 2 % of the hoop stress). Hoop stress on the line through the centre
+// (sigma_yy there), the mean of the two particle rows either side, both sides of the hole;
+// the opening at the face (the displacements further out pair up column by column, an
+// odd-even pattern of a few per cent, so only the face is compared).
+TEST(CoupledRun, PressurisedHoleOpensAndItsHoopStressFollowsLame) {
+    const double a_nominal = 8.0, half = 48.0, p = 1e6, nu = 0.25, young = 10e9;
+    const double b = 2.0 * half / std::sqrt(M_PI); // the circle of the plate's area
+    const auto sc = scenario_from(pressurised_hole(a_nominal, half, 1e-3));
+    const auto r = relax(sc);
+    const auto &parts = r.setup->particles;
+    const auto &solid = *r.setup->solid;
+    // The hole as discretised: the lattice cells whose centres lie inside the circle (208 for
+    // a radius of 8 spacings), read as a circle of the same area.
+    const double a = std::sqrt(double(r.coupling->model().reservoirs) / M_PI);
+    const double big_a = p * a * a / (b * b - a * a), big_b = big_a * b * b;
+    auto hoop = [&](double x) { return big_a + big_b / (x * x); };
+    auto opening = [&](double x) {
+        return (1 + nu) / young * ((1 - 2 * nu) * big_a * x + big_b / x) * 1e-3; // m (x in mm)
+    };
+    std::printf("hole radius %.0f spacings, as discretised %.3f; plate %.0f x %.0f spacings\n",
+                a_nominal, a, 2 * half, 2 * half);
+    double fit_sum = 0.0;
+    int fit_count = 0;
+    for (int k = 8; k < 20; ++k) {
+        const double x = k + 0.5; // particle column, mm from the centre
+        double stress = 0.0, u = 0.0;
+        int count = 0;
+        for (Index i = 0; i < parts.owned; ++i) {
+            const Vec<2> q = parts.position[i] * 1e3 - Vec<2>(half, half);
+            if (std::abs(std::abs(q.x()) - x) < 0.01 && std::abs(q.y()) < 0.51) {
+                stress += solid.cauchy()[i](1, 1) - r.coupling->pressure(i);
+                u += (solid.position()[i].x() - parts.position[i].x()) * (q.x() > 0 ? 1 : -1);
+                ++count;
+            }
+        }
+        ASSERT_EQ(count, 4);
+        stress /= count, u /= count;
+        const double rr = std::hypot(x, 0.5);
+        std::printf("r = %5.2f mm: hoop %.4f MPa (Lame %.4f, %+.1f %%), opening %.4g m (Lame "
+                    "%.4g, %+.1f %%)\n",
+                    rr, stress * 1e-6, hoop(rr) * 1e-6, 100 * (stress / hoop(rr) - 1), u,
+                    opening(rr), 100 * (u / opening(rr) - 1));
+        EXPECT_GT(u, 0.0) << "the pressure pushes the hole's faces apart";
+        if (k == 8) // the face itself
+            EXPECT_NEAR(u, opening(rr), 0.10 * opening(rr));
+        if (rr >= a + 3.0) { // three spacings from the edge and beyond: outside the loaded rows
+            EXPECT_NEAR(stress, hoop(rr), 0.10 * hoop(rr)) << "r = " << rr;
+            fit_sum += (stress - big_a) * rr * rr, ++fit_count;
+        }
+    }
+    // The edge value of the fitted A + C / r^2 against Lame's p (b^2 + a^2)/(b^2 - a^2).
+    const double edge = big_a + fit_sum / fit_count / (a * a);
+    std::printf("hoop stress at the edge, fitted: %.4f MPa (Lame %.4f, %+.1f %%)\n", edge * 1e-6,
+                hoop(a) * 1e-6, 100 * (edge / hoop(a) - 1));
+    EXPECT_NEAR(edge, hoop(a), 0.10 * hoop(a));
+}
