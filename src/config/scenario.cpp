@@ -429,6 +429,11 @@ void read_coupling(Scenario &sc, const toml::table &doc) {
         sc.seepage.dt = si(*dt);
         sc.seepage.dt_place = place_of(*dt);
     }
+    // The paper's two-pass scheme is not monotone beside a held reservoir (docs/validation.md):
+    // next to a pressurised flaw its heads overshoot the flaw's, and the explicit step limit
+    // does not follow the permeability as cracks open. Brookshaw's is the coupled default.
+    if (!sub(doc, "seepage").contains("scheme"))
+        sc.seepage.scheme = SeepageScheme::Brookshaw;
     if (sc.seepage.integration != Integration::Explicit)
         throw InputError(place_of(*sub(doc, "seepage").get("integration")),
                          "key 'seepage.integration': a coupled run integrates the seepage "
@@ -608,6 +613,12 @@ Scenario read_scenario(const toml::table &doc, const std::string &source) {
         for (const auto &f : sc.output.fields)
             fields.push_back(f);
         out->as_table()->insert_or_assign("fields", std::move(fields));
+    }
+    if (sc.coupled()) {
+        if (!sc.resolved.contains("seepage"))
+            sc.resolved.insert("seepage", toml::table{});
+        sc.resolved.get("seepage")->as_table()->insert_or_assign(
+            "scheme", sc.seepage.scheme == SeepageScheme::Paper ? "paper" : "brookshaw");
     }
     if (auto *hy = sc.has_hydraulics ? sc.resolved.get("hydraulics")->as_table() : nullptr) {
         hy->insert_or_assign("specific_storage", sc.hydraulics.specific_storage);

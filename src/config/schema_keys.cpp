@@ -177,7 +177,8 @@ constexpr KeySpec keys[] = {
      "permeability). Longer or shorter than mechanics.dt: the seepage subcycles."},
     {"seepage", K::Table, "", "", "The seepage solver."},
     {"seepage.scheme", K::String, "", "\"paper\"",
-     "paper = two-pass Eq 4/9 (gradient of Darcy velocity); brookshaw = single-pass Laplacian.",
+     "paper = two-pass Eq 4/9 (gradient of Darcy velocity); brookshaw = single-pass Laplacian. "
+     "Coupled runs default to brookshaw (docs/model.md, Coupled step).",
      false, R::Any, "paper|brookshaw"},
     {"seepage.integration", K::String, "", "\"explicit\"",
      "explicit (forward Euler), implicit (backward Euler) or steady (one solve of the steady "

@@ -71,9 +71,7 @@ HydroCoupling<Dim>::HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid)
 
     // Explicit seepage: the stable step scales as 1 / (largest permeability); kept as their
     // product so the step follows the permeability as cracks open (refresh_permeability).
-    const auto &kappa = model_->seepage->permeability();
-    const double kappa_max = *std::max_element(kappa.begin(), kappa.begin() + sp.owned);
-    stable_times_kappa_ = run_->stable_dt() * kappa_max;
+    stable_times_rate_ = run_->stable_dt() * largest_rate();
     dt_requested_ = run_->planned_dt();
     dt_ = dt_requested_;
     dt_smallest_ = dt_;
@@ -93,15 +91,38 @@ template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
     const PermeabilityLaw law{sc_.hydraulics.permeability, damaged_permeability(sc_.hydraulics),
                               sc_.hydraulics.c1, sc_.hydraulics.c2};
     std::vector<double> kappa(n);
-    double kappa_max = 0.0;
-    for (Index i = 0; i < n; ++i) {
+    for (Index i = 0; i < n; ++i)
         kappa[i] = law(damage_[i]); // Eqs 6-7
-        kappa_max = std::max(kappa_max, kappa[i]);
-    }
     model_->seepage->set_permeability(kappa);
-    if (kappa_max > 0.0 && stable_times_kappa_ > 0.0)
-        dt_ = std::min(dt_requested_, 0.9 * stable_times_kappa_ / kappa_max);
+    const double rate = largest_rate();
+    if (rate > 0.0 && stable_times_rate_ > 0.0)
+        dt_ = std::min(dt_requested_, 0.9 * stable_times_rate_ / rate);
     dt_smallest_ = std::min(dt_smallest_, dt_);
+}
+
+// The explicit step limit follows max_i sum_j kappa_ij |w_ij| / S_i (w the Brookshaw weights; for
+// the paper scheme the same sum with |W'_ij| / r_ij): the Gershgorin bound of the operator's
+// spectral radius, exact in its scaling for uniform changes and monotone in every kappa.
+template <int Dim> double HydroCoupling<Dim>::largest_rate() const {
+    const auto &m = *model_->seepage;
+    const auto &links = model_->links;
+    const auto &kappa = m.permeability();
+    const auto &weight = m.laplacian_weight();
+    const bool brookshaw = m.scheme() == SeepageScheme::Brookshaw;
+    double largest = 0.0;
+    for (Index i = 0; i < model_->particles.owned; ++i) {
+        if (m.fixed()[i])
+            continue;
+        double sum = 0.0;
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const double w = brookshaw ? std::abs(weight[k])
+                                       : std::abs(links.dwdr[k]) / links.r0[k].norm() *
+                                             model_->particles.volume[links.partner[k]];
+            sum += 0.5 * (kappa[i] + kappa[links.partner[k]]) * w;
+        }
+        largest = std::max(largest, sum / m.storage()[i]);
+    }
+    return largest;
 }
 
 template <int Dim> void HydroCoupling<Dim>::advance_to(double time) {

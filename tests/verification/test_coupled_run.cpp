@@ -1,12 +1,15 @@
 // End-to-end checks of the hydro-mechanical coupling (sim/hydro_coupling.hpp) against
 // independent solutions.
 #include "ehm/sim/hydro_coupling.hpp"
+#include "run_helpers.hpp"
 #include "scenario_text.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
+#include <fstream>
 #include <gtest/gtest.h>
+#include <iterator>
 
 using namespace ehm;
 using ehm::testing::scenario_from;
@@ -124,4 +127,51 @@ TEST(CoupledRun, PressurisedHoleOpensAndItsHoopStressFollowsLame) {
     std::printf("hoop stress at the edge, fitted: %.4f MPa (Lame %.4f, %+.1f %%)\n", edge * 1e-6,
                 hoop(a) * 1e-6, 100 * (edge / hoop(a) - 1));
     EXPECT_NEAR(edge, hoop(a), 0.10 * hoop(a));
+}
+
+namespace {
+std::string slurp(const std::filesystem::path &p) {
+    std::ifstream in(p, std::ios::binary);
+    EXPECT_TRUE(in.good()) << p;
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+} // namespace
+
+// The shared small fracture run with its flaw water-filled at 1 MPa (the damaged-domain
+// permeability lowered, by a smaller aperture, so that the seepage takes one or two steps per
+// mechanical step): 1800 steps equal 900 resumed to 1800, and 1 thread equals 2, bit for bit.
+TEST(CoupledRun, ResumesBitIdenticallyAndDoesNotDependOnTheThreadCount) {
+    const std::string file = std::string(EHM_SOURCE_DIR) + "/tests/data/small_crack.toml";
+    auto scenario = [&](const std::string &name, long steps) {
+        return load_scenario(file, {"name=" + name, "time.steps=" + std::to_string(steps),
+                                    "hydraulics.permeability=1e-8 m/s",
+                                    "hydraulics.aperture=2.5e-6 m", "flaws.0.water_pressure=1 MPa",
+                                    "output.every=300", "output.checkpoint.every=1000",
+                                    "output.fields=[\"pressure\", \"stress\", \"osmotic_force\"]"});
+    };
+    nlohmann::json summary;
+    const auto whole = ehm::testing::run_quietly(scenario("coupled-whole", 1800), &summary);
+    EXPECT_GT(summary["fracture"]["tension_breaks"].get<long>(), 100);
+    EXPECT_GT(summary["coupling"]["seepage_steps"].get<long>(), 1800);
+    EXPECT_NEAR(summary["pore_pressure_peak_Pa"].get<double>(), 1e6, 0.01e6);
+    const auto split = ehm::testing::run_quietly(scenario("coupled-split", 900));
+    RunOptions opt;
+    opt.out = split;
+    opt.quiet = true;
+    opt.resume = true;
+    const auto resumed = run_scenario(scenario("coupled-split", 1800), opt);
+    EXPECT_EQ(resumed["resumed_from_step"].get<long>(), 900);
+    const auto sc1 = scenario("coupled-one-thread", 1800);
+    const auto one = std::filesystem::temp_directory_path() / "ehm-test-coupled-one-thread";
+    std::filesystem::remove_all(one);
+    RunOptions serial;
+    serial.out = one;
+    serial.quiet = true;
+    serial.threads = 1;
+    run_scenario(sc1, serial);
+    for (const char *f :
+         {"history.csv", "cracks.csv", "probes/tip.csv", "fields/frame_001800.vtu", "fields.pvd"}) {
+        EXPECT_EQ(slurp(whole / f), slurp(split / f)) << f;
+        EXPECT_EQ(slurp(whole / f), slurp(one / f)) << f;
+    }
 }

@@ -58,6 +58,7 @@ public:
 
 private:
     void refresh_permeability();
+    [[nodiscard]] double largest_rate() const;
 
     const Scenario &sc_;
     SolidSetup<Dim> &solid_;
@@ -72,9 +73,9 @@ private:
     std::vector<Vec<Dim>> load_;          // per skeleton particle, N/m^3
     std::vector<Index> near_water_;       // rock particles within 2 spacings of flaw water
     double biot_ = 1.0;
-    double dt_ = 0.0;                 // seepage step in use
-    double dt_requested_ = 0.0;       // coupling.seepage_dt, or 0.9 x the stable step
-    double stable_times_kappa_ = 0.0; // stable step x largest permeability (explicit)
+    double dt_ = 0.0;                // seepage step in use
+    double dt_requested_ = 0.0;      // coupling.seepage_dt, or 0.9 x the stable step
+    double stable_times_rate_ = 0.0; // stable step x largest_rate() (explicit)
     double dt_smallest_ = 0.0;
     bool damage_stale_ = false;
     double pressure_peak_ = 0.0, force_peak_ = 0.0;
