@@ -397,7 +397,8 @@ void read_seepage_and_time(Scenario &sc, const toml::table &doc) {
             "key 'seepage.integration': \"steady\" needs scheme = \"brookshaw\": the two-pass "
             "paper operator is singular on the lattice's odd-even modes (docs/model.md), so its "
             "steady state is not unique; integrate in time instead (\"implicit\")");
-    if (sc.seepage.integration == Integration::Implicit && !sc.seepage.dt)
+    const bool coupled_dt = sc.coupled() && sub(doc, "coupling").contains("seepage_dt");
+    if (sc.seepage.integration == Integration::Implicit && !sc.seepage.dt && !coupled_dt)
         throw InputError(place_of(sp.empty() ? static_cast<const toml::node &>(doc) : sp),
                          "key 'seepage.dt': required with integration = \"implicit\"");
 
@@ -434,10 +435,10 @@ void read_coupling(Scenario &sc, const toml::table &doc) {
     // does not follow the permeability as cracks open. Brookshaw's is the coupled default.
     if (!sub(doc, "seepage").contains("scheme"))
         sc.seepage.scheme = SeepageScheme::Brookshaw;
-    if (sc.seepage.integration != Integration::Explicit)
+    if (sc.seepage.integration == Integration::Steady)
         throw InputError(place_of(*sub(doc, "seepage").get("integration")),
-                         "key 'seepage.integration': a coupled run integrates the seepage "
-                         "explicitly (its permeability changes as links break)");
+                         "key 'seepage.integration': a coupled run integrates the seepage in "
+                         "time (\"explicit\" or \"implicit\"), not \"steady\"");
     if (sc.seepage.dt_growth != 1.0)
         throw InputError(place_of(*sub(doc, "seepage").get("dt_growth")),
                          "key 'seepage.dt_growth': not used by a coupled run");

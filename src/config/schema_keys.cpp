@@ -173,8 +173,9 @@ constexpr KeySpec keys[] = {
      "Apply the seepage (osmotic) force of Eq 16 to the skeleton, besides the pore pressure's "
      "-alpha grad p (docs/model.md)."},
     {"coupling.seepage_dt", K::Quantity, "s", "",
-     "Seepage step (explicit; default 0.9 x the stable step, shortened as cracks raise the "
-     "permeability). Longer or shorter than mechanics.dt: the seepage subcycles."},
+     "Seepage step of a coupled run. Explicit: default 0.9 x the stable step, shortened as "
+     "cracks raise the permeability; implicit: required (any step is stable). Longer or "
+     "shorter than mechanics.dt: the seepage subcycles."},
     {"seepage", K::Table, "", "", "The seepage solver."},
     {"seepage.scheme", K::String, "", "\"paper\"",
      "paper = two-pass Eq 4/9 (gradient of Darcy velocity); brookshaw = single-pass Laplacian. "

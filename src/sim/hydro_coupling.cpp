@@ -5,6 +5,7 @@
 #include "ehm/links/kernel.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <fmt/format.h>
 
 namespace ehm {
@@ -71,7 +72,8 @@ HydroCoupling<Dim>::HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid)
 
     // Explicit seepage: the stable step scales as 1 / (largest permeability); kept as their
     // product so the step follows the permeability as cracks open (refresh_permeability).
-    stable_times_rate_ = run_->stable_dt() * largest_rate();
+    if (!run_->is_implicit())
+        stable_times_rate_ = run_->stable_dt() * largest_rate();
     dt_requested_ = run_->planned_dt();
     dt_ = dt_requested_;
     dt_smallest_ = dt_;
@@ -94,6 +96,9 @@ template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
     for (Index i = 0; i < n; ++i)
         kappa[i] = law(damage_[i]); // Eqs 6-7
     model_->seepage->set_permeability(kappa);
+    run_->permeability_changed();
+    if (run_->is_implicit())
+        return; // backward Euler: any step is stable
     const double rate = largest_rate();
     if (rate > 0.0 && stable_times_rate_ > 0.0)
         dt_ = std::min(dt_requested_, 0.9 * stable_times_rate_ / rate);
@@ -128,11 +133,13 @@ template <int Dim> double HydroCoupling<Dim>::largest_rate() const {
 template <int Dim> void HydroCoupling<Dim>::advance_to(double time) {
     if (time - run_->time() < (1.0 - 1e-9) * dt_)
         return; // the seepage step is longer than the mechanical one: not due yet
+    const auto start = std::chrono::steady_clock::now();
     if (damage_stale_)
         refresh_permeability();
     while (time - run_->time() >= (1.0 - 1e-9) * dt_)
         run_->step(run_->time() + dt_);
     push_skeleton();
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 template <int Dim> void HydroCoupling<Dim>::push_skeleton() {

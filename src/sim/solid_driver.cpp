@@ -534,7 +534,10 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                              {"seepage_time_s", run.time()},
                              {"seepage_dt_s", coupling->seepage_dt()},
                              {"smallest_seepage_dt_s", coupling->smallest_seepage_dt()},
-                             {"stable_seepage_dt_s", run.stable_dt()}};
+                             {"stable_seepage_dt_s", run.stable_dt()},
+                             {"integration", run.is_implicit() ? "implicit" : "explicit"},
+                             {"linear_iterations", run.linear_iterations()},
+                             {"seconds", coupling->seconds()}};
         }
         if (fracture) {
             Index free_particles = 0;
@@ -721,7 +724,11 @@ template <int Dim> std::string check_solid(const Scenario &sc) {
         const auto &m = coupling->model();
         out += fmt::format("  seepage            {} particles, {} of them flaw water\n",
                            m.particles.owned, m.reservoirs);
-        if (std::isfinite(coupling->seepage_dt()))
+        if (coupling->run().is_implicit())
+            out += fmt::format("  seepage step       {:.4g} s, implicit (stable explicit step "
+                               "{:.4g} s at the initial permeability)\n",
+                               coupling->seepage_dt(), coupling->run().stable_dt());
+        else if (std::isfinite(coupling->seepage_dt()))
             out += fmt::format("  seepage step       {:.4g} s (stable {:.4g} s at the initial "
                                "permeability; shortened as cracks raise it)\n",
                                coupling->seepage_dt(), coupling->run().stable_dt());

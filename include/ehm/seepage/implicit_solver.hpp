@@ -39,6 +39,9 @@ public:
     SolveReport steady(std::span<double> head);
 
     [[nodiscard]] const AffineOperator<Dim> &op() const { return op_; }
+    // After the model's permeability changed (coupled runs, as links break): the operator
+    // again, on the same pattern.
+    void refresh() { op_ = assemble_operator(model_); }
 
     // The previous state the next initial guess extrapolates from (checkpoints).
     [[nodiscard]] std::span<const double> previous() const {

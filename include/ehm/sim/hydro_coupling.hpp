@@ -52,6 +52,8 @@ public:
     [[nodiscard]] const Model<Dim> &model() const { return *model_; }
     [[nodiscard]] double seepage_dt() const { return dt_; }
     [[nodiscard]] double smallest_seepage_dt() const { return dt_smallest_; }
+    // Wall time spent in advance_to and push_skeleton.
+    [[nodiscard]] double seconds() const { return seconds_; }
 
     void save(io::CheckpointWriter &w) const;
     void restore(const io::CheckpointReader &r);
@@ -78,6 +80,7 @@ private:
     double stable_times_rate_ = 0.0; // stable step x largest_rate() (explicit)
     double dt_smallest_ = 0.0;
     bool damage_stale_ = false;
+    double seconds_ = 0.0;
     double pressure_peak_ = 0.0, force_peak_ = 0.0;
 };
 

@@ -21,6 +21,12 @@ public:
     double step(double limit);
     // Solves the steady state (integration = "steady").
     void solve_steady();
+    // The model's permeability changed: the implicit operator is assembled again.
+    void permeability_changed() {
+        if (implicit_)
+            implicit_->refresh();
+    }
+    [[nodiscard]] bool is_implicit() const { return implicit_ != nullptr; }
 
     [[nodiscard]] double time() const { return time_; }
     [[nodiscard]] long steps() const { return steps_; }
