@@ -137,6 +137,13 @@ template <int Dim> nlohmann::json run_dim(const Scenario &sc, const RunOptions &
                         {"linear_iterations", run.linear_iterations()}};
         s["stored_water_m3"] = run.stored_water();
         s["output_frames"] = writer.frames();
+        if (std::find(sc.output.fields.begin(), sc.output.fields.end(), "osmotic_force") !=
+            sc.output.fields.end()) {
+            s["osmotic_force_peak_N_per_m3"] = writer.osmotic_peak();
+            s["osmotic_force_max_N_per_m3"] = writer.osmotic_max();
+            const auto &at = writer.osmotic_max_at();
+            s["osmotic_force_max_at_m"] = std::vector<double>(at.data(), at.data() + Dim);
+        }
         return s;
     };
     if (sc.seepage.integration == Integration::Steady) {

@@ -166,8 +166,13 @@ template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
     for (Index i = 0; i < sp.owned; ++i)
         if (solid_of_[i] >= 0)
             pressure_peak_ = std::max(pressure_peak_, p[i]);
-    for (Index i : near_water_)
-        force_peak_ = std::max(force_peak_, seepage_force_[i].norm());
+    if (run_->steps() > 0) { // t = 0 holds the initial jump from the flaw to dry rock
+        for (Index i : near_water_)
+            force_peak_ = std::max(force_peak_, seepage_force_[i].norm());
+        for (Index i = 0; i < sp.owned; ++i)
+            if (solid_of_[i] >= 0 && seepage_force_[i].norm() > force_max_)
+                force_max_ = seepage_force_[i].norm(), force_max_at_ = sp.position[i];
+    }
 }
 
 template <int Dim> double HydroCoupling<Dim>::pressure(Index j) const {
@@ -204,6 +209,8 @@ template <int Dim> void HydroCoupling<Dim>::save(io::CheckpointWriter &w) const 
     w.add_value<int>("coupling_damage_stale", damage_stale_ ? 1 : 0);
     w.add_value<double>("coupling_pressure_peak", pressure_peak_);
     w.add_value<double>("coupling_force_peak", force_peak_);
+    w.add_value<double>("coupling_force_max", force_max_);
+    w.add_vectors<Dim>("coupling_force_max_at", std::span<const Vec<Dim>>(&force_max_at_, 1));
 }
 
 template <int Dim> void HydroCoupling<Dim>::restore(const io::CheckpointReader &r) {
@@ -220,6 +227,8 @@ template <int Dim> void HydroCoupling<Dim>::restore(const io::CheckpointReader &
     damage_stale_ = r.value<int>("coupling_damage_stale") != 0;
     pressure_peak_ = r.value<double>("coupling_pressure_peak");
     force_peak_ = r.value<double>("coupling_force_peak");
+    force_max_ = r.value<double>("coupling_force_max");
+    r.fill_vectors<Dim>("coupling_force_max_at", std::span<Vec<Dim>>(&force_max_at_, 1));
 }
 
 template class HydroCoupling<2>;

@@ -1,5 +1,8 @@
 #include "ehm/sim/output_writer.hpp"
 
+#include "ehm/coupling/seepage_force.hpp"
+#include "ehm/links/kernel.hpp"
+
 #include "ehm/boundary/ghosts.hpp"
 #include "ehm/io/atomic_file.hpp"
 #include "ehm/io/png_writer.hpp"
@@ -34,6 +37,33 @@ OutputWriter<Dim>::OutputWriter(const Scenario &sc, const Model<Dim> &model, fs:
     : sc_(sc), model_(model), folder_(std::move(folder)), frames_(folder_ / "fields.pvd") {
     for (const auto &line : sc.output.lines)
         samplers_.emplace_back(line, model.particles, sc.horizon * sc.spacing);
+    const auto &p = model.particles;
+    const auto &links = model.links;
+    const auto &held = model.seepage->fixed();
+    std::vector<std::uint8_t> water(p.owned, 0);
+    for (Index i = 0; i < p.owned; ++i)
+        for (const auto &s : model.slots)
+            water[i] = water[i] || (s.has_water && s.contains(p.position[i]));
+    for (Index i = 0; i < p.owned; ++i) {
+        if (held[i])
+            continue;
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const Index j = links.partner[k];
+            if (j < p.owned && water[j] && links.r0[k].norm() <= 2.0 * sc.spacing * (1 + 1e-9)) {
+                near_water_.push_back(i);
+                break;
+            }
+        }
+    }
+}
+
+template <int Dim> std::vector<Vec<Dim>> OutputWriter<Dim>::osmotic(SeepageRun<Dim> &run) const {
+    run.darcy(); // refreshes the ghost heads
+    std::vector<Vec<Dim>> force(model_.particles.owned);
+    const double w0 = CubicSpline<Dim>(sc_.horizon * sc_.spacing).value(0.0);
+    seepage_force<Dim>(model_.particles, model_.links, w0, sc_.hydraulics.porosity,
+                       model_.seepage->permeability(), run.head(), {}, force);
+    return force;
 }
 
 template <int Dim> void OutputWriter<Dim>::start() {
@@ -65,6 +95,9 @@ template <int Dim> void OutputWriter<Dim>::save(io::CheckpointWriter &w) const {
     for (std::size_t k = 0; k < lines_.size(); ++k)
         w.add_text("line." + sc_.output.lines[k].name, lines_[k].text());
     w.add_text("frames", frames_.text());
+    w.add_value<double>("osmotic_peak", osmotic_peak_);
+    w.add_value<double>("osmotic_max", osmotic_max_);
+    w.add_vectors<Dim>("osmotic_max_at", std::span<const Vec<Dim>>(&osmotic_max_at_, 1));
 }
 
 template <int Dim> void OutputWriter<Dim>::restore(const io::CheckpointReader &r) {
@@ -72,6 +105,9 @@ template <int Dim> void OutputWriter<Dim>::restore(const io::CheckpointReader &r
     for (std::size_t k = 0; k < lines_.size(); ++k)
         lines_[k].restore(r.text("line." + sc_.output.lines[k].name));
     frames_.restore(r.text("frames"));
+    osmotic_peak_ = r.value<double>("osmotic_peak");
+    osmotic_max_ = r.value<double>("osmotic_max");
+    r.fill_vectors<Dim>("osmotic_max_at", std::span<Vec<Dim>>(&osmotic_max_at_, 1));
 }
 
 template <int Dim> void OutputWriter<Dim>::frame(SeepageRun<Dim> &run) {
@@ -89,8 +125,8 @@ void OutputWriter<Dim>::write_vtu(SeepageRun<Dim> &run, const std::string &file)
     const auto &p = model_.particles;
     const auto n = static_cast<std::size_t>(p.owned);
     const auto points = vtu_points<Dim>(p.position, p.owned);
-    const auto head = run.head();
     const auto darcy = run.darcy();
+    const auto head = run.head();
     std::vector<io::PointArray> arrays;
     auto scalar = [&](std::string name, auto &&value) {
         io::PointArray a{std::move(name), 1, std::vector<double>(n)};
@@ -114,6 +150,22 @@ void OutputWriter<Dim>::write_vtu(SeepageRun<Dim> &run, const std::string &file)
                 for (int d = 0; d < Dim; ++d)
                     a.values[3 * i + d] = darcy[i][d];
             arrays.push_back(std::move(a));
+        }
+        if (f == "osmotic_force") {
+            const auto force = osmotic(run);
+            io::PointArray a{"osmotic_force_N_per_m3", 3, std::vector<double>(3 * n, 0.0)};
+            for (std::size_t i = 0; i < n; ++i)
+                for (int d = 0; d < Dim; ++d)
+                    a.values[3 * i + d] = force[i][d];
+            arrays.push_back(std::move(a));
+            if (run.steps() > 0) { // t = 0 holds the initial jump from the flaw to dry rock
+                for (Index i : near_water_)
+                    osmotic_peak_ = std::max(osmotic_peak_, force[i].norm());
+                for (Index i = 0; i < model_.particles.owned; ++i)
+                    if (!model_.seepage->fixed()[i] && force[i].norm() > osmotic_max_)
+                        osmotic_max_ = force[i].norm(),
+                        osmotic_max_at_ = model_.particles.position[i];
+            }
         }
     }
     scalar("reservoir",
@@ -143,6 +195,13 @@ template <int Dim> void OutputWriter<Dim>::write_images(SeepageRun<Dim> &run) {
         if (f == "permeability")
             draw("permeability", "permeability (m/s)", 1.0,
                  [&](Index i) { return model_.seepage->permeability()[i]; });
+        if (f == "osmotic_force") {
+            const auto force = osmotic(run);
+            draw("osmotic_horizontal", "horizontal osmotic force (MN/m3)", 1e-6,
+                 [&](Index i) { return force[i][0]; });
+            draw("osmotic_vertical", "vertical osmotic force (MN/m3)", 1e-6,
+                 [&](Index i) { return force[i][up]; });
+        }
         if (f == "darcy_velocity") {
             draw("darcy_speed", "Darcy speed (m/s)", 1.0, [&](Index i) { return darcy[i].norm(); });
             draw("darcy_vertical", "vertical Darcy velocity (m/s)", 1.0,

@@ -525,6 +525,9 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
             const auto &run = coupling->run();
             j["pore_pressure_peak_Pa"] = coupling->pressure_peak();
             j["osmotic_force_peak_N_per_m3"] = coupling->seepage_force_peak();
+            j["osmotic_force_max_N_per_m3"] = coupling->seepage_force_max();
+            const auto &at = coupling->seepage_force_max_at();
+            j["osmotic_force_max_at_m"] = std::vector<double>(at.data(), at.data() + Dim);
             j["coupling"] = {{"biot_coefficient", coupling->biot()},
                              {"osmotic_force_applied", sc.coupling.osmotic_force},
                              {"seepage_particles", coupling->model().particles.owned},

@@ -175,3 +175,27 @@ TEST(CoupledRun, ResumesBitIdenticallyAndDoesNotDependOnTheThreadCount) {
         EXPECT_EQ(slurp(whole / f), slurp(one / f)) << f;
     }
 }
+
+// Paper 4.1 at half resolution (1.5 mm): the largest seepage force after 1 ms scales with the
+// flaw pressure exactly (the seepage is linear in the held heads) and falls as the
+// permeability rises (the pressure front is wider), as the paper reports.
+TEST(FlawSeepage, SeepageForceIsLinearInThePressureAndFallsAsThePermeabilityRises) {
+    const std::string file = std::string(EHM_SOURCE_DIR) + "/examples/flaw_seepage.toml";
+    auto largest = [&](const std::string &name, const std::string &set) {
+        nlohmann::json s;
+        ehm::testing::run_quietly(load_scenario(file, {"name=" + name, "domain.spacing=1.5 mm",
+                                                       "output.images=false", set}),
+                                  &s);
+        return s["osmotic_force_max_N_per_m3"].get<double>();
+    };
+    const double low = largest("flaw-seepage-low", "hydraulics.permeability=1e-9 m/s");
+    const double mid = largest("flaw-seepage-mid", "hydraulics.permeability=1e-8 m/s");
+    const double high = largest("flaw-seepage-high", "hydraulics.permeability=1e-7 m/s");
+    const double tripled = largest("flaw-seepage-tripled", "flaws.0.water_pressure=1.5 MPa");
+    std::printf("largest seepage force: %.4g, %.4g, %.4g N/m^3 at 1e-9, 1e-8, 1e-7 m/s; %.4g at "
+                "1.5 MPa\n",
+                low, mid, high, tripled);
+    EXPECT_NEAR(tripled, 3.0 * mid, 1e-6 * tripled);
+    EXPECT_GT(low, mid);
+    EXPECT_GT(mid, high);
+}

@@ -47,6 +47,9 @@ public:
 
     [[nodiscard]] double pressure_peak() const { return pressure_peak_; }
     [[nodiscard]] double seepage_force_peak() const { return force_peak_; }
+    // The same over every rock particle, and where it was (reference position).
+    [[nodiscard]] double seepage_force_max() const { return force_max_; }
+    [[nodiscard]] const Vec<Dim> &seepage_force_max_at() const { return force_max_at_; }
     [[nodiscard]] Index near_flaw_particles() const { return Index(near_water_.size()); }
     [[nodiscard]] const SeepageRun<Dim> &run() const { return *run_; }
     [[nodiscard]] const Model<Dim> &model() const { return *model_; }
@@ -81,7 +84,8 @@ private:
     double dt_smallest_ = 0.0;
     bool damage_stale_ = false;
     double seconds_ = 0.0;
-    double pressure_peak_ = 0.0, force_peak_ = 0.0;
+    double pressure_peak_ = 0.0, force_peak_ = 0.0, force_max_ = 0.0;
+    Vec<Dim> force_max_at_ = Vec<Dim>::Zero();
 };
 
 } // namespace ehm

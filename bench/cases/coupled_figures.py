@@ -1,0 +1,75 @@
+"""Tables and figure of the wet section-4 runs of coupled_validation.sh.
+Usage: coupled_figures.py WORK_DIR FIGURE   (prints markdown tables)"""
+import csv
+import json
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def summary(work, name):
+    with open(f"{work}/{name}/summary.json") as f:
+        return json.load(f)
+
+
+def wall(work, name):
+    with open(f"{work}/{name}.time") as f:
+        return float(f.read())
+
+
+def main():
+    work, figure = sys.argv[1:3]
+    print("4.1 flaw seepage at 1 ms: largest seepage force (Eq 16) on the rock\n")
+    print("| case | largest (N/m^3) | where (mm) | within 2 spacings of the flaw water (N/m^3) "
+          "| wall (s) |")
+    print("|---|---|---|---|---|")
+    seepage = [("kappa = 1e-9 m/s, p = 0.5 MPa", "seepage-kappa-1e-9"),
+               ("kappa = 1e-8 m/s, p = 0.5 MPa", "seepage-kappa-1e-8"),
+               ("kappa = 1e-7 m/s, p = 0.5 MPa", "seepage-kappa-1e-7"),
+               ("kappa = 1e-8 m/s, p = 1.0 MPa", "seepage-p-1.0"),
+               ("kappa = 1e-8 m/s, p = 1.5 MPa", "seepage-p-1.5")]
+    for label, name in seepage:
+        s = summary(work, name)
+        at = ", ".join(f"{1e3 * x:.1f}" for x in s["osmotic_force_max_at_m"])
+        print(f"| {label} | {s['osmotic_force_max_N_per_m3']:.4g} | ({at}) | "
+              f"{s['osmotic_force_peak_N_per_m3']:.4g} | {wall(work, name):.1f} |")
+    print("\n4.2 single flaw under compression\n")
+    print("| flaw pressure | peak (MPa) | vs 0.5 MPa | peak strain (%) | vs 0.5 MPa | first "
+          "initiation: step, stress (MPa), angle (deg) | other tip | wall (s) |")
+    print("|---|---|---|---|---|---|---|---|")
+    base = summary(work, "single-flaw-p-0.5")
+    plt.figure(figsize=(6, 4))
+    for p in ("0.5", "1.0", "2.0"):
+        name = f"single-flaw-p-{p}"
+        s = summary(work, name)
+        tips = sorted((t for t in s["fracture"]["tips"] if t["initiation"]),
+                      key=lambda t: t["initiation"]["step"])
+        def tip(t):
+            i = t["initiation"]
+            return (f"{i['step']}, {1e-6 * i['nominal_stress_Pa']:.2f}, "
+                    f"{t['initiation_angle_deg']:.0f}" if t.get("initiation_angle_deg") is not None
+                    else f"{i['step']}, {1e-6 * i['nominal_stress_Pa']:.2f}, -")
+        first = tip(tips[0]) if tips else "-"
+        other = tip(tips[1]) if len(tips) > 1 else "-"
+        dp = 100 * (s["peak_stress_Pa"] / base["peak_stress_Pa"] - 1)
+        de = 100 * (s["peak_strain"] / base["peak_strain"] - 1)
+        print(f"| {p} MPa | {1e-6 * s['peak_stress_Pa']:.2f} | {dp:+.2f} % | "
+              f"{100 * s['peak_strain']:.4f} | {de:+.2f} % | {first} | {other} | "
+              f"{wall(work, name):.1f} |")
+        with open(f"{work}/{name}/history.csv") as f:
+            rows = list(csv.DictReader(f))
+        plt.plot([100 * float(r["strain"]) for r in rows],
+                 [1e-6 * float(r["stress_Pa"]) for r in rows], label=f"p = {p} MPa")
+    plt.xlabel("nominal strain (%)")
+    plt.ylabel("nominal stress (MPa)")
+    plt.title("single flaw, uniaxial compression and flaw water (paper Fig 18)")
+    plt.legend()
+    plt.tight_layout()
+    plt.savefig(figure, dpi=110)
+
+
+if __name__ == "__main__":
+    main()

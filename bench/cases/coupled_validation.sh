@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The wet cases of paper section 4 that run so far, at full resolution: 4.1 (flaw seepage,
+# three permeabilities and three flaw pressures) and 4.2 (single flaw under compression at
+# 0.5, 1.0 and 2.0 MPa). Writes out/validation/coupled/table.md (the numbers quoted in
+# docs/validation.md and bench/README.md) and docs/figures/single_flaw_wet_curves.png.
+# Usage: bench/cases/coupled_validation.sh [BUILD_DIR]   (default build/release)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+build=${1:-build/release}
+export OMP_WAIT_POLICY=passive
+work=out/validation/coupled
+mkdir -p "$work" docs/figures
+run() { # NAME FILE OVERRIDE
+    rm -rf "${work:?}/$1"
+    /usr/bin/time -f "%e" -o "$work/$1.time" \
+        "$build/ehmsph" run "$2" --quiet --out "$work/$1" --set "$3"
+    echo "$1: wall $(cat "$work/$1.time") s"
+}
+for k in 1e-9 1e-8 1e-7; do
+    run "seepage-kappa-$k" examples/flaw_seepage.toml "hydraulics.permeability=$k m/s"
+done
+for p in 1.0 1.5; do
+    run "seepage-p-$p" examples/flaw_seepage.toml "flaws.0.water_pressure=$p MPa"
+done
+for p in 0.5 1.0 2.0; do
+    run "single-flaw-p-$p" examples/single_flaw.toml "flaws.0.water_pressure=$p MPa"
+done
+/usr/bin/python3 bench/cases/coupled_figures.py "$work" docs/figures/single_flaw_wet_curves.png \
+    >"$work/table.md"
+cat "$work/table.md"
