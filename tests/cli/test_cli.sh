@@ -236,6 +236,12 @@ if [[ -f $SRC/docs/scenario.md ]]; then
         "$(diff <(printf '%s\n' "$OUT") "$SRC/docs/scenario.md" 2>&1)"
 fi
 
+# Every example is a valid scenario (check builds its model, so geometry errors show too).
+for example in "$SRC"/examples/*.toml; do
+    ehm check "$example"
+    check "examples/$(basename "$example") passes check" "$([[ $RC -eq 0 ]]; echo $?)" "$(last)"
+done
+
 # ---------------------------------------------------------------------------------------------
 # check: validates and prints counts, writes nothing.
 mkdir -p "$WORK/check" && cd "$WORK/check" || exit 1

@@ -77,9 +77,9 @@ Relaxed relax(const Scenario &sc) {
 // the opening at the face (the displacements further out pair up column by column, an
 // odd-even pattern of a few per cent, so only the face is compared).
 TEST(CoupledRun, PressurisedHoleOpensAndItsHoopStressFollowsLame) {
-    const double a_nominal = 8.0, half = 48.0, p = 1e6, nu = 0.25, young = 10e9;
+    const double a_nominal = 8.0, half = 40.0, p = 1e6, nu = 0.25, young = 10e9;
     const double b = 2.0 * half / std::sqrt(M_PI); // the circle of the plate's area
-    const auto sc = scenario_from(pressurised_hole(a_nominal, half, 1e-3));
+    const auto sc = scenario_from(pressurised_hole(a_nominal, half, 8e-4));
     const auto r = relax(sc);
     const auto &parts = r.setup->particles;
     const auto &solid = *r.setup->solid;
