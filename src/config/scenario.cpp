@@ -360,7 +360,13 @@ void read_flaws(Scenario &sc, const toml::table &doc) {
                 throw InputError(
                     place_of(*wp),
                     fmt::format("key 'flaws.{}.water_pressure': needs a [hydraulics] table", k));
-            flaw.water_pressure = si(*wp);
+            if (const auto *t = wp->as_table()) {
+                flaw.water_pressure = si(*t->get("value"));
+                if (const auto *r = t->get("ramp"))
+                    flaw.water_ramp = si(*r);
+            } else {
+                flaw.water_pressure = si(*wp);
+            }
         }
         check_point_inside(sc, flaw.center, *f.get("center"), fmt::format("flaws.{}.center", k));
         sc.flaws.push_back(flaw);

@@ -42,6 +42,8 @@ std::string kind_text(const KeySpec &s) {
                            s.unit);
     case KeyKind::QuantityAuto:
         return fmt::format("\"auto\" or a quantity in {}", s.unit);
+    case KeyKind::QuantityRamp:
+        return fmt::format("a quantity in {}, or {{ value = <quantity>, ramp = <time> }}", s.unit);
     case KeyKind::Number:
         return "a number";
     case KeyKind::Integer:
@@ -180,6 +182,28 @@ void check_value(const toml::node &node, const KeySpec &s, const std::string &pa
             return;
         check_quantity(node, s, key);
         return;
+    case KeyKind::QuantityRamp: {
+        const auto *t = node.as_table();
+        if (!t) {
+            check_quantity(node, s, key);
+            return;
+        }
+        for (auto &&[k, v] : *t)
+            if (k.str() != "value" && k.str() != "ramp")
+                fail(v, fmt::format("key '{}.{}': unknown; give value and ramp", key, k.str()));
+        const auto *value = t->get("value");
+        if (!value)
+            fail(node, fmt::format("key '{}': missing 'value'", key));
+        check_quantity(*value, s, key + ".value");
+        if (const auto *ramp = t->get("ramp")) {
+            KeySpec as_time = s;
+            as_time.kind = KeyKind::Quantity;
+            as_time.unit = "s";
+            as_time.range = Range::NonNegative;
+            check_quantity(*ramp, as_time, key + ".ramp");
+        }
+        return;
+    }
     case KeyKind::Number:
         if (!node.is_number())
             wrong();
@@ -358,6 +382,16 @@ void resolve_into(toml::table &out, std::string_view leaf, const toml::node &nod
             out.insert_or_assign(leaf, "auto");
         else
             out.insert_or_assign(leaf, si_of(node));
+        return;
+    case KeyKind::QuantityRamp:
+        if (const auto *t = node.as_table()) {
+            toml::table r;
+            r.insert("value", si_of(*t->get("value")));
+            r.insert("ramp", t->contains("ramp") ? si_of(*t->get("ramp")) : 0.0);
+            out.insert_or_assign(leaf, std::move(r));
+        } else {
+            out.insert_or_assign(leaf, si_of(node));
+        }
         return;
     case KeyKind::StepsOrTime:
         if (node.is_integer())

@@ -162,9 +162,10 @@ constexpr KeySpec keys[] = {
      "Inclination from the x axis, counter-clockwise (in the x-z plane in 3D).", false},
     {"flaws[].depth", K::Quantity, "m", "",
      "3D only: extent along y (default: through the sample).", false, R::Positive},
-    {"flaws[].water_pressure", K::Quantity, "Pa", "",
+    {"flaws[].water_pressure", K::QuantityRamp, "Pa", "",
      "If given, the slot's particles are water reservoirs held at this pressure; otherwise the "
-     "slot is empty.",
+     "slot is empty. { value = \"2 MPa\", ramp = \"1e-4 s\" } raises it smoothly from 0, as "
+     "(1 - cos(pi t / ramp)) / 2, over the ramp.",
      false},
 
     {"coupling", K::Table, "", "",

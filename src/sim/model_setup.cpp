@@ -90,11 +90,15 @@ template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario &sc) {
         if (!s.has_water)
             continue;
         Index held = 0;
+        const double ramp = sc.flaws[f].water_ramp;
         for (Index i = 0; i < m.particles.owned; ++i) {
             if (!s.contains(m.particles.position[i]))
                 continue;
-            m.seepage->hold(i, s.head);
-            m.initial_head[i] = s.head;
+            const double head = ramp > 0.0 ? 0.0 : s.head; // a ramp starts from 0
+            m.seepage->hold(i, head);
+            m.initial_head[i] = head;
+            if (ramp > 0.0)
+                m.ramped.push_back({i, s.head, ramp});
             ++held;
         }
         if (held == 0)

@@ -1,6 +1,7 @@
 #include "ehm/sim/seepage_run.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 
 namespace ehm {
@@ -38,6 +39,13 @@ template <int Dim> double SeepageRun<Dim>::step(double limit) {
     // Do not leave a sliver of a step before the limit.
     if (limit - time_ - dt < 1e-9 * dt_)
         dt = limit - time_;
+    // Ramped flaw pressures: the held heads at the end of the step (backward Euler reads them;
+    // forward Euler keeps held heads out of the rates and takes them after the update).
+    const double end = time_ + dt;
+    for (const auto &r : model_.ramped)
+        model_.seepage->hold(r.particle,
+                             end >= r.ramp ? r.head
+                                           : r.head * 0.5 * (1.0 - std::cos(M_PI * end / r.ramp)));
     if (implicit_) {
         const auto report = implicit_->step(head_, dt);
         linear_iterations_ += report.iterations;
@@ -52,6 +60,8 @@ template <int Dim> double SeepageRun<Dim>::step(double limit) {
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i)
             head_[i] += dt * rate_[i];
+        for (const auto &r : model_.ramped)
+            head_[r.particle] = model_.seepage->fixed_head()[r.particle];
     }
     darcy_fresh_ = false;
     dt_min_used_ = steps_ == 0 ? dt : std::min(dt_min_used_, dt);

@@ -199,3 +199,21 @@ TEST(FlawSeepage, SeepageForceIsLinearInThePressureAndFallsAsThePermeabilityRise
     EXPECT_GT(low, mid);
     EXPECT_GT(mid, high);
 }
+
+// water_pressure = { value, ramp }: the flaw's held pressure is value (1 - cos(pi t / ramp)) / 2
+// until the ramp ends, then value (the largest pressure of the sample, the Brookshaw scheme
+// being monotone).
+TEST(FlawSeepage, RampedFlawPressureRisesAsACosineToItsValue) {
+    const std::string file = std::string(EHM_SOURCE_DIR) + "/examples/flaw_seepage.toml";
+    const auto out = ehm::testing::run_quietly(load_scenario(
+        file, {"name=flaw-seepage-ramp", "domain.spacing=1.5 mm", "output.images=false",
+               "flaws.0.water_pressure={ value = \"2 MPa\", ramp = \"0.5 ms\" }",
+               "time.end_time=0.6 ms", "output.times=[\"0.25 ms\"]"}));
+    const auto time = ehm::testing::csv_column(out / "history.csv", "time_s");
+    const auto largest = ehm::testing::csv_column(out / "history.csv", "max_pressure_Pa");
+    ASSERT_EQ(time.size(), 3u);
+    EXPECT_NEAR(largest[0], 0.0, 1e-9);
+    EXPECT_NEAR(time[1], 0.25e-3, 1e-12);
+    EXPECT_NEAR(largest[1], 2e6 * 0.5 * (1 - std::cos(M_PI * 0.5)), 1e-6 * 2e6);
+    EXPECT_NEAR(largest[2], 2e6, 1e-6 * 2e6);
+}

@@ -38,6 +38,7 @@ struct FlawSpec {
     double angle = 0.0;
     std::optional<double> depth;          // 3D: extent along y
     std::optional<double> water_pressure; // a reservoir slot when set
+    double water_ramp = 0.0;              // s; the pressure rises smoothly over this time
     SourcePlace place;
 };
 

@@ -25,6 +25,7 @@ enum class KeyKind {
     NumberList,   // [a, b, ...]
     StringList,   // ["a", "b"], each one of `choices` when given
     StepsOrTime,  // an integer step count or a time quantity
+    QuantityRamp, // a quantity, or { value = quantity, ramp = time } (reached smoothly)
 };
 
 enum class Range { Any, Positive, NonNegative, Fraction, OpenFraction };

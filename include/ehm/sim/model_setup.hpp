@@ -20,6 +20,13 @@ template <int Dim> struct Model {
     std::vector<double> damage; // owned
     std::unique_ptr<SeepageModel<Dim>> seepage;
     std::vector<double> initial_head; // size(), ghosts refreshed at use
+    // Reservoirs of flaws whose pressure is ramped: particle, full head (m), ramp (s).
+    struct RampedReservoir {
+        Index particle;
+        double head;
+        double ramp;
+    };
+    std::vector<RampedReservoir> ramped;
     Index singular_corrections = 0;
     Index reservoirs = 0;
     std::vector<std::string> warnings;
