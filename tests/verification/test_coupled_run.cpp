@@ -139,29 +139,31 @@ std::string slurp(const std::filesystem::path &p) {
 
 // The shared small fracture run with its flaw water-filled at 1 MPa (the damaged-domain
 // permeability lowered, by a smaller aperture, so that the seepage takes one or two steps per
-// mechanical step): 1800 steps equal 900 resumed to 1800, and 1 thread equals 2, bit for bit.
+// mechanical step): 600 steps equal 300 resumed to 600, and 1 thread equals 2, bit for bit. The
+// flaw's pressure cracks the sample between steps 200 and 400, so the split falls while links
+// break and the permeability follows them.
 TEST(CoupledRun, ResumesBitIdenticallyAndDoesNotDependOnTheThreadCount) {
     const std::string file = std::string(EHM_SOURCE_DIR) + "/tests/data/small_crack.toml";
     auto scenario = [&](const std::string &name, long steps) {
         return load_scenario(file, {"name=" + name, "time.steps=" + std::to_string(steps),
                                     "hydraulics.permeability=1e-8 m/s",
                                     "hydraulics.aperture=2.5e-6 m", "flaws.0.water_pressure=1 MPa",
-                                    "output.every=300", "output.checkpoint.every=1000",
+                                    "output.every=150", "output.checkpoint.every=1000",
                                     "output.fields=[\"pressure\", \"stress\", \"osmotic_force\"]"});
     };
     nlohmann::json summary;
-    const auto whole = ehm::testing::run_quietly(scenario("coupled-whole", 1800), &summary);
+    const auto whole = ehm::testing::run_quietly(scenario("coupled-whole", 600), &summary);
     EXPECT_GT(summary["fracture"]["tension_breaks"].get<long>(), 100);
-    EXPECT_GT(summary["coupling"]["seepage_steps"].get<long>(), 1800);
+    EXPECT_GT(summary["coupling"]["seepage_steps"].get<long>(), 600);
     EXPECT_NEAR(summary["pore_pressure_peak_Pa"].get<double>(), 1e6, 0.01e6);
-    const auto split = ehm::testing::run_quietly(scenario("coupled-split", 900));
+    const auto split = ehm::testing::run_quietly(scenario("coupled-split", 300));
     RunOptions opt;
     opt.out = split;
     opt.quiet = true;
     opt.resume = true;
-    const auto resumed = run_scenario(scenario("coupled-split", 1800), opt);
-    EXPECT_EQ(resumed["resumed_from_step"].get<long>(), 900);
-    const auto sc1 = scenario("coupled-one-thread", 1800);
+    const auto resumed = run_scenario(scenario("coupled-split", 600), opt);
+    EXPECT_EQ(resumed["resumed_from_step"].get<long>(), 300);
+    const auto sc1 = scenario("coupled-one-thread", 600);
     const auto one = std::filesystem::temp_directory_path() / "ehm-test-coupled-one-thread";
     std::filesystem::remove_all(one);
     RunOptions serial;
@@ -170,20 +172,20 @@ TEST(CoupledRun, ResumesBitIdenticallyAndDoesNotDependOnTheThreadCount) {
     serial.threads = 1;
     run_scenario(sc1, serial);
     for (const char *f :
-         {"history.csv", "cracks.csv", "probes/tip.csv", "fields/frame_001800.vtu", "fields.pvd"}) {
+         {"history.csv", "cracks.csv", "probes/tip.csv", "fields/frame_000600.vtu", "fields.pvd"}) {
         EXPECT_EQ(slurp(whole / f), slurp(split / f)) << f;
         EXPECT_EQ(slurp(whole / f), slurp(one / f)) << f;
     }
 }
 
-// Paper 4.1 at half resolution (1.5 mm): the largest seepage force after 1 ms scales with the
-// flaw pressure exactly (the seepage is linear in the held heads) and falls as the
+// Paper 4.1 at 2 mm (the example's 0.75 mm coarsened): the largest seepage force after 1 ms scales
+// with the flaw pressure exactly (the seepage is linear in the held heads) and falls as the
 // permeability rises (the pressure front is wider), as the paper reports.
 TEST(FlawSeepage, SeepageForceIsLinearInThePressureAndFallsAsThePermeabilityRises) {
     const std::string file = std::string(EHM_SOURCE_DIR) + "/examples/flaw_seepage.toml";
     auto largest = [&](const std::string &name, const std::string &set) {
         nlohmann::json s;
-        ehm::testing::run_quietly(load_scenario(file, {"name=" + name, "domain.spacing=1.5 mm",
+        ehm::testing::run_quietly(load_scenario(file, {"name=" + name, "domain.spacing=2 mm",
                                                        "output.images=false", set}),
                                   &s);
         return s["osmotic_force_max_N_per_m3"].get<double>();
