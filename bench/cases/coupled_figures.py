@@ -69,6 +69,73 @@ def main():
     plt.legend()
     plt.tight_layout()
     plt.savefig(figure, dpi=110)
+    two_flaws(work, figure.replace("single_flaw_wet_curves", "two_flaws_wet_curves"))
+
+
+def probe_peaks(run):
+    """Largest s1 over time at each of the 14 points: (name, peak Pa, time s)."""
+    import glob
+    import os
+    out = []
+    for path in sorted(glob.glob(f"{run}/probes/tip2-*.csv")):
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+        best = max(rows, key=lambda r: float(r["s1_effective_Pa"]))
+        out.append((os.path.basename(path)[:-4], float(best["s1_effective_Pa"]),
+                    float(best["time_s"])))
+    return out
+
+
+def two_flaws(work, figure):
+    import os
+    if not os.path.exists(f"{work}/two-flaws-p-0/summary.json"):
+        return
+    print("\n4.3 two flaws under compression (paper Fig 21, 25)\n")
+    print("| flaw pressure | peak (MPa) | peak strain (%) | largest effective s1 at the 14 "
+          "points over the frames (MPa), point, time (ms) | effective s1 there at 30 % of the "
+          "dry peak load (MPa) | first initiation: step, stress (MPa) | wall (s) |")
+    print("|---|---|---|---|---|---|---|")
+    dry_peak = summary(work, "two-flaws-p-0")["peak_stress_Pa"]
+    plt.figure(figsize=(6, 4))
+    for p in ("0", "4", "8"):
+        name = f"two-flaws-p-{p}"
+        run = f"{work}/{name}"
+        if not os.path.exists(f"{run}/summary.json"):
+            print(f"| {p} MPa | did not finish (see {run}) | | | | | |")
+            continue
+        s = summary(work, name)
+        peaks = probe_peaks(run)
+        top = max(peaks, key=lambda x: x[1])
+        with open(f"{run}/history.csv") as f:
+            hist = list(csv.DictReader(f))
+        t30 = next(float(r["time_s"]) for r in hist if float(r["stress_Pa"]) >= 0.3 * dry_peak)
+        with open(f"{run}/probes/{top[0]}.csv") as f:
+            rows = list(csv.DictReader(f))
+        at30 = min(rows, key=lambda r: abs(float(r["time_s"]) - t30))
+        tips = sorted((t for t in s["fracture"]["tips"] if t["initiation"]),
+                      key=lambda t: t["initiation"]["step"])
+        first = (f"{tips[0]['initiation']['step']}, "
+                 f"{1e-6 * tips[0]['initiation']['nominal_stress_Pa']:.2f}" if tips else "-")
+        print(f"| {p} MPa | {1e-6 * s['peak_stress_Pa']:.2f} | {100 * s['peak_strain']:.4f} | "
+              f"{1e-6 * top[1]:.2f}, {top[0]}, {1e3 * top[2]:.3f} | "
+              f"{1e-6 * float(at30['s1_effective_Pa']):.2f} | {first} | "
+              f"{wall(work, name):.1f} |")
+        plt.plot([100 * float(r["strain"]) for r in hist],
+                 [1e-6 * float(r["stress_Pa"]) for r in hist], label=f"p = {p} MPa")
+    plt.xlabel("nominal strain (%)")
+    plt.ylabel("nominal stress (MPa)")
+    plt.title("two flaws, uniaxial compression and flaw water (paper Fig 25)")
+    plt.legend()
+    plt.tight_layout()
+    plt.savefig(figure, dpi=110)
+    if not os.path.exists(f"{work}/two-flaws-permeable/summary.json"):
+        print("\nTwo flaws, permeable (Table 5): did not finish")
+    else:
+        s = summary(work, "two-flaws-permeable")
+        print(f"\nTwo flaws, permeable (Table 5): peak {1e-6 * s['peak_stress_Pa']:.2f} MPa at "
+              f"strain {100 * s['peak_strain']:.4f} %, {s['fracture']['tension_breaks']} tensile "
+              f"and {s['fracture']['shear_breaks']} shear breaks, wall "
+              f"{wall(work, 'two-flaws-permeable'):.1f} s")
 
 
 if __name__ == "__main__":

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The wet cases of paper section 4 that run so far, at full resolution: 4.1 (flaw seepage,
-# three permeabilities and three flaw pressures) and 4.2 (single flaw under compression at
-# 0.5, 1.0 and 2.0 MPa). Writes out/validation/coupled/table.md (the numbers quoted in
-# docs/validation.md and bench/README.md) and docs/figures/single_flaw_wet_curves.png.
+# The wet cases of paper section 4 at full resolution: 4.1 (flaw seepage, three permeabilities
+# and three flaw pressures), 4.2 (single flaw under compression at 0.5, 1.0 and 2.0 MPa) and
+# 4.3 (two flaws at 0, 4 and 8 MPa, and the permeable sample of Table 5). Writes
+# out/validation/coupled/table.md (the numbers quoted in docs/validation.md and
+# bench/README.md) and docs/figures/{single,two}_flaws_wet_curves.png.
 # Usage: bench/cases/coupled_validation.sh [BUILD_DIR]   (default build/release)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -25,6 +26,14 @@ done
 for p in 0.5 1.0 2.0; do
     run "single-flaw-p-$p" examples/single_flaw.toml "flaws.0.water_pressure=$p MPa"
 done
+for p in 0 4 8; do
+    rm -rf "${work:?}/two-flaws-p-$p"
+    /usr/bin/time -f "%e" -o "$work/two-flaws-p-$p.time" \
+        "$build/ehmsph" run examples/two_flaws.toml --quiet --out "$work/two-flaws-p-$p" \
+        --set "flaws.0.water_pressure=$p MPa" --set "flaws.1.water_pressure=$p MPa"
+    echo "two-flaws-p-$p: wall $(cat "$work/two-flaws-p-$p.time") s"
+done
+run two-flaws-permeable examples/two_flaws_permeable.toml "name=two-flaws-permeable"
 /usr/bin/python3 bench/cases/coupled_figures.py "$work" docs/figures/single_flaw_wet_curves.png \
     >"$work/table.md"
 cat "$work/table.md"

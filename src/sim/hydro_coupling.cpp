@@ -157,10 +157,16 @@ template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
                        std::span<const double>(model_->seepage->permeability()),
                        std::span<const double>(head), {}, std::span<Vec<Dim>>(seepage_force_));
     const bool osmotic = sc_.coupling.osmotic_force;
+    const auto deformation = solid_.solid->deformation();
     for (std::size_t j = 0; j < load_.size(); ++j) {
         const Index i = seepage_of_[j];
-        load_[j] = i < 0 ? Vec<Dim>::Zero() // platens: no pore water
-                         : Vec<Dim>(pore[i] + (osmotic ? seepage_force_[i] : Vec<Dim>::Zero()));
+        // Platens have no pore water. A detached particle (its links broken, zero gradients:
+        // kinematics.hpp) has no stiffness left to hold a load, and would be driven out of the
+        // sample by it: it is a fragment in the crack water, which moves with the water.
+        const bool detached = !(deformation[j].determinant() > 0.0);
+        load_[j] = i < 0 || detached
+                       ? Vec<Dim>::Zero()
+                       : Vec<Dim>(pore[i] + (osmotic ? seepage_force_[i] : Vec<Dim>::Zero()));
     }
     solid_.solid->set_particle_load(load_);
     for (Index i = 0; i < sp.owned; ++i)

@@ -151,10 +151,14 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
     for (const auto &pr : sc.output.probes) {
         LineSpec at{pr.name, pr.at, pr.at, 1};
         probes.emplace_back(at, s.particles, sc.horizon * sc.spacing);
+        // Total stress; a coupled run adds the pore pressure and the largest effective principal
+        // stress (the criteria's), s1 + alpha p.
         probe_logs.emplace_back(
             opt.out / "probes" / (pr.name + ".csv"),
-            Dim == 2 ? "time_s,sxx_Pa,syy_Pa,sxy_Pa,szz_Pa,s1_Pa,s2_Pa,s3_Pa"
-                     : "time_s,sxx_Pa,syy_Pa,szz_Pa,sxy_Pa,syz_Pa,sxz_Pa,s1_Pa,s2_Pa,s3_Pa");
+            std::string(Dim == 2 ? "time_s,sxx_Pa,syy_Pa,sxy_Pa,szz_Pa,s1_Pa,s2_Pa,s3_Pa"
+                                 : "time_s,sxx_Pa,syy_Pa,szz_Pa,sxy_Pa,syz_Pa,sxz_Pa,s1_Pa,s2_Pa,"
+                                   "s3_Pa") +
+                (coupling ? ",pressure_Pa,s1_effective_Pa" : ""));
     }
     // Fracture: the crack log, per-particle break counts by mode, the tip analysis.
     auto *fracture = s.fracture.get();
@@ -309,6 +313,12 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                 if (coupling && f == "pressure")
                     draw("pressure", "pore pressure (MPa)", 1e-6,
                          [&](Index i) { return coupling->pressure(i); });
+                if (coupling && f == "darcy_velocity") {
+                    draw("darcy_speed", "Darcy speed (m/s)", 1.0,
+                         [&](Index i) { return coupling->darcy(i).norm(); });
+                    draw("darcy_vertical", "vertical Darcy velocity (m/s)", 1.0,
+                         [&](Index i) { return coupling->darcy(i)[up]; });
+                }
                 if (coupling && f == "osmotic_force")
                     draw("osmotic_force", "osmotic force, magnitude (MN/m3)", 1e-6,
                          [&](Index i) { return coupling->seepage_force(i).norm(); });
@@ -350,14 +360,22 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
             const auto ev =
                 Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m, Eigen::EigenvaluesOnly)
                     .eigenvalues();
-            probe_logs[k].append(
+            std::string row =
                 Dim == 2
-                    ? fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", time,
+                    ? fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", time,
                                   m(0, 0), m(1, 1), m(0, 1), m(2, 2), ev[2], ev[1], ev[0])
                     : fmt::format(
-                          "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n",
+                          "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}",
                           time, m(0, 0), m(1, 1), m(2, 2), m(0, 1), m(1, 2), m(0, 2), ev[2], ev[1],
-                          ev[0]));
+                          ev[0]);
+            if (coupling) {
+                std::vector<double> pressure(n);
+                for (Index i = 0; i < n; ++i)
+                    pressure[i] = coupling->pressure(i);
+                const double pk = probes[k].sample(0, std::span<const double>(pressure));
+                row += fmt::format(",{:.9g},{:.9g}", pk, ev[2] + coupling->biot() * pk);
+            }
+            probe_logs[k].append(row + "\n");
         }
     };
     auto log_history = [&](long step) {
