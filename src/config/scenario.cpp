@@ -404,6 +404,13 @@ void read_seepage_and_time(Scenario &sc, const toml::table &doc) {
             "paper operator is singular on the lattice's odd-even modes (docs/model.md), so its "
             "steady state is not unique; integrate in time instead (\"implicit\")");
     const bool coupled_dt = sc.coupled() && sub(doc, "coupling").contains("seepage_dt");
+    if (sc.seepage.integration == Integration::Steady)
+        for (std::size_t k = 0; k < sc.flaws.size(); ++k)
+            if (sc.flaws[k].water_ramp > 0.0)
+                throw InputError(sc.flaws[k].place,
+                                 fmt::format("flaws.{}: a ramped water pressure needs a run in "
+                                             "time, not integration = \"steady\"",
+                                             k));
     if (sc.seepage.integration == Integration::Implicit && !sc.seepage.dt && !coupled_dt)
         throw InputError(place_of(sp.empty() ? static_cast<const toml::node &>(doc) : sp),
                          "key 'seepage.dt': required with integration = \"implicit\"");

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fmt/format.h>
 
 namespace ehm {
@@ -70,8 +71,8 @@ HydroCoupling<Dim>::HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid)
         }
     }
 
-    // Explicit seepage: the stable step scales as 1 / (largest permeability); kept as their
-    // product so the step follows the permeability as cracks open (refresh_permeability).
+    // Explicit seepage: the stable step scales as 1 / largest_rate(); kept as their product so
+    // the step follows the permeability as cracks open (refresh_permeability).
     if (!run_->is_implicit())
         stable_times_rate_ = run_->stable_dt() * largest_rate();
     dt_requested_ = run_->planned_dt();
@@ -100,7 +101,11 @@ template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
     if (run_->is_implicit())
         return; // backward Euler: any step is stable
     const double rate = largest_rate();
-    if (rate > 0.0 && stable_times_rate_ > 0.0)
+    if (rate > 0.0 && !(stable_times_rate_ > 0.0 && std::isfinite(stable_times_rate_)))
+        // No flow at the start (zero permeability everywhere): the first cracks that raise it
+        // get their stable step from the operator itself.
+        stable_times_rate_ = explicit_stable_step(*model_->seepage).dt * rate;
+    if (rate > 0.0)
         dt_ = std::min(dt_requested_, 0.9 * stable_times_rate_ / rate);
     dt_smallest_ = std::min(dt_smallest_, dt_);
 }
@@ -131,13 +136,18 @@ template <int Dim> double HydroCoupling<Dim>::largest_rate() const {
 }
 
 template <int Dim> void HydroCoupling<Dim>::advance_to(double time) {
-    if (time - run_->time() < (1.0 - 1e-9) * dt_)
+    // No permeability anywhere (an infinite stable step): the seepage keeps pace with the
+    // mechanics, so that ramped flaw pressures rise and the first cracks are seen at once.
+    auto step_size = [&] { return std::isfinite(dt_) ? dt_ : time - run_->time(); };
+    if (!std::isfinite(dt_) && damage_stale_)
+        refresh_permeability();
+    if (!(step_size() > 0.0) || time - run_->time() < (1.0 - 1e-9) * step_size())
         return; // the seepage step is longer than the mechanical one: not due yet
     const auto start = std::chrono::steady_clock::now();
     if (damage_stale_)
         refresh_permeability();
-    while (time - run_->time() >= (1.0 - 1e-9) * dt_)
-        run_->step(run_->time() + dt_);
+    while (step_size() > 0.0 && time - run_->time() >= (1.0 - 1e-9) * step_size())
+        run_->step(run_->time() + step_size());
     push_skeleton();
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -157,13 +167,18 @@ template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
                        std::span<const double>(model_->seepage->permeability()),
                        std::span<const double>(head), {}, std::span<Vec<Dim>>(seepage_force_));
     const bool osmotic = sc_.coupling.osmotic_force;
-    const auto deformation = solid_.solid->deformation();
+    const auto gradient = solid_.solid->gradients();
+    const auto &links = solid_.links;
     for (std::size_t j = 0; j < load_.size(); ++j) {
         const Index i = seepage_of_[j];
         // Platens have no pore water. A detached particle (its links broken, zero gradients:
         // kinematics.hpp) has no stiffness left to hold a load, and would be driven out of the
-        // sample by it: it is a fragment in the crack water, which moves with the water.
-        const bool detached = !(deformation[j].determinant() > 0.0);
+        // sample by it: it is a fragment in the crack water, which moves with the water. Read
+        // from the gradients, which follow the link factors (so a resumed run agrees), not
+        // from F, which is only known after the next force evaluation.
+        bool detached = true;
+        for (LinkIndex k = links.offset[j]; k < links.offset[j + 1] && detached; ++k)
+            detached = links.factor[k] == 0.0 || gradient[k].isZero(0.0);
         load_[j] = i < 0 || detached
                        ? Vec<Dim>::Zero()
                        : Vec<Dim>(pore[i] + (osmotic ? seepage_force_[i] : Vec<Dim>::Zero()));
@@ -211,6 +226,7 @@ template <int Dim> void HydroCoupling<Dim>::save(io::CheckpointWriter &w) const 
     w.add_vectors<Dim>("coupling_seepage_force", std::span<const Vec<Dim>>(seepage_force_));
     w.add_vectors<Dim>("coupling_load", std::span<const Vec<Dim>>(load_));
     w.add_value<double>("coupling_dt", dt_);
+    w.add_value<double>("coupling_stable_times_rate", stable_times_rate_);
     w.add_value<double>("coupling_dt_smallest", dt_smallest_);
     w.add_value<int>("coupling_damage_stale", damage_stale_ ? 1 : 0);
     w.add_value<double>("coupling_pressure_peak", pressure_peak_);
@@ -225,10 +241,12 @@ template <int Dim> void HydroCoupling<Dim>::restore(const io::CheckpointReader &
     std::vector<double> kappa(model_->particles.owned);
     r.fill<double>("coupling_permeability", std::span<double>(kappa));
     model_->seepage->set_permeability(kappa);
+    run_->permeability_changed(); // the implicit operator of the restored permeability
     r.fill_vectors<Dim>("coupling_seepage_force", std::span<Vec<Dim>>(seepage_force_));
     r.fill_vectors<Dim>("coupling_load", std::span<Vec<Dim>>(load_));
     solid_.solid->set_particle_load(load_);
     dt_ = r.value<double>("coupling_dt");
+    stable_times_rate_ = r.value<double>("coupling_stable_times_rate");
     dt_smallest_ = r.value<double>("coupling_dt_smallest");
     damage_stale_ = r.value<int>("coupling_damage_stale") != 0;
     pressure_peak_ = r.value<double>("coupling_pressure_peak");

@@ -252,6 +252,8 @@ double memory_estimate(const Scenario &sc) {
         per_link += 2 * vec + 8, per_particle += 8 * 8.0 * sc.dimension * sc.dimension + 6 * vec;
     if (sc.has_hydraulics && sc.seepage.integration != Integration::Explicit)
         per_link += (sc.seepage.scheme == SeepageScheme::Paper ? 4.0 : 1.0) * 2 * 12;
+    if (sc.coupled()) // a second link list (the seepage model's) and its per-particle arrays
+        per_link += 4 + 8 + 3 * vec + 3 * 8, per_particle += 200;
     return particles * (per_particle + links * per_link);
 }
 

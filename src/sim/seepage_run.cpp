@@ -17,10 +17,11 @@ SeepageRun<Dim>::SeepageRun(const Scenario &sc, Model<Dim> &model)
             if (*sc.seepage.dt > stable_.dt)
                 throw InputError(
                     sc.seepage.dt_place,
-                    fmt::format("key 'seepage.dt': {:.4g} s is above the stable step of explicit "
+                    fmt::format("key '{}': {:.4g} s is above the stable step of explicit "
                                 "integration, {:.4g} s (scheme \"{}\"); use a smaller dt, leave it "
                                 "out, or use integration = \"implicit\"",
-                                *sc.seepage.dt, stable_.dt,
+                                sc.coupled() ? "coupling.seepage_dt" : "seepage.dt", *sc.seepage.dt,
+                                stable_.dt,
                                 sc.seepage.scheme == SeepageScheme::Paper ? "paper" : "brookshaw"));
             dt_ = *sc.seepage.dt;
         } else {

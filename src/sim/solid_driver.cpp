@@ -592,8 +592,9 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         return j;
     };
     for (long step = first_step; step <= steps; ++step) {
-        // External work: the platens' and, in a coupled run, the pore water's.
-        const double before = solid.external_power() + solid.load_power();
+        // External work: the platens' and, in a coupled run, the pore water's (with the load
+        // this step's kicks use, set by advance_to below).
+        double before = solid.external_power();
         if (sc.platens.ramp > 0.0) { // the velocity at the middle of the step
             const double t = (step - 0.5) * dt;
             solid.set_prescribed_scale(
@@ -601,6 +602,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         }
         if (coupling) // Fig 13: the seepage first, then the skeleton under the new pressures
             coupling->advance_to(step * dt);
+        before += solid.load_power();
         solid.step(dt);
         external_work += 0.5 * dt * (before + solid.external_power() + solid.load_power());
         if (fracture) {

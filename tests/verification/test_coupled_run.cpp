@@ -142,15 +142,25 @@ std::string slurp(const std::filesystem::path &p) {
 // mechanical step): 600 steps equal 300 resumed to 600, and 1 thread equals 2, bit for bit. The
 // flaw's pressure cracks the sample between steps 200 and 400, so the split falls while links
 // break and the permeability follows them.
-TEST(CoupledRun, ResumesBitIdenticallyAndDoesNotDependOnTheThreadCount) {
+namespace {
+Scenario small_coupled(const std::string &name, long steps, bool implicit = false) {
     const std::string file = std::string(EHM_SOURCE_DIR) + "/tests/data/small_crack.toml";
-    auto scenario = [&](const std::string &name, long steps) {
-        return load_scenario(file, {"name=" + name, "time.steps=" + std::to_string(steps),
-                                    "hydraulics.permeability=1e-8 m/s",
-                                    "hydraulics.aperture=2.5e-6 m", "flaws.0.water_pressure=1 MPa",
-                                    "output.every=150", "output.checkpoint.every=1000",
-                                    "output.fields=[\"pressure\", \"stress\", \"osmotic_force\"]"});
-    };
+    std::vector<std::string> sets{"name=" + name,
+                                  "time.steps=" + std::to_string(steps),
+                                  "hydraulics.permeability=1e-8 m/s",
+                                  "hydraulics.aperture=2.5e-6 m",
+                                  "flaws.0.water_pressure=1 MPa",
+                                  "output.every=150",
+                                  "output.checkpoint.every=1000",
+                                  "output.fields=[\"pressure\", \"stress\", \"osmotic_force\"]"};
+    if (implicit) // the operator is assembled again after breaks and on resume
+        sets.insert(sets.end(), {"seepage.integration=implicit", "coupling.seepage_dt=5e-7 s"});
+    return load_scenario(file, sets);
+}
+} // namespace
+
+TEST(CoupledRun, ResumesBitIdenticallyAndDoesNotDependOnTheThreadCount) {
+    auto scenario = [](const std::string &name, long steps) { return small_coupled(name, steps); };
     nlohmann::json summary;
     const auto whole = ehm::testing::run_quietly(scenario("coupled-whole", 600), &summary);
     EXPECT_GT(summary["fracture"]["tension_breaks"].get<long>(), 100);
@@ -176,6 +186,23 @@ TEST(CoupledRun, ResumesBitIdenticallyAndDoesNotDependOnTheThreadCount) {
         EXPECT_EQ(slurp(whole / f), slurp(split / f)) << f;
         EXPECT_EQ(slurp(whole / f), slurp(one / f)) << f;
     }
+}
+
+// The same split with implicit seepage, a step every few mechanical steps.
+TEST(CoupledRun, ImplicitSeepageResumesBitIdentically) {
+    const auto whole =
+        ehm::testing::run_quietly(small_coupled("coupled-implicit-whole", 600, true));
+    const auto split =
+        ehm::testing::run_quietly(small_coupled("coupled-implicit-split", 300, true));
+    RunOptions opt;
+    opt.out = split;
+    opt.quiet = true;
+    opt.resume = true;
+    const auto resumed = run_scenario(small_coupled("coupled-implicit-split", 600, true), opt);
+    EXPECT_EQ(resumed["resumed_from_step"].get<long>(), 300);
+    EXPECT_GT(resumed["coupling"]["linear_iterations"].get<long>(), 0);
+    for (const char *f : {"history.csv", "cracks.csv", "fields/frame_000600.vtu"})
+        EXPECT_EQ(slurp(whole / f), slurp(split / f)) << f;
 }
 
 // Paper 4.1 at 2 mm (the example's 0.75 mm coarsened): the largest seepage force after 1 ms scales
