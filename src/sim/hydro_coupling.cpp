@@ -136,11 +136,14 @@ template <int Dim> double HydroCoupling<Dim>::largest_rate() const {
 }
 
 template <int Dim> void HydroCoupling<Dim>::advance_to(double time) {
-    // No permeability anywhere (an infinite stable step): the seepage keeps pace with the
-    // mechanics, so that ramped flaw pressures rise and the first cracks are seen at once.
+    // No permeability anywhere (an infinite stable step): nothing flows, so the seepage only
+    // steps to keep ramped flaw pressures rising, with the mechanics; the first cracks that
+    // raise the permeability give it a finite step.
     auto step_size = [&] { return std::isfinite(dt_) ? dt_ : time - run_->time(); };
     if (!std::isfinite(dt_) && damage_stale_)
         refresh_permeability();
+    if (!std::isfinite(dt_) && model_->ramped.empty())
+        return;
     if (!(step_size() > 0.0) || time - run_->time() < (1.0 - 1e-9) * step_size())
         return; // the seepage step is longer than the mechanical one: not due yet
     const auto start = std::chrono::steady_clock::now();
