@@ -71,11 +71,12 @@ Relaxed relax(const Scenario &sc) {
 // Lame: a hole of radius a under internal pressure p in a plate (outer radius b, free): in
 // plane strain sigma_theta = A + B / r^2, sigma_r = A - B / r^2, u_r = (1 + nu)/E ((1 - 2 nu) A r
 // + B / r), A = p a^2 / (b^2 - a^2), B = A b^2; at the edge sigma_theta = p (b^2 + a^2)/(b^2 -
-// a^2). The square plate of half-width b is read as a circle of radius b (the difference is
-// of order a^2 / b^2 = 2 % of the hoop stress). Hoop stress on the line through the centre
-// (sigma_yy there), the mean of the two particle rows either side, both sides of the hole;
-// the opening at the face (the displacements further out pair up column by column, an
-// odd-even pattern of a few per cent, so only the face is compared).
+// a^2). The square plate is read as the circle of its area, b = 2 half / sqrt(pi) (a 96 and a
+// 160 mm plate moved the fitted edge value by 0.4 and 0.8 %), the hole as the circle of its
+// lattice cells. Hoop stress on the line through the centre (sigma_yy there), the mean of the
+// two particle rows either side, both sides of the hole; the opening at the face (further out
+// the displacements pair up column by column, an odd-even pattern of up to 14 %, so only the
+// face is compared).
 TEST(CoupledRun, PressurisedHoleOpensAndItsHoopStressFollowsLame) {
     const double a_nominal = 8.0, half = 40.0, p = 1e6, nu = 0.25, young = 10e9;
     const double b = 2.0 * half / std::sqrt(M_PI); // the circle of the plate's area
