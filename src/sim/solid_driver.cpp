@@ -204,12 +204,16 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
             link_damage(s.particles, s.links, std::span<double>(s.damage), s.damage_length);
         // The skeleton's stress is the effective stress; the total stress of Eq 13 subtracts
         // alpha p (coupled runs).
+        std::vector<double> pore(n, 0.0); // once per frame: the stress, fields and probes read it
+        if (coupling)
+            for (Index i = 0; i < n; ++i)
+                pore[i] = coupling->pressure(i);
         std::vector<Eigen::Matrix3d> effective(n), sig(n);
         for (Index i = 0; i < n; ++i) {
             effective[i] = full_stress<Dim>(solid.cauchy()[i], solid.deformation()[i], sc, law);
             sig[i] = effective[i];
             if (coupling)
-                sig[i] -= coupling->biot() * coupling->pressure(i) * Eigen::Matrix3d::Identity();
+                sig[i] -= coupling->biot() * pore[i] * Eigen::Matrix3d::Identity();
         }
         std::vector<io::PointArray> arrays;
         auto vector_array = [&](const std::string &name, auto &&value) {
@@ -260,7 +264,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
             if (f == "effective_stress")
                 tensor_array("effective_stress_Pa", [&](Index i) { return effective[i]; });
             if (coupling && f == "pressure")
-                scalar_array("pressure_Pa", [&](Index i) { return coupling->pressure(i); });
+                scalar_array("pressure_Pa", [&](Index i) { return pore[i]; });
             if (coupling && f == "darcy_velocity")
                 vector_array("darcy_velocity_m_per_s", [&](Index i) { return coupling->darcy(i); });
             if (coupling && f == "osmotic_force")
@@ -311,8 +315,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                         return (solid.position()[i] - s.particles.position[i]).norm();
                     });
                 if (coupling && f == "pressure")
-                    draw("pressure", "pore pressure (MPa)", 1e-6,
-                         [&](Index i) { return coupling->pressure(i); });
+                    draw("pressure", "pore pressure (MPa)", 1e-6, [&](Index i) { return pore[i]; });
                 if (coupling && f == "darcy_velocity") {
                     draw("darcy_speed", "Darcy speed (m/s)", 1.0,
                          [&](Index i) { return coupling->darcy(i).norm(); });
@@ -369,10 +372,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                           time, m(0, 0), m(1, 1), m(2, 2), m(0, 1), m(1, 2), m(0, 2), ev[2], ev[1],
                           ev[0]);
             if (coupling) {
-                std::vector<double> pressure(n);
-                for (Index i = 0; i < n; ++i)
-                    pressure[i] = coupling->pressure(i);
-                const double pk = probes[k].sample(0, std::span<const double>(pressure));
+                const double pk = probes[k].sample(0, std::span<const double>(pore));
                 row += fmt::format(",{:.9g},{:.9g}", pk, ev[2] + coupling->biot() * pk);
             }
             probe_logs[k].append(row + "\n");

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,14 @@ inline std::filesystem::path run_quietly(const Scenario &sc, nlohmann::json *sum
     if (summary)
         *summary = s;
     return out;
+}
+
+// A whole file as bytes (for byte-identical comparisons of run outputs).
+inline std::string slurp(const std::filesystem::path &p) {
+    std::ifstream in(p, std::ios::binary);
+    if (!in)
+        throw std::runtime_error("cannot read " + p.string());
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 // The column of a CSV file named in its header line, as numbers.

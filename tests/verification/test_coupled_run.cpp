@@ -131,11 +131,7 @@ TEST(CoupledRun, PressurisedHoleOpensAndItsHoopStressFollowsLame) {
 }
 
 namespace {
-std::string slurp(const std::filesystem::path &p) {
-    std::ifstream in(p, std::ios::binary);
-    EXPECT_TRUE(in.good()) << p;
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using ehm::testing::slurp;
 } // namespace
 
 // The shared small fracture run with its flaw water-filled at 1 MPa (the damaged-domain

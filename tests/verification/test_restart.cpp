@@ -12,11 +12,7 @@ using namespace ehm;
 
 namespace {
 
-std::string slurp(const std::filesystem::path &p) {
-    std::ifstream in(p, std::ios::binary);
-    EXPECT_TRUE(in.good()) << p;
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using ehm::testing::slurp;
 
 // Runs `text` for `steps`, then the same run split at steps / 2 and resumed.
 // `tag` keeps the output folders of tests that run at the same time apart.
