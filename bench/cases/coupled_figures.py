@@ -1,13 +1,17 @@
-"""Tables and figure of the wet section-4 runs of coupled_validation.sh.
-Usage: coupled_figures.py WORK_DIR FIGURE   (prints markdown tables)"""
+"""Tables and figures of the wet section-4 runs of coupled_validation.sh.
+Usage: coupled_figures.py WORK_DIR FIGURE [DOC]   (prints markdown tables; with DOC, also
+writes them between the document's coupled-4.1, -4.2 and -4.3 markers, see doc_tables.py)"""
 import csv
 import json
+import os
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+import doc_tables  # noqa: E402
 
 
 def summary(work, name):
@@ -20,12 +24,10 @@ def wall(work, name):
         return float(f.read())
 
 
-def main():
-    work, figure = sys.argv[1:3]
-    print("4.1 flaw seepage at 1 ms: largest seepage force (Eq 16) on the rock\n")
-    print("| case | largest (N/m^3) | where (mm) | within 2 spacings of the flaw water (N/m^3) "
-          "| wall (s) |")
-    print("|---|---|---|---|---|")
+def seepage_table(work):
+    lines = ["| case | largest (N/m^3) | where (mm) | within 2 spacings of the flaw water (N/m^3) "
+             "| wall (s) |",
+             "|---|---|---|---|---|"]
     seepage = [("kappa = 1e-9 m/s, p = 0.5 MPa", "seepage-kappa-1e-9"),
                ("kappa = 1e-8 m/s, p = 0.5 MPa", "seepage-kappa-1e-8"),
                ("kappa = 1e-7 m/s, p = 0.5 MPa", "seepage-kappa-1e-7"),
@@ -34,12 +36,15 @@ def main():
     for label, name in seepage:
         s = summary(work, name)
         at = ", ".join(f"{1e3 * x:.1f}" for x in s["osmotic_force_max_at_m"])
-        print(f"| {label} | {s['osmotic_force_max_N_per_m3']:.4g} | ({at}) | "
-              f"{s['osmotic_force_peak_N_per_m3']:.4g} | {wall(work, name):.1f} |")
-    print("\n4.2 single flaw under compression\n")
-    print("| flaw pressure | peak (MPa) | vs 0.5 MPa | peak strain (%) | vs 0.5 MPa | first "
-          "initiation: step, stress (MPa), angle (deg) | other tip | wall (s) |")
-    print("|---|---|---|---|---|---|---|---|")
+        lines.append(f"| {label} | {s['osmotic_force_max_N_per_m3']:.4g} | ({at}) | "
+                     f"{s['osmotic_force_peak_N_per_m3']:.4g} | {wall(work, name):.1f} |")
+    return "\n".join(lines)
+
+
+def single_flaw_table(work, figure):
+    lines = ["| flaw pressure | peak (MPa) | vs 0.5 MPa | peak strain (%) | vs 0.5 MPa | first "
+             "initiation: step, stress (MPa), angle (deg) | other tip | wall (s) |",
+             "|---|---|---|---|---|---|---|---|"]
     base = summary(work, "single-flaw-p-0.5")
     plt.figure(figsize=(6, 4))
     for p in ("0.5", "1.0", "2.0"):
@@ -56,9 +61,9 @@ def main():
         other = tip(tips[1]) if len(tips) > 1 else "-"
         dp = 100 * (s["peak_stress_Pa"] / base["peak_stress_Pa"] - 1)
         de = 100 * (s["peak_strain"] / base["peak_strain"] - 1)
-        print(f"| {p} MPa | {1e-6 * s['peak_stress_Pa']:.2f} | {dp:+.2f} % | "
-              f"{100 * s['peak_strain']:.4f} | {de:+.2f} % | {first} | {other} | "
-              f"{wall(work, name):.1f} |")
+        lines.append(f"| {p} MPa | {1e-6 * s['peak_stress_Pa']:.2f} | {dp:+.2f} % | "
+                     f"{100 * s['peak_strain']:.4f} | {de:+.2f} % | {first} | {other} | "
+                     f"{wall(work, name):.1f} |")
         with open(f"{work}/{name}/history.csv") as f:
             rows = list(csv.DictReader(f))
         plt.plot([100 * float(r["strain"]) for r in rows],
@@ -69,13 +74,12 @@ def main():
     plt.legend()
     plt.tight_layout()
     plt.savefig(figure, dpi=110)
-    two_flaws(work, figure.replace("single_flaw_wet_curves", "two_flaws_wet_curves"))
+    return "\n".join(lines)
 
 
 def probe_peaks(run):
     """Largest s1 over time at each of the 14 points: (name, peak Pa, time s)."""
     import glob
-    import os
     out = []
     for path in sorted(glob.glob(f"{run}/probes/tip2-*.csv")):
         with open(path) as f:
@@ -86,22 +90,19 @@ def probe_peaks(run):
     return out
 
 
-def two_flaws(work, figure):
-    import os
-    if not os.path.exists(f"{work}/two-flaws-p-0/summary.json"):
-        return
-    print("\n4.3 two flaws under compression (paper Fig 21, 25)\n")
-    print("| flaw pressure | peak (MPa) | peak strain (%) | largest effective s1 at the 14 "
-          "points over the frames (MPa), point, time (ms) | effective s1 there at 30 % of the "
-          "dry peak load (MPa) | first initiation: step, stress (MPa) | wall (s) |")
-    print("|---|---|---|---|---|---|---|")
+def two_flaws_table(work, figure):
+    lines = ["| flaw pressure | peak (MPa) | peak strain (%) | largest effective s1 at the 14 "
+             "points over the frames (MPa), point, time (ms) | effective s1 there at 30 % of the "
+             "dry peak load (MPa) | first initiation: step, stress (MPa) | wall (s) |",
+             "|---|---|---|---|---|---|---|"]
     dry_peak = summary(work, "two-flaws-p-0")["peak_stress_Pa"]
     plt.figure(figsize=(6, 4))
     for p in ("0", "4", "8"):
         name = f"two-flaws-p-{p}"
         run = f"{work}/{name}"
         if not os.path.exists(f"{run}/summary.json"):
-            print(f"| {p} MPa | did not finish (see {run}) | | | | | |")
+            # The work folder's name stays out of the row: the row may go into docs/.
+            lines.append(f"| {p} MPa | did not finish (no {name}/summary.json) | | | | | |")
             continue
         s = summary(work, name)
         peaks = probe_peaks(run)
@@ -116,10 +117,11 @@ def two_flaws(work, figure):
                       key=lambda t: t["initiation"]["step"])
         first = (f"{tips[0]['initiation']['step']}, "
                  f"{1e-6 * tips[0]['initiation']['nominal_stress_Pa']:.2f}" if tips else "-")
-        print(f"| {p} MPa | {1e-6 * s['peak_stress_Pa']:.2f} | {100 * s['peak_strain']:.4f} | "
-              f"{1e-6 * top[1]:.2f}, {top[0]}, {1e3 * top[2]:.3f} | "
-              f"{1e-6 * float(at30['s1_effective_Pa']):.2f} | {first} | "
-              f"{wall(work, name):.1f} |")
+        lines.append(f"| {p} MPa | {1e-6 * s['peak_stress_Pa']:.2f} | "
+                     f"{100 * s['peak_strain']:.4f} | "
+                     f"{1e-6 * top[1]:.2f}, {top[0]}, {1e3 * top[2]:.3f} | "
+                     f"{1e-6 * float(at30['s1_effective_Pa']):.2f} | {first} | "
+                     f"{wall(work, name):.1f} |")
         plt.plot([100 * float(r["strain"]) for r in hist],
                  [1e-6 * float(r["stress_Pa"]) for r in hist], label=f"p = {p} MPa")
     plt.xlabel("nominal strain (%)")
@@ -128,14 +130,41 @@ def two_flaws(work, figure):
     plt.legend()
     plt.tight_layout()
     plt.savefig(figure, dpi=110)
+    return "\n".join(lines)
+
+
+def permeable_line(work):
     if not os.path.exists(f"{work}/two-flaws-permeable/summary.json"):
-        print("\nTwo flaws, permeable (Table 5): did not finish")
-    else:
-        s = summary(work, "two-flaws-permeable")
-        print(f"\nTwo flaws, permeable (Table 5): peak {1e-6 * s['peak_stress_Pa']:.2f} MPa at "
-              f"strain {100 * s['peak_strain']:.4f} %, {s['fracture']['tension_breaks']} tensile "
-              f"and {s['fracture']['shear_breaks']} shear breaks, wall "
-              f"{wall(work, 'two-flaws-permeable'):.1f} s")
+        return "Two flaws, permeable (Table 5): did not finish"
+    s = summary(work, "two-flaws-permeable")
+    return (f"Two flaws, permeable (Table 5): peak {1e-6 * s['peak_stress_Pa']:.2f} MPa at "
+            f"strain {100 * s['peak_strain']:.4f} %, {s['fracture']['tension_breaks']} tensile "
+            f"and {s['fracture']['shear_breaks']} shear breaks, wall "
+            f"{wall(work, 'two-flaws-permeable'):.1f} s")
+
+
+def main():
+    work, figure = sys.argv[1:3]
+    doc = sys.argv[3] if len(sys.argv) > 3 else None
+    tables = {"coupled-4.1": seepage_table(work),
+              "coupled-4.2": single_flaw_table(work, figure)}
+    print("4.1 flaw seepage at 1 ms: largest seepage force (Eq 16) on the rock\n")
+    print(tables["coupled-4.1"])
+    print("\n4.2 single flaw under compression\n")
+    print(tables["coupled-4.2"])
+    if os.path.exists(f"{work}/two-flaws-p-0/summary.json"):
+        figure2 = figure.replace("single_flaw_wet_curves", "two_flaws_wet_curves")
+        tables["coupled-4.3"] = two_flaws_table(work, figure2)
+        print("\n4.3 two flaws under compression (paper Fig 21, 25)\n")
+        print(tables["coupled-4.3"])
+        print("\n" + permeable_line(work))
+    elif doc:
+        print(f"{doc}: no two-flaws-p-0 run, the coupled-4.3 table is left as it was",
+              file=sys.stderr)
+    # The tables are printed first, so that a document without its markers still leaves them.
+    sys.stdout.flush()
+    if doc:
+        doc_tables.replace_blocks(doc, tables)
 
 
 if __name__ == "__main__":

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The wet cases of paper section 4 at full resolution: 4.1 (flaw seepage, three permeabilities
 # and three flaw pressures), 4.2 (single flaw under compression at 0.5, 1.0 and 2.0 MPa) and
-# 4.3 (two flaws at 0, 4 and 8 MPa, and the permeable sample of Table 5). Writes
-# out/validation/coupled/table.md (the numbers quoted in docs/validation.md and
-# bench/README.md) and docs/figures/{single,two}_flaws_wet_curves.png.
+# 4.3 (two flaws at 0, 4 and 8 MPa, and the permeable sample of Table 5). Writes the tables
+# into docs/validation.md (between its "generated: coupled-4.x" markers) and to
+# out/validation/coupled/table.md (with the permeable sample's line, and the wall times quoted
+# in bench/README.md), and docs/figures/{single,two}_flaws_wet_curves.png.
 # Usage: bench/cases/coupled_validation.sh [BUILD_DIR]   (default build/release)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -35,5 +36,5 @@ for p in 0 4 8; do
 done
 run two-flaws-permeable examples/two_flaws_permeable.toml "name=two-flaws-permeable"
 /usr/bin/python3 bench/cases/coupled_figures.py "$work" docs/figures/single_flaw_wet_curves.png \
-    >"$work/table.md"
+    docs/validation.md >"$work/table.md"
 cat "$work/table.md"
