@@ -55,6 +55,7 @@ add_library(ehm
     src/sim/frame_helpers.cpp
     src/sim/solid_setup.cpp
     src/sim/hydro_coupling.cpp
+    src/sim/edge_tractions.cpp
     src/sim/solid_driver.cpp
     src/sim/progress.cpp
     src/sim/run_control.cpp

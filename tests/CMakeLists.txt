@@ -25,6 +25,7 @@ add_executable(ehm_verification_tests
     verification/test_fracture_run.cpp
     verification/test_restart.cpp
     verification/test_coupled_run.cpp
+    verification/test_consolidation.cpp
 )
 target_link_libraries(ehm_verification_tests PRIVATE ehm GTest::gtest_main)
 target_include_directories(ehm_verification_tests PRIVATE support)

@@ -299,6 +299,36 @@ void read_solid(Scenario &sc, const toml::table &doc) {
             sc.supports.push_back(support);
         }
     }
+    if (const auto *tr = loading.get("tractions")) {
+        const auto &arr = *tr->as_array();
+        for (std::size_t k = 0; k < arr.size(); ++k) {
+            const auto &t = *arr.get(k)->as_table();
+            Scenario::Traction traction;
+            traction.place = place_of(t);
+            const auto &edge = *t.get("edge");
+            traction.edge = parse_edge(edge.as_string()->get());
+            if (sc.dimension == 2 && (traction.edge == Edge::Front || traction.edge == Edge::Back))
+                throw InputError(place_of(edge),
+                                 fmt::format("key 'loading.tractions.{}.edge': '{}' exists only "
+                                             "in 3D",
+                                             k, edge.as_string()->get()));
+            for (const auto &other : sc.tractions)
+                if (other.edge == traction.edge)
+                    throw InputError(place_of(edge),
+                                     fmt::format("key 'loading.tractions.{}.edge': the {} edge "
+                                                 "is loaded twice",
+                                                 k, edge_name(traction.edge)));
+            const auto &pressure = *t.get("pressure");
+            if (const auto *pt = pressure.as_table()) {
+                traction.pressure = si(*pt->get("value"));
+                if (const auto *r = pt->get("ramp"))
+                    traction.ramp = si(*r);
+            } else {
+                traction.pressure = si(pressure);
+            }
+            sc.tractions.push_back(traction);
+        }
+    }
     const auto &pl = sub(loading, "platens");
     if (const auto *t = pl.get("top"))
         sc.platens.top = si(*t);
@@ -313,6 +343,23 @@ void read_solid(Scenario &sc, const toml::table &doc) {
             sc.platens.top = 0.0;
         if (!sc.platens.bottom)
             sc.platens.bottom = 0.0;
+        // A traction on a loading face takes the place of the platen there: the other
+        // platen alone holds the sample (a consolidation column on a rigid base). A platen
+        // that is given a velocity and a traction on its face is a contradiction.
+        for (std::size_t k = 0; k < sc.tractions.size(); ++k) {
+            const Edge e = sc.tractions[k].edge;
+            if (edge_axis(e, sc.dimension) != sc.dimension - 1)
+                continue;
+            const bool top = edge_is_high(e);
+            if (pl.contains(top ? "top" : "bottom"))
+                throw InputError(
+                    place_of(
+                        *loading.get("tractions")->as_array()->get(k)->as_table()->get("edge")),
+                    fmt::format("key 'loading.tractions.{}.edge': the {} edge has a platen "
+                                "(loading.platens.{}); load it one way",
+                                k, edge_name(e), top ? "top" : "bottom"));
+            (top ? sc.platens.top : sc.platens.bottom).reset();
+        }
     }
 }
 
@@ -431,11 +478,21 @@ void read_coupling(Scenario &sc, const toml::table &doc) {
     const auto *ct = doc.get("coupling");
     if (ct && !sc.coupled())
         throw InputError(place_of(*ct), "table 'coupling': needs both [hydraulics] and [material]");
+    if (const auto *sp = sub(doc, "hydraulics").get("stress_permeability")) {
+        if (!sc.coupled())
+            throw InputError(place_of(*sp), "key 'hydraulics.stress_permeability': Eq 20 reads "
+                                            "the skeleton's stress, so it needs a [material] "
+                                            "table (a coupled run)");
+        sc.hydraulics.stress_a = si(*sp->as_table()->get("a"));
+        sc.hydraulics.stress_modulus = si(*sp->as_table()->get("biot_modulus"));
+    }
     if (!sc.coupled())
         return;
     const auto &c = sub(doc, "coupling");
     if (const auto *o = c.get("osmotic_force"))
         sc.coupling.osmotic_force = o->as_boolean()->get();
+    if (const auto *b = c.get("biot_source"))
+        sc.coupling.biot_source = b->as_boolean()->get();
     if (const auto *dt = c.get("seepage_dt")) {
         if (sc.seepage.dt)
             throw InputError(place_of(*dt), "key 'coupling.seepage_dt': seepage.dt is given too; "

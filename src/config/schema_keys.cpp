@@ -51,6 +51,13 @@ constexpr KeySpec keys[] = {
     {"hydraulics.biot_coefficient", K::Number, "", "1.0",
      "alpha of Eq 13: the share of the pore pressure in the total stress (coupled runs).", false,
      R::Fraction},
+    {"hydraulics.stress_permeability", K::Table, "", "",
+     "Eq 20 (coupled runs): the intact permeability follows the skeleton's mean effective "
+     "stress, kappa_s exp(a sigma'_m / H'), tension positive (compression closes the pores)."},
+    {"hydraulics.stress_permeability.a", K::Number, "", "",
+     "a of Eq 20 (0 disables the stress dependence).", true},
+    {"hydraulics.stress_permeability.biot_modulus", K::Quantity, "Pa", "", "H' of Eq 20.", true,
+     R::Positive},
     {"hydraulics.boundaries", K::TableArray, "", "",
      "Fixed-pressure boundaries; edges not listed are no-flow walls (mirror ghosts)."},
     {"hydraulics.boundaries[].where", K::Table, "", "",
@@ -123,7 +130,7 @@ constexpr KeySpec keys[] = {
     {"loading", K::Table, "", "", "Loads and supports of the skeleton."},
     {"loading.platens", K::Table, "", "",
      "Rigid particle layers (one horizon thick) beyond the top and bottom of the sample (along y "
-     "in 2D, z in 3D)."},
+     "in 2D, z in 3D); a face with a traction (loading.tractions) has none."},
     {"loading.platens.top", K::Quantity, "m/s", "",
      "Velocity of the top platen along the loading axis (negative = down); a platen with no "
      "velocity is held still.",
@@ -138,6 +145,17 @@ constexpr KeySpec keys[] = {
     {"loading.fixed[].box", K::Box, "m", "", "The region.", true},
     {"loading.fixed[].components", K::String, "", "\"all\"",
      "Which velocity components are held: all, x, y or z.", false, R::Any, "all|x|y|z"},
+    {"loading.tractions", K::TableArray, "", "",
+     "Normal tractions on sample edges: a total stress, spread over the outermost rock row "
+     "(docs/model.md, Edge tractions)."},
+    {"loading.tractions[].edge", K::String, "", "",
+     "The loaded edge. On a loading face it takes the platen's place: the other platen alone "
+     "holds the sample (a face given a platen velocity cannot be loaded too).",
+     true, R::Any, "left|right|bottom|top|front|back"},
+    {"loading.tractions[].pressure", K::QuantityRamp, "Pa", "",
+     "Normal pressure on the edge, positive pushing inward; { value = \"1 MPa\", ramp = "
+     "\"1e-4 s\" } raises it as (1 - cos(pi t / ramp)) / 2 over the ramp.",
+     true},
     {"loading.platens.ramp", K::Quantity, "s", "0",
      "The platen velocities rise as (1 - cos(pi t / ramp)) / 2 over this time, so that the "
      "loading starts without an impact wave (0 = at full speed from the start, as in the paper).",
@@ -173,6 +191,10 @@ constexpr KeySpec keys[] = {
     {"coupling.osmotic_force", K::Boolean, "", "true",
      "Apply the seepage (osmotic) force of Eq 16 to the skeleton, besides the pore pressure's "
      "-alpha grad p (docs/model.md)."},
+    {"coupling.biot_source", K::Boolean, "", "false",
+     "Full Biot storage: the skeleton's volumetric strain rate enters the seepage as the "
+     "source -alpha d(tr e)/dt / S (beyond the paper; consolidation, docs/model.md). The "
+     "seepage then steps at least once per mechanical step."},
     {"coupling.seepage_dt", K::Quantity, "s", "",
      "Seepage step of a coupled run. Explicit: default 0.9 x the stable step, shortened as "
      "cracks raise the permeability; implicit: required (any step is stable). Longer or "

@@ -111,10 +111,11 @@ template <int Dim> void SolidModel<Dim>::step(double dt) {
     // Kick-drift-kick; damping is applied implicitly in each half kick, v <- (v + dt/2 a) / (1 + c
     // dt/2).
     auto kick = [&] {
-        const bool loaded = !load_.empty();
+        const bool loaded = !load_.empty(), edge_loaded = !edge_load_.empty();
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
-            const Vec<Dim> a = force_[i] + body_ + (loaded ? load_[i] : Vec<Dim>::Zero());
+            const Vec<Dim> a = force_[i] + body_ + (loaded ? load_[i] : Vec<Dim>::Zero()) +
+                               (edge_loaded ? edge_load_[i] : Vec<Dim>::Zero());
             v_[i] = (v_[i] + 0.5 * dt * inv_rho * a) / (1.0 + 0.5 * c * dt);
         }
         apply_prescribed();
@@ -201,12 +202,14 @@ template <int Dim> double SolidModel<Dim>::external_power() const {
 
 template <int Dim> double SolidModel<Dim>::load_power() const {
     double power = 0.0;
-    if (load_.empty())
-        return power;
-    for (Index i = 0; i < particles_.owned; ++i)
-        for (int d = 0; d < Dim; ++d)
-            if (!(held_[i] & (1u << d)))
-                power += particles_.volume[i] * load_[i][d] * v_[i][d];
+    for (const auto *load : {&load_, &edge_load_}) {
+        if (load->empty())
+            continue;
+        for (Index i = 0; i < particles_.owned; ++i)
+            for (int d = 0; d < Dim; ++d)
+                if (!(held_[i] & (1u << d)))
+                    power += particles_.volume[i] * (*load)[i][d] * v_[i][d];
+    }
     return power;
 }
 

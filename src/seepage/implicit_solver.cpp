@@ -193,7 +193,9 @@ SolveReport ImplicitSeepage<Dim>::solve(const Eigen::VectorXd &rhs, const Eigen:
     return {static_cast<int>(solver.iterations()), solver.error()};
 }
 
-template <int Dim> SolveReport ImplicitSeepage<Dim>::step(std::span<double> head, double dt) {
+template <int Dim>
+SolveReport ImplicitSeepage<Dim>::step(std::span<double> head, double dt,
+                                       std::span<const double> source) {
     const Index n = model_.particles().owned;
     const auto &fixed = model_.fixed();
     // system = I - dt L on free rows, identity on reservoir rows; same pattern as L.
@@ -206,7 +208,8 @@ template <int Dim> SolveReport ImplicitSeepage<Dim>::step(std::span<double> head
     }
     Eigen::VectorXd rhs(n);
     for (Index i = 0; i < n; ++i)
-        rhs[i] = fixed[i] ? model_.fixed_head()[i] : head[i] + dt * op_.shift[i];
+        rhs[i] = fixed[i] ? model_.fixed_head()[i]
+                          : head[i] + dt * (op_.shift[i] + (source.empty() ? 0.0 : source[i]));
     const Eigen::Map<const Eigen::VectorXd> now(head.data(), n);
     Eigen::VectorXd guess = now;
     if (previous_dt_ > 0)

@@ -12,7 +12,7 @@
 namespace ehm {
 
 template <int Dim>
-HydroCoupling<Dim>::HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid)
+HydroCoupling<Dim>::HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid, double mechanical_dt)
     : sc_(sc), solid_(solid), model_(build_model<Dim>(sc)), biot_(sc.hydraulics.biot) {
     run_ = std::make_unique<SeepageRun<Dim>>(sc, *model_);
     const auto &sp = model_->particles;
@@ -35,7 +35,7 @@ HydroCoupling<Dim>::HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid)
     seepage_of_.assign(kp.owned, -1);
     for (Index i = 0; i < sp.owned; ++i) {
         auto c = sp.cell[i];
-        c[SolidSetup<Dim>::up()] += solid.platen_layers;
+        c[SolidSetup<Dim>::up()] += solid.bottom_platen ? solid.platen_layers : 0;
         const Index j = at_cell[cell_index(c)];
         if (j < 0)
             continue; // water in a flaw
@@ -76,8 +76,24 @@ HydroCoupling<Dim>::HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid)
     if (!run_->is_implicit())
         stable_times_rate_ = run_->stable_dt() * largest_rate();
     dt_requested_ = run_->planned_dt();
+    if (sc.coupling.biot_source) {
+        // The source makes the water a spring on the skeleton's volume, as stiff as the
+        // skeleton itself: held between seepage steps it would drive the mechanics unstable.
+        if (sc.seepage.dt && *sc.seepage.dt > mechanical_dt * (1.0 + 1e-9))
+            throw InputError(sc.seepage.dt_place,
+                             fmt::format("key 'coupling.seepage_dt': {:.4g} s is longer than "
+                                         "the mechanical step {:.4g} s; with "
+                                         "coupling.biot_source the seepage steps at least once "
+                                         "per mechanical step",
+                                         *sc.seepage.dt, mechanical_dt));
+        dt_requested_ = std::min(dt_requested_, mechanical_dt);
+        volume_seen_.assign(sp.owned, 1.0); // the reference state: J = 1
+        source_.assign(sp.owned, 0.0);
+    }
     dt_ = dt_requested_;
     dt_smallest_ = dt_;
+    if (sc.hydraulics.stress_a != 0.0)
+        refresh_permeability();
     push_skeleton();
 }
 
@@ -94,8 +110,28 @@ template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
     const PermeabilityLaw law{sc_.hydraulics.permeability, damaged_permeability(sc_.hydraulics),
                               sc_.hydraulics.c1, sc_.hydraulics.c2};
     std::vector<double> kappa(n);
-    for (Index i = 0; i < n; ++i)
-        kappa[i] = law(damage_[i]); // Eqs 6-7
+    if (sc_.hydraulics.stress_a == 0.0) {
+        for (Index i = 0; i < n; ++i)
+            kappa[i] = law(damage_[i]); // Eqs 6-7
+    } else {
+        // Eq 20 for the intact part of Eq 7, from the skeleton's mean effective stress
+        // (tension positive; in plane strain sigma_zz = lambda tr(e) = lambda tr(sigma) /
+        // (2 (G + lambda)) of the linear law).
+        const auto &elastic = solid_.solid->parameters().law;
+        const double plane = Dim == 2 && !sc_.mechanics.plane_stress
+                                 ? 1.0 + elastic.lambda / (2.0 * (elastic.shear + elastic.lambda))
+                                 : 1.0;
+        const auto sigma = solid_.solid->cauchy();
+        for (Index i = 0; i < n; ++i) {
+            PermeabilityLaw local = law;
+            if (solid_of_[i] >= 0 && !sigma.empty()) {
+                const double mean = plane * sigma[solid_of_[i]].trace() / 3.0;
+                local.intact = stress_permeability(law.intact, sc_.hydraulics.stress_a,
+                                                   sc_.hydraulics.stress_modulus, mean, 0.0, 0.0);
+            }
+            kappa[i] = local(damage_[i]); // Eqs 6-7, 20
+        }
+    }
     model_->seepage->set_permeability(kappa);
     run_->permeability_changed();
     if (run_->is_implicit())
@@ -147,12 +183,44 @@ template <int Dim> void HydroCoupling<Dim>::advance_to(double time) {
     if (!(step_size() > 0.0) || time - run_->time() < (1.0 - 1e-9) * step_size())
         return; // the seepage step is longer than the mechanical one: not due yet
     const auto start = std::chrono::steady_clock::now();
-    if (damage_stale_)
+    if (damage_stale_ || sc_.hydraulics.stress_a != 0.0)
         refresh_permeability();
+    if (!source_.empty()) {
+        long due = 0; // the steps the loop below takes
+        for (double t = run_->time(); time - t >= (1.0 - 1e-9) * step_size(); t += step_size())
+            ++due;
+        if (due > 0)
+            set_biot_source(due, step_size());
+    }
     while (step_size() > 0.0 && time - run_->time() >= (1.0 - 1e-9) * step_size())
         run_->step(run_->time() + step_size());
     push_skeleton();
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+template <int Dim> void HydroCoupling<Dim>::set_biot_source(long steps, double dt) {
+    const auto f = solid_.solid->deformation();
+    const auto &storage = model_->seepage->storage();
+    const auto gradient = solid_.solid->gradients();
+    const auto &links = solid_.links;
+    const double span = double(steps) * dt;
+    for (std::size_t i = 0; i < source_.size(); ++i) {
+        const Index j = solid_of_[i];
+        source_[i] = 0.0;
+        if (j < 0 || f.empty())
+            continue;
+        // A detached particle (F = 0) has no volume strain left to read.
+        bool detached = true;
+        for (LinkIndex k = links.offset[j]; k < links.offset[j + 1] && detached; ++k)
+            detached = links.factor[k] == 0.0 || gradient[k].isZero(0.0);
+        if (detached)
+            continue;
+        const double volume = f[j].determinant();
+        // S dH/dt = ... - alpha d(J - 1)/dt over the steps of this call.
+        source_[i] = -biot_ * (volume - volume_seen_[i]) / (storage[i] * span);
+        volume_seen_[i] = volume;
+    }
+    run_->set_source(source_);
 }
 
 template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
@@ -228,6 +296,7 @@ template <int Dim> void HydroCoupling<Dim>::save(io::CheckpointWriter &w) const 
                   std::span<const double>(kappa.data(), static_cast<std::size_t>(n)));
     w.add_vectors<Dim>("coupling_seepage_force", std::span<const Vec<Dim>>(seepage_force_));
     w.add_vectors<Dim>("coupling_load", std::span<const Vec<Dim>>(load_));
+    w.add<double>("coupling_volume_seen", volume_seen_);
     w.add_value<double>("coupling_dt", dt_);
     w.add_value<double>("coupling_stable_times_rate", stable_times_rate_);
     w.add_value<double>("coupling_dt_smallest", dt_smallest_);
@@ -248,6 +317,8 @@ template <int Dim> void HydroCoupling<Dim>::restore(const io::CheckpointReader &
     r.fill_vectors<Dim>("coupling_seepage_force", std::span<Vec<Dim>>(seepage_force_));
     r.fill_vectors<Dim>("coupling_load", std::span<Vec<Dim>>(load_));
     solid_.solid->set_particle_load(load_);
+    if (!volume_seen_.empty())
+        r.fill<double>("coupling_volume_seen", std::span<double>(volume_seen_));
     dt_ = r.value<double>("coupling_dt");
     stable_times_rate_ = r.value<double>("coupling_stable_times_rate");
     dt_smallest_ = r.value<double>("coupling_dt_smallest");

@@ -238,8 +238,8 @@ double memory_estimate(const Scenario &sc) {
         if (d != up)
             cross *= n;
     }
-    if (sc.platens.any())
-        particles += 2.0 * std::ceil(sc.horizon) * cross;
+    particles += (double(sc.platens.top.has_value()) + double(sc.platens.bottom.has_value())) *
+                 std::ceil(sc.horizon) * cross;
     const double h = sc.horizon;
     const double links = sc.dimension == 2 ? M_PI * h * h : 4.0 / 3.0 * M_PI * h * h * h;
     // Per link: the CSR arrays (partner, reverse, r0, w, dW/dr, gradient, f_ij) and, for the

@@ -48,7 +48,7 @@ template <int Dim> double SeepageRun<Dim>::step(double limit) {
                              end >= r.ramp ? r.head
                                            : r.head * 0.5 * (1.0 - std::cos(M_PI * end / r.ramp)));
     if (implicit_) {
-        const auto report = implicit_->step(head_, dt);
+        const auto report = implicit_->step(head_, dt, source_);
         linear_iterations_ += report.iterations;
         if (dt >= 0.999 * dt_) {
             dt_ *= sc_.seepage.dt_growth;
@@ -58,9 +58,11 @@ template <int Dim> double SeepageRun<Dim>::step(double limit) {
     } else {
         model_.seepage->head_rate(head_, darcy_, rate_);
         const Index n = model_.particles.owned;
+        const auto &fixed = model_.seepage->fixed();
+        const bool sourced = !source_.empty();
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i)
-            head_[i] += dt * rate_[i];
+            head_[i] += dt * (rate_[i] + (sourced && !fixed[i] ? source_[i] : 0.0));
         for (const auto &r : model_.ramped)
             head_[r.particle] = model_.seepage->fixed_head()[r.particle];
     }

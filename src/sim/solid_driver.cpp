@@ -4,6 +4,7 @@
 #include "ehm/io/png_writer.hpp"
 #include "ehm/mechanics/kinematics.hpp"
 #include "ehm/sim/crack_analysis.hpp"
+#include "ehm/sim/edge_tractions.hpp"
 #include "ehm/sim/frame_helpers.hpp"
 #include "ehm/sim/hydro_coupling.hpp"
 #include "ehm/sim/line_sampler.hpp"
@@ -57,10 +58,19 @@ long step_for(double dt, double t) {
     return static_cast<long>(std::ceil(t / dt - 1e-9));
 }
 
+} // namespace
+
 // The step to use: mechanics.dt if given (refused above the stable step), else half of it.
 template <int Dim>
 std::pair<double, double> mechanical_step(const Scenario &sc, const SolidModel<Dim> &solid) {
-    const double stable = solid.stable_step();
+    double stable = solid.stable_step();
+    if (sc.coupled() && sc.coupling.biot_source) {
+        // The Biot source makes the pore water a spring on the skeleton's volume change: the
+        // undrained P-wave modulus M_d + alpha^2 rho_w g / S sets the wave speed.
+        const double md = solid.parameters().law.p_wave_modulus();
+        const double a = sc.hydraulics.biot;
+        stable *= std::sqrt(md / (md + a * a * water_unit_weight / sc.hydraulics.specific_storage));
+    }
     if (sc.mechanics.dt && *sc.mechanics.dt > stable)
         throw InputError(
             sc.mechanics.dt_place,
@@ -68,8 +78,6 @@ std::pair<double, double> mechanical_step(const Scenario &sc, const SolidModel<D
                         *sc.mechanics.dt, stable));
     return {sc.mechanics.dt.value_or(0.5 * stable), stable};
 }
-
-} // namespace
 
 CurveSummary summarise_curve(const std::vector<double> &strain, const std::vector<double> &stress) {
     CurveSummary c;
@@ -101,7 +109,8 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
     // before anything is written).
     std::unique_ptr<HydroCoupling<Dim>> coupling;
     if (sc.coupled())
-        coupling = std::make_unique<HydroCoupling<Dim>>(sc, s);
+        coupling = std::make_unique<HydroCoupling<Dim>>(sc, s, dt);
+    EdgeTractions<Dim> tractions(sc, s); // refuses an edge without rock
     const char *run_kind = coupling ? "coupled" : "solid";
     const long steps = sc.steps ? *sc.steps : step_for(dt, *sc.end_time);
     std::vector<long> output_steps;
@@ -143,8 +152,11 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
     g.separation0 = mean_up(s, g.top) - mean_up(s, g.bottom);
     const double height = s.sample.size()[up];
 
-    CsvLog history(opt.out / "history.csv",
-                   "step,time_s,strain,stress_Pa,kinetic_energy_J,strain_energy_J,external_work_J");
+    std::string history_header =
+        "step,time_s,strain,stress_Pa,kinetic_energy_J,strain_energy_J,external_work_J";
+    for (const auto &name : tractions.column_names())
+        history_header += "," + name;
+    CsvLog history(opt.out / "history.csv", history_header);
     FrameList frames(opt.out / "fields.pvd");
     std::vector<LineSampler<Dim>> probes;
     std::vector<CsvLog> probe_logs;
@@ -382,9 +394,12 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         const auto [strain, stress] = nominal();
         curve_strain.push_back(strain);
         curve_stress.push_back(stress);
-        history.append_throttled(fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", step,
-                                             step * dt, strain, stress, solid.kinetic_energy(),
-                                             solid.strain_energy(), external_work));
+        std::string row =
+            fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", step, step * dt, strain,
+                        stress, solid.kinetic_energy(), solid.strain_energy(), external_work);
+        for (std::size_t k = 0; k < sc.tractions.size(); ++k)
+            row += fmt::format(",{:.9g}", tractions.displacement(k, solid));
+        history.append_throttled(row + "\n");
     };
 
     // A curve of about 2000 points; kept from the checkpoint on --resume, so that an extended
@@ -443,6 +458,10 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         ck.fill<std::uint16_t>("shear_breaks", std::span<std::uint16_t>(shear_breaks));
         cracks.restore(ck.get<double>("crack_analysis"));
         solid.links_changed(everyone);
+        // F and the stresses of the restored state, which the coupling reads before the first
+        // step (the Biot source, Eq 20); the forces stay the saved ones, bit for bit.
+        solid.evaluate_forces();
+        ck.fill_vectors<Dim>("force", solid.force_for_restore());
         history.restore(ck.text("history.csv"));
         if (crack_log)
             crack_log->restore(ck.text("cracks.csv"));
@@ -457,6 +476,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
     } else {
         if (sc.platens.ramp > 0.0)
             solid.set_prescribed_scale(0.0);
+        tractions.apply(0.0, solid);
         solid.evaluate_forces();
         kinetic0 = solid.kinetic_energy();
         log_history(0);
@@ -600,6 +620,7 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
             solid.set_prescribed_scale(
                 t >= sc.platens.ramp ? 1.0 : 0.5 * (1.0 - std::cos(M_PI * t / sc.platens.ramp)));
         }
+        tractions.apply((step - 0.5) * dt, solid); // the pressure at the middle of the step
         if (coupling) // Fig 13: the seepage first, then the skeleton under the new pressures
             coupling->advance_to(step * dt);
         before += solid.load_power();
@@ -709,7 +730,8 @@ template <int Dim> std::string check_solid(const Scenario &sc) {
     const double cp = std::sqrt(law.p_wave_modulus() / sc.material.density);
     std::unique_ptr<HydroCoupling<Dim>> coupling; // refuses an unstable seepage step
     if (sc.coupled())
-        coupling = std::make_unique<HydroCoupling<Dim>>(sc, *setup);
+        coupling = std::make_unique<HydroCoupling<Dim>>(sc, *setup, dt);
+    const EdgeTractions<Dim> tractions(sc, *setup);
     std::string out = fmt::format("scenario '{}' ({}D, {}) is valid\n", sc.name, Dim,
                                   coupling ? "coupled" : "solid");
     for (const auto &w : setup->warnings)
@@ -743,10 +765,17 @@ template <int Dim> std::string check_solid(const Scenario &sc) {
                 *m.cohesion * 1e-6, m.friction_angle * 180.0 / M_PI,
                 fr->criteria().compressive_strength(*m.cohesion) * 1e-6);
     }
+    for (std::size_t k = 0; k < sc.tractions.size(); ++k) {
+        const auto &t = sc.tractions[k];
+        out += fmt::format("  traction           {:.4g} MPa on the {} edge ({} particles){}\n",
+                           t.pressure * 1e-6, edge_name(t.edge), tractions.loaded_particles(k),
+                           t.ramp > 0.0 ? fmt::format(", ramp {:.4g} s", t.ramp) : "");
+    }
     if (coupling) {
         const auto &m = coupling->model();
-        out += fmt::format("  seepage            {} particles, {} of them flaw water\n",
-                           m.particles.owned, m.reservoirs);
+        out += fmt::format("  seepage            {} particles, {} of them flaw water{}\n",
+                           m.particles.owned, m.reservoirs,
+                           sc.coupling.biot_source ? "; Biot source on" : "");
         if (coupling->run().is_implicit())
             out += fmt::format("  seepage step       {:.4g} s, implicit (stable explicit step "
                                "{:.4g} s at the initial permeability)\n",
@@ -767,6 +796,8 @@ template <int Dim> std::string check_solid(const Scenario &sc) {
     return out;
 }
 
+template std::pair<double, double> mechanical_step(const Scenario &, const SolidModel<2> &);
+template std::pair<double, double> mechanical_step(const Scenario &, const SolidModel<3> &);
 template nlohmann::json run_solid<2>(const Scenario &, const RunOptions &);
 template nlohmann::json run_solid<3>(const Scenario &, const RunOptions &);
 template std::string check_solid<2>(const Scenario &);

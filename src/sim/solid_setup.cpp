@@ -60,8 +60,11 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
     Box<Dim> extended = s.sample;
     if (sc.platens.any()) {
         s.platen_layers = static_cast<int>(std::ceil(sc.horizon - 1e-9));
-        extended.lo[up] -= s.platen_layers * sc.spacing;
-        extended.hi[up] += s.platen_layers * sc.spacing;
+        s.bottom_platen = sc.platens.bottom.has_value();
+        if (sc.platens.bottom)
+            extended.lo[up] -= s.platen_layers * sc.spacing;
+        if (sc.platens.top)
+            extended.hi[up] += s.platen_layers * sc.spacing;
     }
     s.lattice = make_lattice(extended, sc.spacing);
     for (std::size_t k = 0; k < sc.flaws.size(); ++k) {

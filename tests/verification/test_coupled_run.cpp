@@ -55,9 +55,9 @@ struct Relaxed {
 Relaxed relax(const Scenario &sc) {
     Relaxed r;
     r.setup = build_solid<2>(sc);
-    r.coupling = std::make_unique<HydroCoupling<2>>(sc, *r.setup);
     auto &solid = *r.setup->solid;
     const double dt = 0.5 * solid.stable_step();
+    r.coupling = std::make_unique<HydroCoupling<2>>(sc, *r.setup, dt);
     solid.evaluate_forces();
     for (long s = 1; s * dt <= *sc.end_time; ++s) {
         r.coupling->advance_to(s * dt);
@@ -242,4 +242,56 @@ TEST(FlawSeepage, RampedFlawPressureRisesAsACosineToItsValue) {
     EXPECT_NEAR(time[1], 0.25e-3, 1e-12);
     EXPECT_NEAR(largest[1], 2e6 * 0.5 * (1 - std::cos(M_PI * 0.5)), 1e-6 * 2e6);
     EXPECT_NEAR(largest[2], 2e6, 1e-6 * 2e6);
+}
+
+// Eq 20 in a coupled run: under a uniform strain every rock particle's permeability is kappa_s
+// exp(a sigma'_m / H'), sigma'_m the mean effective stress (tension positive, plane strain
+// sigma_zz included) computed here from the Almansi strain of the imposed F and Lame's
+// constants, and it follows the stress at the next seepage step.
+TEST(CoupledRun, PermeabilityFollowsTheMeanEffectiveStress) {
+    const double kappa0 = 1e-8, a = 2.0, modulus = 10e6, young = 10e9, nu = 0.25;
+    const auto sc = scenario_from(fmt::format(R"(name = "eq20"
+[domain]
+box = [["0 mm", "0 mm"], ["10 mm", "10 mm"]]
+spacing = "1 mm"
+[hydraulics]
+permeability = "{} m/s"
+stress_permeability = {{ a = {}, biot_modulus = "{} Pa" }}
+[material]
+density = "2500 kg/m3"
+young_modulus = "{} Pa"
+poisson_ratio = {}
+[time]
+steps = 10
+)",
+                                              kappa0, a, modulus, young, nu));
+    const double lambda = young * nu / ((1 + nu) * (1 - 2 * nu)), shear = young / (2 * (1 + nu));
+    auto expected = [&](double sx, double sy) { // stretches of F = diag(sx, sy)
+        const double ex = 0.5 * (1 - 1 / (sx * sx)), ey = 0.5 * (1 - 1 / (sy * sy));
+        const double tr = ex + ey;
+        const double mean = (2 * shear * tr + 3 * lambda * tr) / 3.0; // xx + yy + zz, over 3
+        return kappa0 * std::exp(a * mean / modulus);
+    };
+    auto setup = build_solid<2>(sc);
+    auto &solid = *setup->solid;
+    auto strain = [&](double sx, double sy) {
+        for (Index i = 0; i < setup->particles.owned; ++i) {
+            const auto &x0 = setup->particles.position[i];
+            solid.position()[i] = Vec<2>(sx * x0.x(), sy * x0.y());
+        }
+        solid.evaluate_forces();
+    };
+    strain(0.999, 0.998); // compression: the pores close
+    const double dt = 0.5 * solid.stable_step();
+    HydroCoupling<2> coupling(sc, *setup, dt);
+    const double closed = expected(0.999, 0.998);
+    EXPECT_LT(closed, 0.5 * kappa0);
+    for (Index i = 0; i < setup->particles.owned; ++i)
+        ASSERT_NEAR(coupling.permeability(i), closed, 1e-6 * closed) << i;
+    strain(1.0005, 1.0); // tension: they open, from the next seepage step on
+    coupling.advance_to(2.0 * coupling.seepage_dt());
+    const double open = expected(1.0005, 1.0);
+    EXPECT_GT(open, kappa0);
+    for (Index i = 0; i < setup->particles.owned; ++i)
+        ASSERT_NEAR(coupling.permeability(i), open, 1e-6 * open) << i;
 }

@@ -75,6 +75,8 @@ struct Scenario {
         double aperture = 0.0, viscosity = 0.0;
         double c1 = 0.0, c2 = 0.5;
         double biot = 1.0; // alpha of Eq 13 (coupled runs)
+        // Eq 20: kappa_s exp(a sigma'_m / H'); a = 0 (the default) leaves kappa_s alone.
+        double stress_a = 0.0, stress_modulus = 0.0;
         std::vector<PressureBoundary> boundaries;
     } hydraulics;
 
@@ -87,6 +89,7 @@ struct Scenario {
 
     struct Coupling {
         bool osmotic_force = true; // Eq 16 on the skeleton
+        bool biot_source = false;  // -alpha d(tr e)/dt / S in the seepage (full Biot)
     } coupling;
 
     struct Material {
@@ -120,6 +123,14 @@ struct Scenario {
         SourcePlace place;
     };
     std::vector<Support> supports;
+    // A normal pressure on a sample edge (positive inward), rising over `ramp` when > 0.
+    struct Traction {
+        Edge edge = Edge::Top;
+        double pressure = 0.0;
+        double ramp = 0.0;
+        SourcePlace place;
+    };
+    std::vector<Traction> tractions;
     Point3 initial_velocity{};
     Point3 body_force{};
 

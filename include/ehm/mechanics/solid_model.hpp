@@ -47,6 +47,11 @@ public:
         load_.assign(load.begin(), load.end());
     }
     [[nodiscard]] std::span<const Vec<Dim>> particle_load() const { return load_; }
+    // A second load of the same kind, for the edge tractions (sim/edge_tractions.hpp), kept
+    // apart from the pore water's so that each owner replaces only its own.
+    void set_edge_load(std::span<const Vec<Dim>> load) {
+        edge_load_.assign(load.begin(), load.end());
+    }
 
     // After links of these particles broke (their f_ij changed): recomputes their corrected
     // gradients, the reverse gradients their partners read, and their hourglass weights.
@@ -79,7 +84,7 @@ public:
     [[nodiscard]] double strain_energy() const;
     // Power of the prescribed motion: - sum over held components of V_i f_i,d v_i,d.
     [[nodiscard]] double external_power() const;
-    // Power of the particle load: sum over free components of V_i load_i,d v_i,d.
+    // Power of the particle and edge loads: sum over free components of V_i load_i,d v_i,d.
     [[nodiscard]] double load_power() const;
 
 private:
@@ -93,7 +98,8 @@ private:
     std::vector<Vec<Dim>> x_, v_, force_;
     std::vector<Mat<Dim>> f_, sigma_, piola_, cofactor_; // cofactor = J F^-T
     Vec<Dim> body_ = Vec<Dim>::Zero();
-    std::vector<Vec<Dim>> load_; // empty or one per owned particle
+    std::vector<Vec<Dim>> load_;      // empty or one per owned particle
+    std::vector<Vec<Dim>> edge_load_; // empty or one per owned particle
     std::vector<std::uint8_t> held_;
     std::vector<Vec<Dim>> held_value_;
     double held_scale_ = 1.0;

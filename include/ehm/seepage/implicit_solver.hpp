@@ -33,8 +33,9 @@ template <int Dim> class ImplicitSeepage {
 public:
     ImplicitSeepage(const SeepageModel<Dim> &model, double tolerance);
 
-    // One backward-Euler step of length dt on the owned heads.
-    SolveReport step(std::span<double> head, double dt);
+    // One backward-Euler step of length dt on the owned heads; `source` (empty, or dH/dt per
+    // owned particle) is added to the free rows' right-hand side.
+    SolveReport step(std::span<double> head, double dt, std::span<const double> source = {});
     // The steady state.
     SolveReport steady(std::span<double> head);
 

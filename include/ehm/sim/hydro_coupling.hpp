@@ -16,6 +16,12 @@
 //      form) plus, when asked, the seepage force of Eq 16 (seepage_force.hpp), set as the
 //      skeleton's particle load; the skeleton then steps, and its stress is the effective
 //      stress of Eq 26.
+// Beyond the paper, `coupling.biot_source` adds the skeleton's volume change to the storage
+// equation, S dH/dt = div(kappa grad H) - alpha d(tr e)/dt, with tr e = J - 1 of each rock
+// particle: each seepage step of a call takes an equal share of the change of J since the
+// last call, so the water the skeleton squeezes out is conserved exactly. With Eq 20
+// (`hydraulics.stress_permeability`) the intact permeability follows the skeleton's mean
+// effective stress and is refreshed before every seepage step.
 #include "ehm/io/checkpoint.hpp"
 #include "ehm/sim/model_setup.hpp"
 #include "ehm/sim/seepage_run.hpp"
@@ -27,8 +33,9 @@ namespace ehm {
 
 template <int Dim> class HydroCoupling {
 public:
-    // Refuses (InputError) a seepage step above the stable limit of the initial permeability.
-    HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid);
+    // Refuses (InputError) a seepage step above the stable limit of the initial permeability,
+    // and, with the Biot source, one longer than the mechanical step `mechanical_dt`.
+    HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid, double mechanical_dt);
 
     // Step 1: seepage steps up to `time`.
     void advance_to(double time);
@@ -64,6 +71,8 @@ public:
 private:
     void refresh_permeability();
     [[nodiscard]] double largest_rate() const;
+    // The Biot source of the next `steps` seepage steps of length dt (head per second).
+    void set_biot_source(long steps, double dt);
 
     const Scenario &sc_;
     SolidSetup<Dim> &solid_;
@@ -77,6 +86,8 @@ private:
     std::vector<Vec<Dim>> seepage_force_; // per seepage owned particle (Eq 16), N/m^3
     std::vector<Vec<Dim>> load_;          // per skeleton particle, N/m^3
     std::vector<Index> near_water_;       // rock particles within 2 spacings of flaw water
+    std::vector<double> volume_seen_;     // per seepage owned particle: J at the last source
+    std::vector<double> source_;          // per seepage owned particle: dH/dt of the source
     double biot_ = 1.0;
     double dt_ = 0.0;                // seepage step in use
     double dt_requested_ = 0.0;      // coupling.seepage_dt, or 0.9 x the stable step

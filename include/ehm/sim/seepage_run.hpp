@@ -27,6 +27,11 @@ public:
             implicit_->refresh();
     }
     [[nodiscard]] bool is_implicit() const { return implicit_ != nullptr; }
+    // A source added to dH/dt of the free particles in the steps to come (the Biot term of a
+    // coupled run, hydro_coupling.hpp); empty = none.
+    void set_source(std::span<const double> source) {
+        source_.assign(source.begin(), source.end());
+    }
 
     [[nodiscard]] double time() const { return time_; }
     [[nodiscard]] long steps() const { return steps_; }
@@ -56,6 +61,7 @@ private:
     double dt_min_used_ = 0.0, dt_max_used_ = 0.0;
     long linear_iterations_ = 0;
     std::vector<double> head_, rate_;
+    std::vector<double> source_; // empty or one per owned particle, head per second
     std::vector<Vec<Dim>> darcy_;
     bool darcy_fresh_ = false;
     std::unique_ptr<ImplicitSeepage<Dim>> implicit_;

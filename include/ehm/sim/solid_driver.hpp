@@ -1,8 +1,17 @@
 #pragma once
 // Runs and checks of scenarios with a [material] table (the solid alone, no water).
+#include "ehm/mechanics/solid_model.hpp"
 #include "ehm/sim/driver.hpp"
 
+#include <utility>
+
 namespace ehm {
+
+// The mechanical step and the stable step: mechanics.dt if given (InputError above the stable
+// step), else half of it. With coupling.biot_source the stable step is that of the undrained
+// skeleton (the pore water stiffens it).
+template <int Dim>
+std::pair<double, double> mechanical_step(const Scenario &sc, const SolidModel<Dim> &solid);
 
 template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions &options);
 template <int Dim> std::string check_solid(const Scenario &sc);

@@ -29,7 +29,8 @@ template <int Dim> struct SolidSetup {
     std::unique_ptr<LinkFracture<Dim>> fracture; // null: elastic, unbreakable
     double damage_length = 0.0;                  // links longer than this are not counted in D
     LinkIndex cut_links = 0;                     // cut by flaws
-    int platen_layers = 0;
+    int platen_layers = 0;                       // rows of each platen
+    bool bottom_platen = false; // a bottom platen exists (the lattice starts below the sample)
     Index rock_particles = 0;
     std::vector<std::string> warnings;
 
