@@ -4,7 +4,8 @@
 # 4.3 (two flaws at 0, 4 and 8 MPa, and the permeable sample of Table 5). Writes the tables
 # into docs/validation.md (between its "generated: coupled-4.x" markers) and to
 # out/validation/coupled/table.md (with the permeable sample's line, and the wall times quoted
-# in bench/README.md), and docs/figures/{single,two}_flaws_wet_curves.png.
+# in bench/README.md), docs/figures/{single,two}_flaws_wet_curves.png, and the maps and
+# histories of Figs 15-17, 19, 21, 24 and 26 (coupled_maps.py) in docs/figures/.
 # Usage: bench/cases/coupled_validation.sh [BUILD_DIR]   (default build/release)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -38,3 +39,4 @@ run two-flaws-permeable examples/two_flaws_permeable.toml "name=two-flaws-permea
 /usr/bin/python3 bench/cases/coupled_figures.py "$work" docs/figures/single_flaw_wet_curves.png \
     docs/validation.md >"$work/table.md"
 cat "$work/table.md"
+/usr/bin/python3 bench/cases/coupled_maps.py "$work" docs/figures

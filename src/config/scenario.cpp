@@ -491,8 +491,14 @@ void read_coupling(Scenario &sc, const toml::table &doc) {
     const auto &c = sub(doc, "coupling");
     if (const auto *o = c.get("osmotic_force"))
         sc.coupling.osmotic_force = o->as_boolean()->get();
-    if (const auto *b = c.get("biot_source"))
+    if (const auto *b = c.get("biot_source")) {
         sc.coupling.biot_source = b->as_boolean()->get();
+        // J - 1 of the in-plane F misses the out-of-plane strain of plane stress.
+        if (sc.coupling.biot_source && sc.mechanics.plane_stress)
+            throw InputError(place_of(*b), "key 'coupling.biot_source': needs plane strain (or "
+                                           "3D): in plane stress the volume change has an "
+                                           "out-of-plane part the skeleton does not track");
+    }
     if (const auto *dt = c.get("seepage_dt")) {
         if (sc.seepage.dt)
             throw InputError(place_of(*dt), "key 'coupling.seepage_dt': seepage.dt is given too; "
@@ -512,6 +518,9 @@ void read_coupling(Scenario &sc, const toml::table &doc) {
     if (sc.seepage.dt_growth != 1.0)
         throw InputError(place_of(*sub(doc, "seepage").get("dt_growth")),
                          "key 'seepage.dt_growth': not used by a coupled run");
+    if (const auto *m = sub(doc, "seepage").get("dt_max"))
+        throw InputError(place_of(*m), "key 'seepage.dt_max': not used by a coupled run (its "
+                                       "step is coupling.seepage_dt)");
 }
 
 void read_output(Scenario &sc, const toml::table &doc) {

@@ -52,8 +52,9 @@ constexpr KeySpec keys[] = {
      "alpha of Eq 13: the share of the pore pressure in the total stress (coupled runs).", false,
      R::Fraction},
     {"hydraulics.stress_permeability", K::Table, "", "",
-     "Eq 20 (coupled runs): the intact permeability follows the skeleton's mean effective "
-     "stress, kappa_s exp(a sigma'_m / H'), tension positive (compression closes the pores)."},
+     "Eqs 20-22 (coupled runs): the permeability follows the skeleton's mean effective "
+     "stress, kappa_t(D) exp(a sigma'_m / H'), tension positive (compression closes the "
+     "pores)."},
     {"hydraulics.stress_permeability.a", K::Number, "", "",
      "a of Eq 20 (0 disables the stress dependence).", true},
     {"hydraulics.stress_permeability.biot_modulus", K::Quantity, "Pa", "", "H' of Eq 20.", true,
@@ -153,7 +154,8 @@ constexpr KeySpec keys[] = {
      "holds the sample (a face given a platen velocity cannot be loaded too).",
      true, R::Any, "left|right|bottom|top|front|back"},
     {"loading.tractions[].pressure", K::QuantityRamp, "Pa", "",
-     "Normal pressure on the edge, positive pushing inward; { value = \"1 MPa\", ramp = "
+     "Normal pressure on the edge, positive pushing inward (negative pulls); { value = \"1 "
+     "MPa\", ramp = "
      "\"1e-4 s\" } raises it as (1 - cos(pi t / ramp)) / 2 over the ramp.",
      true},
     {"loading.platens.ramp", K::Quantity, "s", "0",

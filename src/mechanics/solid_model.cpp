@@ -104,28 +104,34 @@ template <int Dim> void SolidModel<Dim>::apply_prescribed() {
                     v_[i][d] = held_scale_ * held_value_[i][d];
 }
 
-template <int Dim> void SolidModel<Dim>::step(double dt) {
+// Kick-drift-kick; damping is applied implicitly in each half kick, v <- (v + dt/2 a) / (1 + c
+// dt/2).
+template <int Dim> void SolidModel<Dim>::kick(double dt) {
     const Index n = particles_.owned;
     const double inv_rho = 1.0 / params_.density;
     const double c = params_.damping;
-    // Kick-drift-kick; damping is applied implicitly in each half kick, v <- (v + dt/2 a) / (1 + c
-    // dt/2).
-    auto kick = [&] {
-        const bool loaded = !load_.empty(), edge_loaded = !edge_load_.empty();
+    const bool loaded = !load_.empty(), edge_loaded = !edge_load_.empty();
 #pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) {
-            const Vec<Dim> a = force_[i] + body_ + (loaded ? load_[i] : Vec<Dim>::Zero()) +
-                               (edge_loaded ? edge_load_[i] : Vec<Dim>::Zero());
-            v_[i] = (v_[i] + 0.5 * dt * inv_rho * a) / (1.0 + 0.5 * c * dt);
-        }
-        apply_prescribed();
-    };
-    kick();
+    for (Index i = 0; i < n; ++i) {
+        const Vec<Dim> a = force_[i] + body_ + (loaded ? load_[i] : Vec<Dim>::Zero()) +
+                           (edge_loaded ? edge_load_[i] : Vec<Dim>::Zero());
+        v_[i] = (v_[i] + 0.5 * dt * inv_rho * a) / (1.0 + 0.5 * c * dt);
+    }
+    apply_prescribed();
+}
+
+template <int Dim> void SolidModel<Dim>::kick_drift(double dt) {
+    kick(dt);
+    const Index n = particles_.owned;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
         x_[i] += dt * v_[i];
     evaluate_forces();
-    kick();
+}
+
+template <int Dim> void SolidModel<Dim>::step(double dt) {
+    kick_drift(dt);
+    kick(dt);
 }
 
 template <int Dim> double SolidModel<Dim>::stable_step(int iterations) const {

@@ -34,6 +34,20 @@ EdgeTractions<Dim>::EdgeTractions(const Scenario &sc, const SolidSetup<Dim> &sol
         inward_.push_back(inward);
     }
     load_.assign(p.owned, Vec<Dim>::Zero());
+    detached_.assign(p.owned, 0);
+}
+
+template <int Dim> void EdgeTractions<Dim>::links_changed(const SolidModel<Dim> &solid) {
+    const auto &links = setup_.links;
+    const auto gradient = solid.gradients();
+    for (const auto &row : loaded_)
+        for (Index i : row) {
+            bool detached = true;
+            for (LinkIndex k = links.offset[i]; k < links.offset[i + 1] && detached; ++k)
+                detached = links.factor[k] == 0.0 || gradient[k].isZero(0.0);
+            if (detached && !detached_[i])
+                detached_[i] = 1, steady_ = false;
+        }
 }
 
 template <int Dim> void EdgeTractions<Dim>::apply(double t, SolidModel<Dim> &solid) {
@@ -47,7 +61,8 @@ template <int Dim> void EdgeTractions<Dim>::apply(double t, SolidModel<Dim> &sol
         if (t < tr.ramp)
             scale = 0.5 * (1.0 - std::cos(M_PI * t / tr.ramp)), rising = true;
         for (std::size_t q = 0; q < loaded_[k].size(); ++q)
-            load_[loaded_[k][q]] += (tr.pressure * scale) * unit_[k][q];
+            if (!detached_[loaded_[k][q]])
+                load_[loaded_[k][q]] += (tr.pressure * scale) * unit_[k][q];
     }
     solid.set_edge_load(load_);
     steady_ = !rising;

@@ -89,6 +89,7 @@ HydroCoupling<Dim>::HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid, do
         dt_requested_ = std::min(dt_requested_, mechanical_dt);
         volume_seen_.assign(sp.owned, 1.0); // the reference state: J = 1
         source_.assign(sp.owned, 0.0);
+        rebase_.assign(kp.owned, 0);
     }
     dt_ = dt_requested_;
     dt_smallest_ = dt_;
@@ -114,22 +115,28 @@ template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
         for (Index i = 0; i < n; ++i)
             kappa[i] = law(damage_[i]); // Eqs 6-7
     } else {
-        // Eq 20 for the intact part of Eq 7, from the skeleton's mean effective stress
-        // (tension positive; in plane strain sigma_zz = lambda tr(e) = lambda tr(sigma) /
-        // (2 (G + lambda)) of the linear law).
+        // Eqs 20-22: both parts of Eq 7 scaled by Eq 20's factor of the skeleton's mean
+        // effective stress (tension positive; in plane strain sigma_zz = lambda tr(e) = lambda
+        // tr(sigma) / (2 (G + lambda)) of the linear law). Flaw water has no skeleton: factor 1.
         const auto &elastic = solid_.solid->parameters().law;
         const double plane = Dim == 2 && !sc_.mechanics.plane_stress
                                  ? 1.0 + elastic.lambda / (2.0 * (elastic.shear + elastic.lambda))
                                  : 1.0;
         const auto sigma = solid_.solid->cauchy();
         for (Index i = 0; i < n; ++i) {
-            PermeabilityLaw local = law;
-            if (solid_of_[i] >= 0 && !sigma.empty()) {
-                const double mean = plane * sigma[solid_of_[i]].trace() / 3.0;
-                local.intact = stress_permeability(law.intact, sc_.hydraulics.stress_a,
-                                                   sc_.hydraulics.stress_modulus, mean, 0.0, 0.0);
-            }
-            kappa[i] = local(damage_[i]); // Eqs 6-7, 20
+            double factor = 1.0;
+            if (solid_of_[i] >= 0 && !sigma.empty())
+                factor =
+                    stress_permeability(1.0, sc_.hydraulics.stress_a, sc_.hydraulics.stress_modulus,
+                                        plane * sigma[solid_of_[i]].trace() / 3.0, 0.0, 0.0);
+            if (!std::isfinite(factor))
+                throw RunError(
+                    fmt::format("Eq 20: the permeability factor of seepage particle "
+                                "{} is not finite (mean effective stress {:.4g} Pa, "
+                                "a / H' = {:.4g} 1/Pa)",
+                                i, sigma[solid_of_[i]].trace() / 3.0,
+                                sc_.hydraulics.stress_a / sc_.hydraulics.stress_modulus));
+            kappa[i] = factor * law(damage_[i]); // Eqs 6-7, 20-22
         }
     }
     model_->seepage->set_permeability(kappa);
@@ -185,17 +192,34 @@ template <int Dim> void HydroCoupling<Dim>::advance_to(double time) {
     const auto start = std::chrono::steady_clock::now();
     if (damage_stale_ || sc_.hydraulics.stress_a != 0.0)
         refresh_permeability();
-    if (!source_.empty()) {
-        long due = 0; // the steps the loop below takes
-        for (double t = run_->time(); time - t >= (1.0 - 1e-9) * step_size(); t += step_size())
-            ++due;
-        if (due > 0)
-            set_biot_source(due, step_size());
-    }
-    while (step_size() > 0.0 && time - run_->time() >= (1.0 - 1e-9) * step_size())
-        run_->step(run_->time() + step_size());
+    // Each step ends a step later, or on the mechanical time when it is that close: the seepage
+    // clock stays on the mechanical one instead of drifting by round-off.
+    const double h = step_size();
+    auto next = [&](double t) { return time - (t + h) < 1e-6 * h ? time : t + h; };
+    long due = 0; // the steps the loop below takes
+    for (double t = run_->time(); time - t >= (1.0 - 1e-9) * h; t = next(t))
+        ++due;
+    if (!source_.empty())
+        set_biot_source(due, h);
+    const long before = run_->steps();
+    while (time - run_->time() >= (1.0 - 1e-9) * h)
+        run_->step(next(run_->time()));
+    if (run_->steps() - before != due)
+        throw RunError(fmt::format("coupling: {} seepage steps taken before t = {:.9g} s where {} "
+                                   "were planned (the Biot source would not balance)",
+                                   run_->steps() - before, time, due));
     push_skeleton();
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+template <int Dim> void HydroCoupling<Dim>::links_broke(std::span<const Index> touched) {
+    damage_stale_ = true;
+    // Their corrected gradients changed, so their next J is re-read with the new ones: a jump
+    // that is no volume change. They start their volume history again there (their change
+    // over that one step goes uncounted).
+    if (!rebase_.empty())
+        for (Index j : touched)
+            rebase_[j] = 1;
 }
 
 template <int Dim> void HydroCoupling<Dim>::set_biot_source(long steps, double dt) {
@@ -217,7 +241,9 @@ template <int Dim> void HydroCoupling<Dim>::set_biot_source(long steps, double d
             continue;
         const double volume = f[j].determinant();
         // S dH/dt = ... - alpha d(J - 1)/dt over the steps of this call.
-        source_[i] = -biot_ * (volume - volume_seen_[i]) / (storage[i] * span);
+        if (!rebase_[j])
+            source_[i] = -biot_ * (volume - volume_seen_[i]) / (storage[i] * span);
+        rebase_[j] = 0;
         volume_seen_[i] = volume;
     }
     run_->set_source(source_);
@@ -297,6 +323,7 @@ template <int Dim> void HydroCoupling<Dim>::save(io::CheckpointWriter &w) const 
     w.add_vectors<Dim>("coupling_seepage_force", std::span<const Vec<Dim>>(seepage_force_));
     w.add_vectors<Dim>("coupling_load", std::span<const Vec<Dim>>(load_));
     w.add<double>("coupling_volume_seen", volume_seen_);
+    w.add<std::uint8_t>("coupling_rebase", rebase_);
     w.add_value<double>("coupling_dt", dt_);
     w.add_value<double>("coupling_stable_times_rate", stable_times_rate_);
     w.add_value<double>("coupling_dt_smallest", dt_smallest_);
@@ -317,8 +344,10 @@ template <int Dim> void HydroCoupling<Dim>::restore(const io::CheckpointReader &
     r.fill_vectors<Dim>("coupling_seepage_force", std::span<Vec<Dim>>(seepage_force_));
     r.fill_vectors<Dim>("coupling_load", std::span<Vec<Dim>>(load_));
     solid_.solid->set_particle_load(load_);
-    if (!volume_seen_.empty())
+    if (!volume_seen_.empty()) {
         r.fill<double>("coupling_volume_seen", std::span<double>(volume_seen_));
+        r.fill<std::uint8_t>("coupling_rebase", std::span<std::uint8_t>(rebase_));
+    }
     dt_ = r.value<double>("coupling_dt");
     stable_times_rate_ = r.value<double>("coupling_stable_times_rate");
     dt_smallest_ = r.value<double>("coupling_dt_smallest");

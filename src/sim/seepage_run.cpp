@@ -38,7 +38,7 @@ SeepageRun<Dim>::SeepageRun(const Scenario &sc, Model<Dim> &model)
 template <int Dim> double SeepageRun<Dim>::step(double limit) {
     double dt = std::min(dt_, limit - time_);
     // Do not leave a sliver of a step before the limit.
-    if (limit - time_ - dt < 1e-9 * dt_)
+    if (limit - time_ - dt < 1e-6 * dt_)
         dt = limit - time_;
     // Ramped flaw pressures: the held heads at the end of the step (backward Euler reads them;
     // forward Euler keeps held heads out of the rates and takes them after the update).

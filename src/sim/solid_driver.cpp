@@ -74,8 +74,11 @@ std::pair<double, double> mechanical_step(const Scenario &sc, const SolidModel<D
     if (sc.mechanics.dt && *sc.mechanics.dt > stable)
         throw InputError(
             sc.mechanics.dt_place,
-            fmt::format("key 'mechanics.dt': {:.4g} s is above the stable step {:.4g} s",
-                        *sc.mechanics.dt, stable));
+            fmt::format("key 'mechanics.dt': {:.4g} s is above the stable step {:.4g} s{}",
+                        *sc.mechanics.dt, stable,
+                        sc.coupled() && sc.coupling.biot_source
+                            ? " (of the undrained skeleton: coupling.biot_source)"
+                            : ""));
     return {sc.mechanics.dt.value_or(0.5 * stable), stable};
 }
 
@@ -195,8 +198,9 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
             top += s.particles.volume[i] * solid.force()[i][up];
         for (Index i : g.bottom)
             bottom += s.particles.volume[i] * solid.force()[i][up];
-        const double stress =
-            g.top.empty() ? 0.0 : 0.5 * (top - bottom) / g.width; // compression positive
+        // Compression positive, the mean of the platens' forces (one platen: its own).
+        const double platens = double(!g.top.empty()) + double(!g.bottom.empty());
+        const double stress = g.top.empty() ? 0.0 : (top - bottom) / (platens * g.width);
         const double strain =
             g.top.empty() ? 0.0
                           : (g.separation0 - (mean_up(s, g.top) - mean_up(s, g.bottom))) / height;
@@ -425,6 +429,13 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         w.add_vectors<Dim>("position", solid.position());
         w.add_vectors<Dim>("velocity", solid.velocity());
         w.add_vectors<Dim>("force", solid.force());
+        for (const auto &[name, m] :
+             {std::pair{"deformation", solid.deformation()}, std::pair{"cauchy", solid.cauchy()}}) {
+            std::vector<double> flat(m.size() * Dim * Dim);
+            for (std::size_t i = 0; i < m.size(); ++i)
+                Eigen::Map<Mat<Dim>>(flat.data() + i * Dim * Dim) = m[i];
+            w.add<double>(name, flat);
+        }
         w.add<double>("link_factor", s.links.factor);
         w.add<std::uint16_t>("tension_breaks", tension_breaks);
         w.add<std::uint16_t>("shear_breaks", shear_breaks);
@@ -458,10 +469,19 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         ck.fill<std::uint16_t>("shear_breaks", std::span<std::uint16_t>(shear_breaks));
         cracks.restore(ck.get<double>("crack_analysis"));
         solid.links_changed(everyone);
-        // F and the stresses of the restored state, which the coupling reads before the first
-        // step (the Biot source, Eq 20); the forces stay the saved ones, bit for bit.
-        solid.evaluate_forces();
-        ck.fill_vectors<Dim>("force", solid.force_for_restore());
+        tractions.links_changed(solid);
+        // F and the stresses of the last evaluation, which the coupling reads before the first
+        // step (the Biot source, Eq 20): after breaks they belong to the gradients before
+        // them, so they are restored, not evaluated again.
+        for (const auto &[name, m] : {std::pair{"deformation", solid.deformation_for_restore()},
+                                      std::pair{"cauchy", solid.cauchy_for_restore()}}) {
+            const auto flat = ck.get<double>(name);
+            if (flat.size() != m.size() * Dim * Dim)
+                throw RunError(fmt::format("checkpoint: '{}' has {} values, the run needs {}", name,
+                                           flat.size(), m.size() * Dim * Dim));
+            for (std::size_t i = 0; i < m.size(); ++i)
+                m[i] = Eigen::Map<const Mat<Dim>>(flat.data() + i * Dim * Dim);
+        }
         history.restore(ck.text("history.csv"));
         if (crack_log)
             crack_log->restore(ck.text("cracks.csv"));
@@ -621,10 +641,21 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                 t >= sc.platens.ramp ? 1.0 : 0.5 * (1.0 - std::cos(M_PI * t / sc.platens.ramp)));
         }
         tractions.apply((step - 0.5) * dt, solid); // the pressure at the middle of the step
-        if (coupling) // Fig 13: the seepage first, then the skeleton under the new pressures
+        // Fig 13: the seepage first, then the skeleton under the new pressures. With the Biot
+        // source the pressure follows the skeleton's volume like a stiff spring, so it is read
+        // at the new positions, between the drift and the second kick (a leapfrog; read
+        // before the step it lags by one and amplifies).
+        const bool biot = coupling && sc.coupling.biot_source;
+        if (coupling && !biot)
             coupling->advance_to(step * dt);
         before += solid.load_power();
-        solid.step(dt);
+        if (biot) {
+            solid.kick_drift(dt);
+            coupling->advance_to(step * dt);
+            solid.kick(dt);
+        } else {
+            solid.step(dt);
+        }
         external_work += 0.5 * dt * (before + solid.external_power() + solid.load_power());
         if (fracture) {
             const auto t0 = std::chrono::steady_clock::now();
@@ -654,8 +685,9 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
                 std::sort(touched.begin(), touched.end());
                 touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
                 solid.links_changed(touched);
+                tractions.links_changed(solid);
                 if (coupling)
-                    coupling->links_broke();
+                    coupling->links_broke(touched);
                 const auto [strain, stress] = nominal();
                 cracks.record({step, step * dt, stress, strain}, events, midpoints);
             }

@@ -57,6 +57,11 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
         s.warnings.push_back("domain.box is not a whole number of spacings: the sample is trimmed "
                              "to the last whole cell");
     s.sample = sample_lattice.box;
+    if (sc.coupled() && sc.coupling.biot_source && sc.coupling.osmotic_force)
+        s.warnings.push_back("coupling.biot_source with coupling.osmotic_force: in Biot's form "
+                             "-alpha grad p is the water's whole push, and Eq 16 adds n^2 / "
+                             "alpha of it again (docs/model.md); set osmotic_force = false for "
+                             "Biot's equations");
     Box<Dim> extended = s.sample;
     if (sc.platens.any()) {
         s.platen_layers = static_cast<int>(std::ceil(sc.horizon - 1e-9));
@@ -80,8 +85,8 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
         else
             for (int a = 0; a < Dim; ++a)
                 reach += slot.half[a] * std::abs(slot.axes(up, a));
-        if (sc.platens.any() && (slot.center[up] + reach > s.sample.hi[up] + 1e-9 * sc.spacing ||
-                                 slot.center[up] - reach < s.sample.lo[up] - 1e-9 * sc.spacing))
+        if ((sc.platens.top && slot.center[up] + reach > s.sample.hi[up] + 1e-9 * sc.spacing) ||
+            (sc.platens.bottom && slot.center[up] - reach < s.sample.lo[up] - 1e-9 * sc.spacing))
             throw InputError(sc.flaws[k].place,
                              fmt::format("flaws.{}: the flaw reaches beyond the sample's {} "
                                          "edge, into the platen",

@@ -96,7 +96,8 @@ void compare_with_series(const Scenario &sc, std::initializer_list<double> times
                 "p0 = %.4g MPa, seepage %s\n",
                 ref.height * 1e3, ref.modulus * 1e-9, ref.cv(), t1, t1 / dt, p0 * 1e-6,
                 coupling.run().is_implicit() ? "implicit" : "explicit");
-    ASSERT_NEAR(p0, 0.5 * ref.load, 1e-3 * ref.load) << "the example's S = rho_w g m_v";
+    if (sc.hydraulics.biot == 1.0)
+        ASSERT_NEAR(p0, 0.5 * ref.load, 1e-3 * ref.load) << "the example's S = rho_w g m_v";
 
     const auto &parts = setup->particles;
     const int rows = static_cast<int>(std::lround(ref.height / sc.spacing));
@@ -105,10 +106,11 @@ void compare_with_series(const Scenario &sc, std::initializer_list<double> times
     long step = 0;
     for (double big_t : times) {
         const long until = std::lround(big_t * t1 / dt);
-        for (++step; step <= until; ++step) {
+        for (++step; step <= until; ++step) { // the driver's order with the Biot source
             tractions.apply((step - 0.5) * dt, solid);
+            solid.kick_drift(dt);
             coupling.advance_to(step * dt);
-            solid.step(dt);
+            solid.kick(dt);
         }
         --step;
         const double t = step * dt;
@@ -151,6 +153,49 @@ TEST(Consolidation, ImplicitSeepageFollowsTheSeriesToo) {
     compare_with_series(column({"seepage.integration=implicit", "mechanics.dt=9e-8 s",
                                 "coupling.seepage_dt=9e-8 s"}),
                         {0.05, 0.2});
+}
+
+// alpha = 0.8: the coefficient enters the source, the load and the undrained step; p0 = alpha
+// m_v q / (alpha^2 m_v + S / rho_w g) = 0.488 q.
+TEST(Consolidation, BiotCoefficientBelowOneFollowsTheSeries) {
+    compare_with_series(column({"hydraulics.biot_coefficient=0.8"}), {0.05, 0.2});
+}
+
+// The command's own run (run_solid: the traction at the middle of each step, the Biot order of
+// the coupled step): its history column top_displacement_m follows the series too.
+TEST(Consolidation, TheRunsSettlementHistoryFollowsTheSeries) {
+    const auto sc = column({"name=consolidation-history", "time.end_time=4e-4 s"}); // T = 0.2
+    const auto out = ehm::testing::run_quietly(sc);
+    const auto time = ehm::testing::csv_column(out / "history.csv", "time_s");
+    const auto settlement = ehm::testing::csv_column(out / "history.csv", "top_displacement_m");
+    ASSERT_FALSE(time.empty());
+    const double modulus = 12e9, storage_p = sc.hydraulics.specific_storage / water_unit_weight;
+    const Terzaghi ref{0.02, modulus, 1.0, storage_p, sc.hydraulics.permeability, 1e6, 5e-5};
+    int compared = 0;
+    for (std::size_t k = 0; k < time.size(); ++k)
+        if (time[k] >= 1e-4) { // T >= 0.05
+            EXPECT_NEAR(settlement[k], ref.settlement(time[k]), 0.03 * ref.settlement(time[k]))
+                << "t = " << time[k];
+            ++compared;
+        }
+    EXPECT_GT(compared, 100);
+}
+
+// Without any dissipation (no damping, no artificial viscosity) and almost no flow, the Biot
+// source makes the water a stiff spring on the skeleton: the energy stays bounded by the work
+// the traction put in (read before the step, the lagged spring amplified).
+TEST(Consolidation, UndampedUndrainedColumnStaysBounded) {
+    const auto sc = column({"name=consolidation-undamped", "hydraulics.permeability=1e-14 m/s",
+                            "mechanics.damping=0 1/s", "mechanics.artificial_viscosity.alpha=0",
+                            "mechanics.artificial_viscosity.beta=0", "time.end_time=4e-4 s"});
+    const auto out = ehm::testing::run_quietly(sc);
+    const auto kinetic = ehm::testing::csv_column(out / "history.csv", "kinetic_energy_J");
+    const auto work = ehm::testing::csv_column(out / "history.csv", "external_work_J");
+    ASSERT_GT(kinetic.size(), 1000u);
+    double largest = 0.0;
+    for (std::size_t k = 0; k < kinetic.size(); ++k)
+        largest = std::max(largest, kinetic[k] / std::max(work.back(), 1e-30));
+    EXPECT_LT(largest, 1.0) << "kinetic energy above the work put in";
 }
 
 // A split run (300 + 300 steps) writes what the whole run writes: the source's reference

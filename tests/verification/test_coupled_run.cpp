@@ -244,10 +244,11 @@ TEST(FlawSeepage, RampedFlawPressureRisesAsACosineToItsValue) {
     EXPECT_NEAR(largest[2], 2e6, 1e-6 * 2e6);
 }
 
-// Eq 20 in a coupled run: under a uniform strain every rock particle's permeability is kappa_s
-// exp(a sigma'_m / H'), sigma'_m the mean effective stress (tension positive, plane strain
-// sigma_zz included) computed here from the Almansi strain of the imposed F and Lame's
-// constants, and it follows the stress at the next seepage step.
+// Eqs 20-22 in a coupled run: under a uniform strain (no damage) every rock particle's
+// permeability is kappa_s exp(a sigma'_m / H'), sigma'_m the mean effective stress (tension
+// positive, plane strain sigma_zz included) computed here from the Almansi strain of the
+// imposed F and Lame's constants, and it follows the stress at the next seepage step. A pore
+// pressure of 1 MPa everywhere changes nothing: Eq 20 reads the effective stress.
 TEST(CoupledRun, PermeabilityFollowsTheMeanEffectiveStress) {
     const double kappa0 = 1e-8, a = 2.0, modulus = 10e6, young = 10e9, nu = 0.25;
     const auto sc = scenario_from(fmt::format(R"(name = "eq20"
@@ -256,6 +257,7 @@ box = [["0 mm", "0 mm"], ["10 mm", "10 mm"]]
 spacing = "1 mm"
 [hydraulics]
 permeability = "{} m/s"
+initial_pressure = "1 MPa"
 stress_permeability = {{ a = {}, biot_modulus = "{} Pa" }}
 [material]
 density = "2500 kg/m3"
@@ -294,4 +296,33 @@ steps = 10
     EXPECT_GT(open, kappa0);
     for (Index i = 0; i < setup->particles.owned; ++i)
         ASSERT_NEAR(coupling.permeability(i), open, 1e-6 * open) << i;
+}
+
+// The Biot source and Eq 20 with fracture: split at step 300, while links break, the resumed
+// run writes what the whole run writes (F and the stresses of the last evaluation, from the
+// gradients before that step's breaks, and the particles whose volumes are re-read, come from
+// the checkpoint).
+TEST(CoupledRun, BiotSourceAndEq20ResumeBitIdenticallyAcrossBreaks) {
+    auto scenario = [](const std::string &name, long steps) {
+        auto sc = small_coupled(name, steps);
+        return load_scenario(sc.source,
+                             {"name=" + name, "time.steps=" + std::to_string(steps),
+                              "hydraulics.permeability=1e-8 m/s", "hydraulics.aperture=2.5e-6 m",
+                              "flaws.0.water_pressure=1 MPa", "output.every=150",
+                              "output.checkpoint.every=1000", "coupling.biot_source=true",
+                              "coupling.osmotic_force=false", "hydraulics.stress_permeability.a=1",
+                              "hydraulics.stress_permeability.biot_modulus=100 MPa"});
+    };
+    nlohmann::json summary;
+    const auto whole = ehm::testing::run_quietly(scenario("biot-whole", 600), &summary);
+    EXPECT_GT(summary["fracture"]["tension_breaks"].get<long>(), 10);
+    const auto split = ehm::testing::run_quietly(scenario("biot-split", 300));
+    RunOptions opt;
+    opt.out = split;
+    opt.quiet = true;
+    opt.resume = true;
+    const auto resumed = run_scenario(scenario("biot-split", 600), opt);
+    EXPECT_EQ(resumed["resumed_from_step"].get<long>(), 300);
+    for (const char *f : {"history.csv", "cracks.csv", "probes/tip.csv", "fields/frame_000600.vtu"})
+        EXPECT_TRUE(slurp(whole / f) == slurp(split / f)) << f;
 }

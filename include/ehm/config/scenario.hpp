@@ -75,7 +75,7 @@ struct Scenario {
         double aperture = 0.0, viscosity = 0.0;
         double c1 = 0.0, c2 = 0.5;
         double biot = 1.0; // alpha of Eq 13 (coupled runs)
-        // Eq 20: kappa_s exp(a sigma'_m / H'); a = 0 (the default) leaves kappa_s alone.
+        // Eqs 20-22: kappa_t(D) exp(a sigma'_m / H'); a = 0 (the default) leaves it alone.
         double stress_a = 0.0, stress_modulus = 0.0;
         std::vector<PressureBoundary> boundaries;
     } hydraulics;

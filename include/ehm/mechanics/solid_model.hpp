@@ -32,6 +32,11 @@ public:
     // forces of the last evaluation (the first half kick uses them), with the link factors
     // (restored by the caller, then links_changed() on every particle).
     [[nodiscard]] std::span<Vec<Dim>> force_for_restore() { return force_; }
+    // F and the Cauchy stress of the last evaluation, which readers between steps (the
+    // coupling) use: after links broke they belong to the gradients before the breaks, so a
+    // resumed run restores them rather than evaluating them again.
+    [[nodiscard]] std::span<Mat<Dim>> deformation_for_restore() { return f_; }
+    [[nodiscard]] std::span<Mat<Dim>> cauchy_for_restore() { return sigma_; }
 
     // Scales every prescribed velocity (a smooth start of the platens).
     void set_prescribed_scale(double s) {
@@ -62,6 +67,10 @@ public:
     void evaluate_forces();
     // One velocity-Verlet step (kick, drift, forces, kick).
     void step(double dt);
+    // The same in two parts, for a load that must be read at the new positions before the
+    // second kick (the Biot-coupled pore pressure): kick, drift, forces; then the kick.
+    void kick_drift(double dt);
+    void kick(double dt);
     // Largest stable step: omega_max from power iteration on the linearised stiffness (small
     // displacements about the reference state, hourglass term included), reduced for the
     // damping and the artificial viscosity (see the .cpp).

@@ -23,6 +23,9 @@ public:
     EdgeTractions(const Scenario &sc, const SolidSetup<Dim> &solid);
 
     [[nodiscard]] bool empty() const { return loaded_.empty(); }
+    // Links broke: a loaded particle that is now detached (every mechanical link broken)
+    // carries no traction (nothing holds it; a fragment would be driven off).
+    void links_changed(const SolidModel<Dim> &solid);
     // Sets the skeleton's edge load for time t (each pressure at its ramp's value). Only does
     // work while a ramp is rising or on the first call.
     void apply(double t, SolidModel<Dim> &solid);
@@ -43,6 +46,7 @@ private:
     std::vector<std::vector<Vec<Dim>>> unit_; // per traction and loaded particle: b_i at 1 Pa
     std::vector<Vec<Dim>> inward_;            // per traction
     std::vector<Vec<Dim>> load_;              // per particle
+    std::vector<std::uint8_t> detached_;      // per particle
     bool steady_ = false;                     // every ramp is complete and the load set
 };
 

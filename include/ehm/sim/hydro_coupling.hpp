@@ -19,9 +19,9 @@
 // Beyond the paper, `coupling.biot_source` adds the skeleton's volume change to the storage
 // equation, S dH/dt = div(kappa grad H) - alpha d(tr e)/dt, with tr e = J - 1 of each rock
 // particle: each seepage step of a call takes an equal share of the change of J since the
-// last call, so the water the skeleton squeezes out is conserved exactly. With Eq 20
-// (`hydraulics.stress_permeability`) the intact permeability follows the skeleton's mean
-// effective stress and is refreshed before every seepage step.
+// last call, so the water the skeleton squeezes out is conserved exactly. With Eqs 20-22
+// (`hydraulics.stress_permeability`) the permeability follows the skeleton's mean effective
+// stress and is refreshed before every seepage step.
 #include "ehm/io/checkpoint.hpp"
 #include "ehm/sim/model_setup.hpp"
 #include "ehm/sim/seepage_run.hpp"
@@ -41,9 +41,9 @@ public:
     void advance_to(double time);
     // Step 2: the pore water's force on the skeleton, from the current heads.
     void push_skeleton();
-    // The skeleton's links changed (fracture): the damage and permeability follow at the
-    // next seepage step.
-    void links_broke() { damage_stale_ = true; }
+    // The skeleton's links of these particles broke (fracture): the damage and permeability
+    // follow at the next seepage step, and their volumes are re-read (Biot source).
+    void links_broke(std::span<const Index> touched);
 
     // Per skeleton particle (platens: 0).
     [[nodiscard]] double pressure(Index solid_index) const;
@@ -88,6 +88,7 @@ private:
     std::vector<Index> near_water_;       // rock particles within 2 spacings of flaw water
     std::vector<double> volume_seen_;     // per seepage owned particle: J at the last source
     std::vector<double> source_;          // per seepage owned particle: dH/dt of the source
+    std::vector<std::uint8_t> rebase_;    // per skeleton particle: gradients changed (breaks)
     double biot_ = 1.0;
     double dt_ = 0.0;                // seepage step in use
     double dt_requested_ = 0.0;      // coupling.seepage_dt, or 0.9 x the stable step
