@@ -25,11 +25,14 @@ def frames(run, field):
     return out
 
 
-def nearest(run, field, step):
+def pick(run, field, step, side):
+    """The map at or after (side = +1) or at or before (side = -1) a step, else the nearest."""
     found = frames(run, field)
     if not found:
         return None, None
-    best = min(found, key=lambda s: abs(s - step))
+    on_side = [s for s in found if (s - step) * side >= 0]
+    best = (min(on_side, key=lambda s: abs(s - step)) if on_side
+            else min(found, key=lambda s: (abs(s - step), s)))
     return best, found[best]
 
 
@@ -40,6 +43,21 @@ def show(ax, path, title):
         ax.text(0.5, 0.5, "no map", ha="center", transform=ax.transAxes)
     ax.set_title(title, fontsize=8)
     ax.axis("off")
+
+
+def finished(run):
+    return os.path.exists(f"{run}/summary.json") and os.path.exists(f"{run}/history.csv")
+
+
+def first_initiation(summary):
+    """(step, stress in MPa, angle in deg or nan) of the first tip to initiate, or None."""
+    tips = [t for t in summary.get("fracture", {}).get("tips", []) if t.get("initiation")]
+    if not tips:
+        return None
+    t = min(tips, key=lambda t: t["initiation"]["step"])
+    angle = t.get("initiation_angle_deg")
+    return (t["initiation"]["step"], t["initiation"]["nominal_stress_Pa"] / 1e6,
+            float("nan") if angle is None else angle)
 
 
 def history(run):
@@ -75,17 +93,21 @@ def single_flaw_cracks(work, figure, initiation_figure):
     stress, angle = [], []
     for r, p in enumerate(pressures):
         run = f"{work}/single-flaw-p-{p}"
-        s = json.load(open(f"{run}/summary.json"))
-        tips = [t for t in s["fracture"]["tips"] if t["initiation"]]
-        first = min(tips, key=lambda t: t["initiation"]["step"]) if tips else None
-        stress.append(first["initiation"]["nominal_stress_Pa"] / 1e6 if first else float("nan"))
-        angle.append(first["initiation_angle_deg"] if first else float("nan"))
+        if not finished(run):
+            stress.append(float("nan")), angle.append(float("nan"))
+            for c in range(3):
+                show(axes[r][c], None, f"p = {p} MPa: no run")
+            continue
+        first = first_initiation(json.load(open(f"{run}/summary.json")))
+        stress.append(first[1] if first else float("nan"))
+        angle.append(first[2] if first else float("nan"))
         h = history(run)
         peak = max(h, key=lambda row: row[2])
-        stages = [("initiation", first["initiation"]["step"] if first else 0),
-                  ("peak", peak[0]), ("end", h[-1][0])]
-        for c, (label, step) in enumerate(stages):
-            at, path = nearest(run, "damage", step)
+        # Initiation and the end: the first map at or after; the peak: the last at or before.
+        stages = [("initiation" if first else "no initiation", first[0] if first else 0, +1),
+                  ("peak", peak[0], -1), ("end", h[-1][0], +1)]
+        for c, (label, step, side) in enumerate(stages):
+            at, path = pick(run, "damage", step, side)
             show(axes[r][c], path, f"p = {p} MPa, {label} (step {step}; map of step {at})")
     fig.tight_layout()
     fig.savefig(figure, dpi=90)
@@ -112,11 +134,13 @@ def tip_stress(work, figure):
     fig, axes = plt.subplots(1, 3, figsize=(14, 4), sharey=True)
     for ax, p in zip(axes, [0, 4, 8]):
         run = f"{work}/two-flaws-p-{p}"
-        for path in sorted(glob.glob(f"{run}/probes/tip2-*.csv")):
+        paths = sorted(glob.glob(f"{run}/probes/tip2-*.csv"))
+        colours = plt.cm.viridis([k / max(1, len(paths) - 1) for k in range(len(paths))])
+        for path, colour in zip(paths, colours):
             with open(path) as f:
                 rows = list(csv.DictReader(f))
             ax.plot([float(r["time_s"]) * 1e3 for r in rows],
-                    [float(r["s1_effective_Pa"]) / 1e6 for r in rows], lw=0.8,
+                    [float(r["s1_effective_Pa"]) / 1e6 for r in rows], lw=0.8, color=colour,
                     label=os.path.basename(path)[:-4])
         ax.set_title(f"p = {p} MPa", fontsize=9)
         ax.set_xlabel("time (ms)")
@@ -135,12 +159,22 @@ def two_flaws_cracks(work, figure):
     fig, axes = plt.subplots(2, 3, figsize=(10, 9))
     for c, p in enumerate([0, 4, 8]):
         run = f"{work}/two-flaws-p-{p}"
+        if not finished(run):
+            for r in range(2):
+                show(axes[r][c], None, f"p = {p} MPa: no run")
+            continue
         h = history(run)
         k = max(range(len(h)), key=lambda i: h[i][2])
-        after = next((row for row in h[k:] if row[2] <= 0.5 * h[k][2]), h[-1])
-        for r, (label, step) in enumerate((("peak", h[k][0]), ("failure", after[0]))):
-            at, path = nearest(run, "damage", step)
-            show(axes[r][c], path, f"p = {p} MPa, {label} (step {step}; map of step {at})")
+        after = next((row for row in h[k:] if row[2] <= 0.5 * h[k][2]), None)
+        stages = (("peak", h[k][0], -1),
+                  ("failure (half the peak)" if after else "end", (after or h[-1])[0], +1))
+        maps = []
+        for r, (label, step, side) in enumerate(stages):
+            at, path = pick(run, "damage", step, side)
+            shared = " (the same map)" if at in maps else ""
+            maps.append(at)
+            show(axes[r][c], path,
+                 f"p = {p} MPa, {label} (step {step}; map of step {at}){shared}")
     fig.tight_layout()
     fig.savefig(figure, dpi=90)
     plt.close(fig)
@@ -151,7 +185,7 @@ def permeable_darcy(work, figure):
     run = f"{work}/two-flaws-permeable"
     fig, axes = plt.subplots(1, 4, figsize=(14, 5))
     for ax, step in zip(axes, [5200, 7800, 8800, 10000]):
-        at, path = nearest(run, "darcy_speed", step)
+        at, path = pick(run, "darcy_speed", step, +1)
         show(ax, path, f"step {step} (map of step {at})")
     fig.tight_layout()
     fig.savefig(figure, dpi=90)
@@ -160,6 +194,7 @@ def permeable_darcy(work, figure):
 
 def main():
     work, figures = sys.argv[1:3]
+    os.makedirs(figures, exist_ok=True)
     seepage_maps(work, f"{figures}/flaw_seepage_maps.png")
     stress, angle = single_flaw_cracks(work, f"{figures}/single_flaw_wet_cracks.png",
                                        f"{figures}/single_flaw_wet_initiation.png")

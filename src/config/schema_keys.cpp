@@ -196,7 +196,7 @@ constexpr KeySpec keys[] = {
     {"coupling.biot_source", K::Boolean, "", "false",
      "Full Biot storage: the skeleton's volumetric strain rate enters the seepage as the "
      "source -alpha d(tr e)/dt / S (beyond the paper; consolidation, docs/model.md). The "
-     "seepage then steps at least once per mechanical step."},
+     "seepage then steps at least once per mechanical step; plane strain or 3D only."},
     {"coupling.seepage_dt", K::Quantity, "s", "",
      "Seepage step of a coupled run. Explicit: default 0.9 x the stable step, shortened as "
      "cracks raise the permeability; implicit: required (any step is stable). Longer or "
@@ -218,7 +218,9 @@ constexpr KeySpec keys[] = {
      "Implicit only: each step is this factor longer than the last (>= 1), up to dt_max.", false,
      R::Positive},
     {"seepage.dt_max", K::Quantity, "s", "",
-     "Implicit only: the longest step when dt_growth > 1 (default: no limit).", false, R::Positive},
+     "Implicit only: the longest step when dt_growth > 1 (default: no limit); not used by "
+     "coupled runs.",
+     false, R::Positive},
     {"seepage.tolerance", K::Number, "", "1e-10",
      "Implicit and steady: relative residual of the linear solve.", false, R::Positive},
 

@@ -35,6 +35,7 @@ EdgeTractions<Dim>::EdgeTractions(const Scenario &sc, const SolidSetup<Dim> &sol
     }
     load_.assign(p.owned, Vec<Dim>::Zero());
     detached_.assign(p.owned, 0);
+    links_changed(*solid.solid); // a flaw can leave a loaded particle detached from the start
 }
 
 template <int Dim> void EdgeTractions<Dim>::links_changed(const SolidModel<Dim> &solid) {

@@ -134,7 +134,7 @@ template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
                     fmt::format("Eq 20: the permeability factor of seepage particle "
                                 "{} is not finite (mean effective stress {:.4g} Pa, "
                                 "a / H' = {:.4g} 1/Pa)",
-                                i, sigma[solid_of_[i]].trace() / 3.0,
+                                i, plane * sigma[solid_of_[i]].trace() / 3.0,
                                 sc_.hydraulics.stress_a / sc_.hydraulics.stress_modulus));
             kappa[i] = factor * law(damage_[i]); // Eqs 6-7, 20-22
         }
@@ -195,18 +195,26 @@ template <int Dim> void HydroCoupling<Dim>::advance_to(double time) {
     // Each step ends a step later, or on the mechanical time when it is that close: the seepage
     // clock stays on the mechanical one instead of drifting by round-off.
     const double h = step_size();
+    if (!(h > 0.0) || run_->time() + h == run_->time())
+        throw RunError(fmt::format("coupling: the seepage step {:.4g} s no longer advances the "
+                                   "seepage time {:.9g} s (a permeability far too high?)",
+                                   h, run_->time()));
     auto next = [&](double t) { return time - (t + h) < 1e-6 * h ? time : t + h; };
-    long due = 0; // the steps the loop below takes
-    for (double t = run_->time(); time - t >= (1.0 - 1e-9) * h; t = next(t))
-        ++due;
-    if (!source_.empty())
-        set_biot_source(due, h);
+    long due = 0; // the steps the loop below takes, and where they end
+    double end = run_->time();
+    for (; time - end >= (1.0 - 1e-9) * h; end = next(end))
+        if (++due > 10000000)
+            throw RunError(fmt::format("coupling: more than 1e7 seepage steps of {:.4g} s before "
+                                       "t = {:.9g} s (a permeability far too high?)",
+                                       h, time));
+    if (!source_.empty() && due > 0)
+        set_biot_source(end - run_->time());
     const long before = run_->steps();
     while (time - run_->time() >= (1.0 - 1e-9) * h)
         run_->step(next(run_->time()));
     if (run_->steps() - before != due)
         throw RunError(fmt::format("coupling: {} seepage steps taken before t = {:.9g} s where {} "
-                                   "were planned (the Biot source would not balance)",
+                                   "were planned",
                                    run_->steps() - before, time, due));
     push_skeleton();
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -220,24 +228,37 @@ template <int Dim> void HydroCoupling<Dim>::links_broke(std::span<const Index> t
     if (!rebase_.empty())
         for (Index j : touched)
             rebase_[j] = 1;
+    // A particle these breaks detached carries no pore load from its next kick on (see
+    // push_skeleton), whether or not a seepage step comes first.
+    bool changed = false;
+    for (Index j : touched)
+        if (detached(j) && !load_[j].isZero(0.0))
+            load_[j].setZero(), changed = true;
+    if (changed)
+        solid_.solid->set_particle_load(load_);
 }
 
-template <int Dim> void HydroCoupling<Dim>::set_biot_source(long steps, double dt) {
-    const auto f = solid_.solid->deformation();
-    const auto &storage = model_->seepage->storage();
+// No regular correction matrix left: every mechanical link broken, or the rest in a narrow
+// cone (zero gradients; kinematics.hpp). Read from the gradients, which follow the link
+// factors (so a resumed run agrees), not from F, known only after the next force evaluation.
+template <int Dim> bool HydroCoupling<Dim>::detached(Index j) const {
     const auto gradient = solid_.solid->gradients();
     const auto &links = solid_.links;
-    const double span = double(steps) * dt;
+    for (LinkIndex k = links.offset[j]; k < links.offset[j + 1]; ++k)
+        if (links.factor[k] != 0.0 && !gradient[k].isZero(0.0))
+            return false;
+    return true;
+}
+
+template <int Dim> void HydroCoupling<Dim>::set_biot_source(double span) {
+    const auto f = solid_.solid->deformation();
+    const auto &storage = model_->seepage->storage();
     for (std::size_t i = 0; i < source_.size(); ++i) {
         const Index j = solid_of_[i];
         source_[i] = 0.0;
         if (j < 0 || f.empty())
             continue;
-        // A detached particle (F = 0) has no volume strain left to read.
-        bool detached = true;
-        for (LinkIndex k = links.offset[j]; k < links.offset[j + 1] && detached; ++k)
-            detached = links.factor[k] == 0.0 || gradient[k].isZero(0.0);
-        if (detached)
+        if (detached(j)) // F = 0: no volume strain left to read
             continue;
         const double volume = f[j].determinant();
         // S dH/dt = ... - alpha d(J - 1)/dt over the steps of this call.
@@ -264,19 +285,12 @@ template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
                        std::span<const double>(model_->seepage->permeability()),
                        std::span<const double>(head), {}, std::span<Vec<Dim>>(seepage_force_));
     const bool osmotic = sc_.coupling.osmotic_force;
-    const auto gradient = solid_.solid->gradients();
-    const auto &links = solid_.links;
     for (std::size_t j = 0; j < load_.size(); ++j) {
         const Index i = seepage_of_[j];
-        // Platens have no pore water. A detached particle (its links broken, zero gradients:
-        // kinematics.hpp) has no stiffness left to hold a load, and would be driven out of the
-        // sample by it: it is a fragment in the crack water, which moves with the water. Read
-        // from the gradients, which follow the link factors (so a resumed run agrees), not
-        // from F, which is only known after the next force evaluation.
-        bool detached = true;
-        for (LinkIndex k = links.offset[j]; k < links.offset[j + 1] && detached; ++k)
-            detached = links.factor[k] == 0.0 || gradient[k].isZero(0.0);
-        load_[j] = i < 0 || detached
+        // Platens have no pore water. A detached particle has no stiffness left to hold a
+        // load, and would be driven out of the sample by it: it is a fragment in the crack
+        // water, which moves with the water.
+        load_[j] = i < 0 || detached(Index(j))
                        ? Vec<Dim>::Zero()
                        : Vec<Dim>(pore[i] + (osmotic ? seepage_force_[i] : Vec<Dim>::Zero()));
     }

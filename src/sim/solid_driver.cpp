@@ -471,8 +471,9 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         solid.links_changed(everyone);
         tractions.links_changed(solid);
         // F and the stresses of the last evaluation, which the coupling reads before the first
-        // step (the Biot source, Eq 20): after breaks they belong to the gradients before
-        // them, so they are restored, not evaluated again.
+        // step (Eq 20 without the Biot source; the detached count of the summary): after
+        // breaks they belong to the gradients before them, so they are restored, not
+        // evaluated again.
         for (const auto &[name, m] : {std::pair{"deformation", solid.deformation_for_restore()},
                                       std::pair{"cauchy", solid.cauchy_for_restore()}}) {
             const auto flat = ck.get<double>(name);
@@ -632,8 +633,9 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         return j;
     };
     for (long step = first_step; step <= steps; ++step) {
-        // External work: the platens' and, in a coupled run, the pore water's (with the load
-        // this step's kicks use, set by advance_to below).
+        // External work: the platens' and, in a coupled run, the pore water's, by the
+        // trapezoid of the loads the two kicks use (the first kick's is set by advance_to
+        // below, or with the Biot source by the last step).
         double before = solid.external_power();
         if (sc.platens.ramp > 0.0) { // the velocity at the middle of the step
             const double t = (step - 0.5) * dt;

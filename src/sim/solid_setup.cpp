@@ -87,10 +87,14 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
                 reach += slot.half[a] * std::abs(slot.axes(up, a));
         if ((sc.platens.top && slot.center[up] + reach > s.sample.hi[up] + 1e-9 * sc.spacing) ||
             (sc.platens.bottom && slot.center[up] - reach < s.sample.lo[up] - 1e-9 * sc.spacing))
-            throw InputError(sc.flaws[k].place,
-                             fmt::format("flaws.{}: the flaw reaches beyond the sample's {} "
-                                         "edge, into the platen",
-                                         k, Dim == 2 ? "top or bottom" : "top or bottom face"));
+            throw InputError(
+                sc.flaws[k].place,
+                fmt::format("flaws.{}: the flaw reaches beyond the sample's {}, "
+                            "into the platen",
+                            k,
+                            slot.center[up] + reach > s.sample.hi[up] + 1e-9 * sc.spacing
+                                ? (Dim == 2 ? "top edge" : "top face")
+                                : (Dim == 2 ? "bottom edge" : "bottom face")));
     }
     s.particles = fill_lattice(s.lattice, s.slots);
     const double radius = sc.horizon * sc.spacing;

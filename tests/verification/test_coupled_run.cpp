@@ -10,6 +10,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <iterator>
+#include <sstream>
 
 using namespace ehm;
 using ehm::testing::scenario_from;
@@ -298,31 +299,71 @@ steps = 10
         ASSERT_NEAR(coupling.permeability(i), open, 1e-6 * open) << i;
 }
 
-// The Biot source and Eq 20 with fracture: split at step 300, while links break, the resumed
-// run writes what the whole run writes (F and the stresses of the last evaluation, from the
-// gradients before that step's breaks, and the particles whose volumes are re-read, come from
-// the checkpoint).
-TEST(CoupledRun, BiotSourceAndEq20ResumeBitIdenticallyAcrossBreaks) {
-    auto scenario = [](const std::string &name, long steps) {
-        auto sc = small_coupled(name, steps);
-        return load_scenario(sc.source,
-                             {"name=" + name, "time.steps=" + std::to_string(steps),
+// The Biot source and Eq 20 with fracture, split at a step whose fracture scan broke links: the
+// resumed run writes what the whole run writes. Eq 20 without the Biot source reads F and the
+// stresses of the last evaluation before the first resumed step (after breaks they belong to
+// the gradients before them, so the checkpoint holds them); with it, the particles whose
+// volumes are to be re-read come from the checkpoint.
+namespace {
+void split_across_breaks(const std::string &name, bool biot) {
+    auto scenario = [&](const std::string &run, long steps) {
+        const std::string file = std::string(EHM_SOURCE_DIR) + "/tests/data/small_crack.toml";
+        return load_scenario(file,
+                             {"name=" + run, "time.steps=" + std::to_string(steps),
                               "hydraulics.permeability=1e-8 m/s", "hydraulics.aperture=2.5e-6 m",
                               "flaws.0.water_pressure=1 MPa", "output.every=150",
-                              "output.checkpoint.every=1000", "coupling.biot_source=true",
+                              "output.checkpoint.every=1000",
+                              "output.fields=[\"pressure\", \"permeability\", \"stress\"]",
+                              std::string("coupling.biot_source=") + (biot ? "true" : "false"),
                               "coupling.osmotic_force=false", "hydraulics.stress_permeability.a=1",
                               "hydraulics.stress_permeability.biot_modulus=100 MPa"});
     };
-    nlohmann::json summary;
-    const auto whole = ehm::testing::run_quietly(scenario("biot-whole", 600), &summary);
-    EXPECT_GT(summary["fracture"]["tension_breaks"].get<long>(), 10);
-    const auto split = ehm::testing::run_quietly(scenario("biot-split", 300));
+    const auto whole = ehm::testing::run_quietly(scenario(name + "-whole", 600));
+    const auto break_steps = ehm::testing::csv_column(whole / "cracks.csv", "step");
+    long split = 0;
+    for (double st : break_steps)
+        if (st >= 200 && st <= 450) {
+            split = static_cast<long>(st);
+            break;
+        }
+    ASSERT_GT(split, 0) << "no links broke between steps 200 and 450";
+    const auto part = ehm::testing::run_quietly(scenario(name + "-split", split));
     RunOptions opt;
-    opt.out = split;
+    opt.out = part;
     opt.quiet = true;
     opt.resume = true;
-    const auto resumed = run_scenario(scenario("biot-split", 600), opt);
-    EXPECT_EQ(resumed["resumed_from_step"].get<long>(), 300);
-    for (const char *f : {"history.csv", "cracks.csv", "probes/tip.csv", "fields/frame_000600.vtu"})
-        EXPECT_TRUE(slurp(whole / f) == slurp(split / f)) << f;
+    const auto resumed = run_scenario(scenario(name + "-split", 600), opt);
+    EXPECT_EQ(resumed["resumed_from_step"].get<long>(), split);
+    for (const char *f : {"history.csv", "cracks.csv", "fields/frame_000600.vtu"})
+        EXPECT_TRUE(slurp(whole / f) == slurp(part / f)) << f << ", split at step " << split;
+    // The first part's last step wrote a frame (and a probe row) the whole run did not write
+    // (every 150 steps): without that row the probes agree.
+    auto lines = [](const std::string &text) {
+        std::vector<std::string> out;
+        std::istringstream in(text);
+        for (std::string l; std::getline(in, l);)
+            out.push_back(l);
+        return out;
+    };
+    const auto a = lines(slurp(whole / "probes/tip.csv"));
+    auto b = lines(slurp(part / "probes/tip.csv"));
+    if (split % 150 != 0) {
+        ASSERT_EQ(b.size(), a.size() + 1);
+        for (std::size_t k = 0; k < a.size(); ++k)
+            if (a[k] != b[k]) {
+                b.erase(b.begin() + static_cast<long>(k));
+                break;
+            }
+        b.resize(a.size());
+    }
+    EXPECT_TRUE(a == b) << "probes/tip.csv, split at step " << split;
+}
+} // namespace
+
+TEST(CoupledRun, BiotSourceAndEq20ResumeBitIdenticallyAcrossBreaks) {
+    split_across_breaks("biot", true);
+}
+
+TEST(CoupledRun, Eq20ResumesBitIdenticallyAcrossBreaks) {
+    split_across_breaks("eq20", false);
 }

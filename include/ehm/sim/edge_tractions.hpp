@@ -23,8 +23,9 @@ public:
     EdgeTractions(const Scenario &sc, const SolidSetup<Dim> &solid);
 
     [[nodiscard]] bool empty() const { return loaded_.empty(); }
-    // Links broke: a loaded particle that is now detached (every mechanical link broken)
-    // carries no traction (nothing holds it; a fragment would be driven off).
+    // Links broke: a loaded particle that is now detached (no regular correction matrix left:
+    // every mechanical link broken, or the rest in a narrow cone; kinematics.hpp) carries no
+    // traction (nothing holds it; a fragment would be driven off).
     void links_changed(const SolidModel<Dim> &solid);
     // Sets the skeleton's edge load for time t (each pressure at its ramp's value). Only does
     // work while a ramp is rising or on the first call.

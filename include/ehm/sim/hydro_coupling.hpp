@@ -71,8 +71,9 @@ public:
 private:
     void refresh_permeability();
     [[nodiscard]] double largest_rate() const;
-    // The Biot source of the next `steps` seepage steps of length dt (head per second).
-    void set_biot_source(long steps, double dt);
+    // The Biot source of the next seepage steps, which span `span` seconds (head per second).
+    void set_biot_source(double span);
+    [[nodiscard]] bool detached(Index solid_index) const;
 
     const Scenario &sc_;
     SolidSetup<Dim> &solid_;
