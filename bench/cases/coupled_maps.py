@@ -108,7 +108,7 @@ def single_flaw_cracks(work, figure, initiation_figure):
                   ("peak", peak[0], -1), ("end", h[-1][0], +1)]
         for c, (label, step, side) in enumerate(stages):
             at, path = pick(run, "damage", step, side)
-            show(axes[r][c], path, f"p = {p} MPa, {label} (step {step}; map of step {at})")
+            show(axes[r][c], path, f"p = {p} MPa, {label}: step {step}\n(map of step {at})")
     fig.tight_layout()
     fig.savefig(figure, dpi=90)
     plt.close(fig)
@@ -167,14 +167,14 @@ def two_flaws_cracks(work, figure):
         k = max(range(len(h)), key=lambda i: h[i][2])
         after = next((row for row in h[k:] if row[2] <= 0.5 * h[k][2]), None)
         stages = (("peak", h[k][0], -1),
-                  ("failure (half the peak)" if after else "end", (after or h[-1])[0], +1))
+                  ("failure" if after else "end", (after or h[-1])[0], +1))
         maps = []
         for r, (label, step, side) in enumerate(stages):
             at, path = pick(run, "damage", step, side)
             shared = " (the same map)" if at in maps else ""
             maps.append(at)
             show(axes[r][c], path,
-                 f"p = {p} MPa, {label} (step {step}; map of step {at}){shared}")
+                 f"p = {p} MPa, {label}: step {step}\n(map of step {at}){shared}")
     fig.tight_layout()
     fig.savefig(figure, dpi=90)
     plt.close(fig)

@@ -228,14 +228,6 @@ template <int Dim> void HydroCoupling<Dim>::links_broke(std::span<const Index> t
     if (!rebase_.empty())
         for (Index j : touched)
             rebase_[j] = 1;
-    // A particle these breaks detached carries no pore load from its next kick on (see
-    // push_skeleton), whether or not a seepage step comes first.
-    bool changed = false;
-    for (Index j : touched)
-        if (detached(j) && !load_[j].isZero(0.0))
-            load_[j].setZero(), changed = true;
-    if (changed)
-        solid_.solid->set_particle_load(load_);
 }
 
 // No regular correction matrix left: every mechanical link broken, or the rest in a narrow
