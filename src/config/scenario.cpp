@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <tuple>
 
 namespace ehm {
 namespace {
@@ -25,6 +26,13 @@ double si(const toml::node &n) {
     if (auto f = n.as_floating_point())
         return f->get();
     return parse_quantity(n.as_string()->get())->si;
+}
+
+// A QuantityRamp key: a quantity, or { value, ramp } (ramp 0 when absent).
+std::pair<double, double> quantity_ramp(const toml::node &n) {
+    if (const auto *t = n.as_table())
+        return {si(*t->get("value")), t->contains("ramp") ? si(*t->get("ramp")) : 0.0};
+    return {si(n), 0.0};
 }
 
 Point3 point(const toml::node &n) {
@@ -318,14 +326,8 @@ void read_solid(Scenario &sc, const toml::table &doc) {
                                      fmt::format("key 'loading.tractions.{}.edge': the {} edge "
                                                  "is loaded twice",
                                                  k, edge_name(traction.edge)));
-            const auto &pressure = *t.get("pressure");
-            if (const auto *pt = pressure.as_table()) {
-                traction.pressure = si(*pt->get("value"));
-                if (const auto *r = pt->get("ramp"))
-                    traction.ramp = si(*r);
-            } else {
-                traction.pressure = si(pressure);
-            }
+            traction.edge_place = place_of(edge);
+            std::tie(traction.pressure, traction.ramp) = quantity_ramp(*t.get("pressure"));
             sc.tractions.push_back(traction);
         }
     }
@@ -353,8 +355,7 @@ void read_solid(Scenario &sc, const toml::table &doc) {
             const bool top = edge_is_high(e);
             if (pl.contains(top ? "top" : "bottom"))
                 throw InputError(
-                    place_of(
-                        *loading.get("tractions")->as_array()->get(k)->as_table()->get("edge")),
+                    sc.tractions[k].edge_place,
                     fmt::format("key 'loading.tractions.{}.edge': the {} edge has a platen "
                                 "(loading.platens.{}); load it one way",
                                 k, edge_name(e), top ? "top" : "bottom"));
@@ -407,13 +408,7 @@ void read_flaws(Scenario &sc, const toml::table &doc) {
                 throw InputError(
                     place_of(*wp),
                     fmt::format("key 'flaws.{}.water_pressure': needs a [hydraulics] table", k));
-            if (const auto *t = wp->as_table()) {
-                flaw.water_pressure = si(*t->get("value"));
-                if (const auto *r = t->get("ramp"))
-                    flaw.water_ramp = si(*r);
-            } else {
-                flaw.water_pressure = si(*wp);
-            }
+            std::tie(flaw.water_pressure, flaw.water_ramp) = quantity_ramp(*wp);
         }
         check_point_inside(sc, flaw.center, *f.get("center"), fmt::format("flaws.{}.center", k));
         sc.flaws.push_back(flaw);

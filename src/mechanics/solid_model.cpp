@@ -26,6 +26,13 @@ SolidModel<Dim>::SolidModel(const Particles<Dim> &p, const LinkList<Dim> &links,
                       std::span<double>(hourglass_weight_));
 }
 
+template <int Dim> bool SolidModel<Dim>::detached(Index i) const {
+    for (LinkIndex k = links_.offset[i]; k < links_.offset[i + 1]; ++k)
+        if (links_.factor[k] != 0.0 && !grad_[k].isZero(0.0))
+            return false;
+    return true;
+}
+
 template <int Dim> Index SolidModel<Dim>::links_changed(std::span<const Index> touched) {
     const auto &L = links_;
     const auto m = static_cast<Index>(touched.size());

@@ -39,16 +39,10 @@ EdgeTractions<Dim>::EdgeTractions(const Scenario &sc, const SolidSetup<Dim> &sol
 }
 
 template <int Dim> void EdgeTractions<Dim>::links_changed(const SolidModel<Dim> &solid) {
-    const auto &links = setup_.links;
-    const auto gradient = solid.gradients();
     for (const auto &row : loaded_)
-        for (Index i : row) {
-            bool detached = true;
-            for (LinkIndex k = links.offset[i]; k < links.offset[i + 1] && detached; ++k)
-                detached = links.factor[k] == 0.0 || gradient[k].isZero(0.0);
-            if (detached && !detached_[i])
+        for (Index i : row)
+            if (!detached_[i] && solid.detached(i))
                 detached_[i] = 1, steady_ = false;
-        }
 }
 
 template <int Dim> void EdgeTractions<Dim>::apply(double t, SolidModel<Dim> &solid) {

@@ -230,18 +230,6 @@ template <int Dim> void HydroCoupling<Dim>::links_broke(std::span<const Index> t
             rebase_[j] = 1;
 }
 
-// No regular correction matrix left: every mechanical link broken, or the rest in a narrow
-// cone (zero gradients; kinematics.hpp). Read from the gradients, which follow the link
-// factors (so a resumed run agrees), not from F, known only after the next force evaluation.
-template <int Dim> bool HydroCoupling<Dim>::detached(Index j) const {
-    const auto gradient = solid_.solid->gradients();
-    const auto &links = solid_.links;
-    for (LinkIndex k = links.offset[j]; k < links.offset[j + 1]; ++k)
-        if (links.factor[k] != 0.0 && !gradient[k].isZero(0.0))
-            return false;
-    return true;
-}
-
 template <int Dim> void HydroCoupling<Dim>::set_biot_source(double span) {
     const auto f = solid_.solid->deformation();
     const auto &storage = model_->seepage->storage();
@@ -250,7 +238,7 @@ template <int Dim> void HydroCoupling<Dim>::set_biot_source(double span) {
         source_[i] = 0.0;
         if (j < 0 || f.empty())
             continue;
-        if (detached(j)) // F = 0: no volume strain left to read
+        if (solid_.solid->detached(j)) // F = 0: no volume strain left to read
             continue;
         const double volume = f[j].determinant();
         // S dH/dt = ... - alpha d(J - 1)/dt over the steps of this call.
@@ -282,7 +270,7 @@ template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
         // Platens have no pore water. A detached particle has no stiffness left to hold a
         // load, and would be driven out of the sample by it: it is a fragment in the crack
         // water, which moves with the water.
-        load_[j] = i < 0 || detached(Index(j))
+        load_[j] = i < 0 || solid_.solid->detached(Index(j))
                        ? Vec<Dim>::Zero()
                        : Vec<Dim>(pore[i] + (osmotic ? seepage_force_[i] : Vec<Dim>::Zero()));
     }

@@ -429,13 +429,8 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         w.add_vectors<Dim>("position", solid.position());
         w.add_vectors<Dim>("velocity", solid.velocity());
         w.add_vectors<Dim>("force", solid.force());
-        for (const auto &[name, m] :
-             {std::pair{"deformation", solid.deformation()}, std::pair{"cauchy", solid.cauchy()}}) {
-            std::vector<double> flat(m.size() * Dim * Dim);
-            for (std::size_t i = 0; i < m.size(); ++i)
-                Eigen::Map<Mat<Dim>>(flat.data() + i * Dim * Dim) = m[i];
-            w.add<double>(name, flat);
-        }
+        w.add_matrices<Dim, Dim>("deformation", solid.deformation());
+        w.add_matrices<Dim, Dim>("cauchy", solid.cauchy());
         w.add<double>("link_factor", s.links.factor);
         w.add<std::uint16_t>("tension_breaks", tension_breaks);
         w.add<std::uint16_t>("shear_breaks", shear_breaks);
@@ -474,15 +469,8 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
         // step (Eq 20 without the Biot source; the detached count of the summary): after
         // breaks they belong to the gradients before them, so they are restored, not
         // evaluated again.
-        for (const auto &[name, m] : {std::pair{"deformation", solid.deformation_for_restore()},
-                                      std::pair{"cauchy", solid.cauchy_for_restore()}}) {
-            const auto flat = ck.get<double>(name);
-            if (flat.size() != m.size() * Dim * Dim)
-                throw RunError(fmt::format("checkpoint: '{}' has {} values, the run needs {}", name,
-                                           flat.size(), m.size() * Dim * Dim));
-            for (std::size_t i = 0; i < m.size(); ++i)
-                m[i] = Eigen::Map<const Mat<Dim>>(flat.data() + i * Dim * Dim);
-        }
+        ck.fill_matrices<Dim, Dim>("deformation", solid.deformation_for_restore());
+        ck.fill_matrices<Dim, Dim>("cauchy", solid.cauchy_for_restore());
         history.restore(ck.text("history.csv"));
         if (crack_log)
             crack_log->restore(ck.text("cracks.csv"));

@@ -85,16 +85,16 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
         else
             for (int a = 0; a < Dim; ++a)
                 reach += slot.half[a] * std::abs(slot.axes(up, a));
-        if ((sc.platens.top && slot.center[up] + reach > s.sample.hi[up] + 1e-9 * sc.spacing) ||
-            (sc.platens.bottom && slot.center[up] - reach < s.sample.lo[up] - 1e-9 * sc.spacing))
-            throw InputError(
-                sc.flaws[k].place,
-                fmt::format("flaws.{}: the flaw reaches beyond the sample's {}, "
-                            "into the platen",
-                            k,
-                            slot.center[up] + reach > s.sample.hi[up] + 1e-9 * sc.spacing
-                                ? (Dim == 2 ? "top edge" : "top face")
-                                : (Dim == 2 ? "bottom edge" : "bottom face")));
+        const bool into_top =
+            sc.platens.top && slot.center[up] + reach > s.sample.hi[up] + 1e-9 * sc.spacing;
+        const bool into_bottom =
+            sc.platens.bottom && slot.center[up] - reach < s.sample.lo[up] - 1e-9 * sc.spacing;
+        if (into_top || into_bottom)
+            throw InputError(sc.flaws[k].place,
+                             fmt::format("flaws.{}: the flaw reaches beyond the sample's {} {}, "
+                                         "into the platen",
+                                         k, into_top ? "top" : "bottom",
+                                         Dim == 2 ? "edge" : "face"));
     }
     s.particles = fill_lattice(s.lattice, s.slots);
     const double radius = sc.horizon * sc.spacing;

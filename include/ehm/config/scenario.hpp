@@ -128,7 +128,7 @@ struct Scenario {
         Edge edge = Edge::Top;
         double pressure = 0.0;
         double ramp = 0.0;
-        SourcePlace place;
+        SourcePlace place, edge_place;
     };
     std::vector<Traction> tractions;
     Point3 initial_velocity{};

@@ -30,14 +30,18 @@ public:
     template <class T> void add_value(const std::string &name, const T &value) {
         add<T>(name, std::span<const T>(&value, 1));
     }
-    // Fixed-size Eigen vectors (not trivially copyable by the trait): stored as doubles.
+    // Fixed-size Eigen vectors and matrices (not trivially copyable by the trait): stored as
+    // doubles, each in Eigen's (column-major) order.
+    template <int R, int C>
+    void add_matrices(const std::string &name, std::span<const Eigen::Matrix<double, R, C>> m) {
+        std::vector<double> flat(m.size() * R * C);
+        for (std::size_t i = 0; i < m.size(); ++i)
+            Eigen::Map<Eigen::Matrix<double, R, C>>(flat.data() + i * R * C) = m[i];
+        add<double>(name, flat);
+    }
     template <int D>
     void add_vectors(const std::string &name, std::span<const Eigen::Matrix<double, D, 1>> v) {
-        std::vector<double> flat(v.size() * D);
-        for (std::size_t i = 0; i < v.size(); ++i)
-            for (int d = 0; d < D; ++d)
-                flat[i * D + d] = v[i][d];
-        add<double>(name, flat);
+        add_matrices<D, 1>(name, v);
     }
     void add_text(const std::string &name, const std::string &text) {
         add_bytes(name, 1, text.size(), text.data());
@@ -79,15 +83,18 @@ public:
                            std::to_string(into.size()));
         std::copy(v.begin(), v.end(), into.begin());
     }
-    template <int D>
-    void fill_vectors(const std::string &name, std::span<Eigen::Matrix<double, D, 1>> into) const {
+    template <int R, int C>
+    void fill_matrices(const std::string &name, std::span<Eigen::Matrix<double, R, C>> into) const {
         const auto flat = get<double>(name);
-        if (flat.size() != into.size() * D)
-            fail(name, "has " + std::to_string(flat.size() / D) + " vectors, the run has " +
+        if (flat.size() != into.size() * R * C)
+            fail(name, "has " + std::to_string(flat.size() / (R * C)) + " entries, the run has " +
                            std::to_string(into.size()));
         for (std::size_t i = 0; i < into.size(); ++i)
-            for (int d = 0; d < D; ++d)
-                into[i][d] = flat[i * D + d];
+            into[i] = Eigen::Map<const Eigen::Matrix<double, R, C>>(flat.data() + i * R * C);
+    }
+    template <int D>
+    void fill_vectors(const std::string &name, std::span<Eigen::Matrix<double, D, 1>> into) const {
+        fill_matrices<D, 1>(name, into);
     }
     [[nodiscard]] std::string text(const std::string &name) const {
         const auto &s = section(name, 1);

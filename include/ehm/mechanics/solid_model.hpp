@@ -62,6 +62,10 @@ public:
     // gradients, the reverse gradients their partners read, and their hourglass weights.
     // Returns how many of them are now detached (see kinematics.hpp).
     Index links_changed(std::span<const Index> touched);
+    // Detached (kinematics.hpp): no regular correction matrix left, every mechanical link
+    // broken or the rest in a narrow cone. Read from the gradients, which follow the link
+    // factors (a resumed run agrees), not from F, known only after the next evaluation.
+    [[nodiscard]] bool detached(Index i) const;
 
     // F, P and force per unit volume for the current state.
     void evaluate_forces();

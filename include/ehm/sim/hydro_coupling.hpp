@@ -18,10 +18,10 @@
 //      stress of Eq 26.
 // Beyond the paper, `coupling.biot_source` adds the skeleton's volume change to the storage
 // equation, S dH/dt = div(kappa grad H) - alpha d(tr e)/dt, with tr e = J - 1 of each rock
-// particle: each seepage step of a call takes an equal share of the change of J since the
-// last call, so the water the skeleton squeezes out is conserved exactly. With Eqs 20-22
-// (`hydraulics.stress_permeability`) the permeability follows the skeleton's mean effective
-// stress and is refreshed before every seepage step.
+// particle: the seepage steps of a call share the change of J since the last call in
+// proportion to their lengths, so the water the skeleton squeezes out is conserved exactly.
+// With Eqs 20-22 (`hydraulics.stress_permeability`) the permeability follows the skeleton's
+// mean effective stress and is refreshed before each call's seepage steps.
 #include "ehm/io/checkpoint.hpp"
 #include "ehm/sim/model_setup.hpp"
 #include "ehm/sim/seepage_run.hpp"
@@ -73,7 +73,6 @@ private:
     [[nodiscard]] double largest_rate() const;
     // The Biot source of the next seepage steps, which span `span` seconds (head per second).
     void set_biot_source(double span);
-    [[nodiscard]] bool detached(Index solid_index) const;
 
     const Scenario &sc_;
     SolidSetup<Dim> &solid_;
