@@ -39,6 +39,11 @@ add_library(ehm
     src/io/bitmap_font.cpp
     src/io/curve_plot.cpp
     src/io/checkpoint.cpp
+    src/io/csv_log.cpp
+    src/core/field_store.cpp
+    src/time/schedule.cpp
+    src/time/history_log.cpp
+    src/time/stepper.cpp
     src/sim/line_sampler.cpp
     src/mechanics/kinematics.cpp
     src/mechanics/internal_force.cpp
@@ -49,14 +54,19 @@ add_library(ehm
     src/sim/crack_analysis.cpp
     src/coupling/seepage_force.cpp
     src/coupling/pore_pressure_force.cpp
-    src/sim/model_setup.cpp
+    src/setup/model_setup.cpp
     src/sim/seepage_run.cpp
-    src/sim/output_writer.cpp
     src/sim/frame_helpers.cpp
-    src/sim/solid_setup.cpp
-    src/sim/hydro_coupling.cpp
+    src/setup/solid_setup.cpp
+    src/coupling/hydro_coupling.cpp
     src/sim/edge_tractions.cpp
-    src/sim/solid_driver.cpp
+    src/sim/solid_stage.cpp
+    src/sim/fracture_stage.cpp
+    src/sim/probe_output.cpp
+    src/sim/seepage_stage.cpp
+    src/sim/line_output.cpp
+    src/sim/frame_writer.cpp
+    src/sim/solid_run.cpp
     src/sim/progress.cpp
     src/sim/run_control.cpp
     src/sim/driver.cpp

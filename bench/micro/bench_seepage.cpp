@@ -1,6 +1,6 @@
 // Micro-benchmarks of the seepage passes: particle-steps per second of one explicit step.
 #include "ehm/config/document.hpp"
-#include "ehm/sim/model_setup.hpp"
+#include "ehm/setup/model_setup.hpp"
 #include "ehm/sim/seepage_run.hpp"
 
 #include <benchmark/benchmark.h>

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <stdexcept>
 #include <tuple>
 
 namespace ehm {
@@ -43,13 +44,35 @@ Point3 point(const toml::node &n) {
     return p;
 }
 
-const toml::node *at(const toml::table &t, std::string_view key) {
-    return t.get(key);
+// The value of the key at schema path `path` ("domain.horizon", "flaws[].width") from `t`, the
+// table that holds it, or the schema's default where `t` does not give it: a default is
+// written once, in schema_keys.cpp, and what runs is what scenario.resolved.toml echoes.
+// Only for keys that have a default.
+const toml::node &value_of(const toml::table &t, std::string_view path) {
+    const auto dot = path.rfind('.');
+    if (const auto *n = t.get(dot == std::string_view::npos ? path : path.substr(dot + 1)))
+        return *n;
+    const auto *fallback = key_default(path);
+    if (!fallback)
+        throw std::logic_error(fmt::format("schema key '{}' has no default", path));
+    return *fallback;
 }
-
-double get_or(const toml::table &t, std::string_view key, double fallback) {
-    const auto *n = at(t, key);
-    return n ? si(*n) : fallback;
+double number_of(const toml::table &t, std::string_view path) {
+    return si(value_of(t, path));
+}
+long integer_of(const toml::table &t, std::string_view path) {
+    return value_of(t, path).as_integer()->get();
+}
+bool flag_of(const toml::table &t, std::string_view path) {
+    return value_of(t, path).as_boolean()->get();
+}
+const std::string &text_of(const toml::table &t, std::string_view path) {
+    return value_of(t, path).as_string()->get();
+}
+// The place to name in an error about key `leaf` of `t`: the key where given, else its table.
+const toml::node &given_or(const toml::table &t, std::string_view leaf) {
+    const auto *n = t.get(leaf);
+    return n ? *n : static_cast<const toml::node &>(t);
 }
 
 const toml::table &sub(const toml::table &t, std::string_view key) {
@@ -108,7 +131,7 @@ void read_domain(Scenario &sc, const toml::table &doc) {
     sc.box_hi = point(*box.get(1));
     sc.spacing = si(*dom.get("spacing"));
     sc.spacing_place = place_of(*dom.get("spacing"));
-    sc.horizon = get_or(dom, "horizon", 3.015);
+    sc.horizon = number_of(dom, "domain.horizon");
     for (int d = 0; d < sc.dimension; ++d)
         if (sc.box_hi[d] - sc.box_lo[d] < sc.spacing)
             throw InputError(place_of(*dom.get("box")),
@@ -117,13 +140,13 @@ void read_domain(Scenario &sc, const toml::table &doc) {
                                          d));
     if (sc.horizon <= 1.0)
         throw InputError(
-            place_of(*dom.get("horizon")),
+            place_of(given_or(dom, "horizon")),
             fmt::format(
                 "key 'domain.horizon': must exceed 1 spacing (got {}); 3.015 is the paper's value",
                 sc.horizon));
     if (sc.horizon > 10.0)
         throw InputError(
-            place_of(*dom.get("horizon")),
+            place_of(given_or(dom, "horizon")),
             fmt::format("key 'domain.horizon': {} spacings is more than the supported 10",
                         sc.horizon));
 }
@@ -134,29 +157,29 @@ void read_hydraulics(Scenario &sc, const toml::table &doc) {
     sc.has_hydraulics = true;
     const auto &hy = sub(doc, "hydraulics");
     auto &h = sc.hydraulics;
-    h.rock_compressibility = get_or(hy, "rock_compressibility", 2.1e-10);
-    h.water_compressibility = get_or(hy, "water_compressibility", 4.76e-10);
-    h.porosity = get_or(hy, "porosity", 0.05);
-    h.initial_pressure = get_or(hy, "initial_pressure", 0.0);
-    h.aperture = get_or(hy, "aperture", 2.5e-5);
-    h.viscosity = get_or(hy, "viscosity", 1e-3);
-    h.biot = get_or(hy, "biot_coefficient", 1.0);
+    h.rock_compressibility = number_of(hy, "hydraulics.rock_compressibility");
+    h.water_compressibility = number_of(hy, "hydraulics.water_compressibility");
+    h.porosity = number_of(hy, "hydraulics.porosity");
+    h.initial_pressure = number_of(hy, "hydraulics.initial_pressure");
+    h.aperture = number_of(hy, "hydraulics.aperture");
+    h.viscosity = number_of(hy, "hydraulics.viscosity");
+    h.biot = number_of(hy, "hydraulics.biot_coefficient");
 
-    const auto *storage = hy.get("specific_storage");
-    if (storage && !(storage->is_string() && storage->as_string()->get() == "auto")) {
-        h.specific_storage = si(*storage);
+    const auto &storage = value_of(hy, "hydraulics.specific_storage");
+    if (!(storage.is_string() && storage.as_string()->get() == "auto")) {
+        h.specific_storage = si(storage);
     } else {
         h.specific_storage =
             water_unit_weight * (h.rock_compressibility + h.porosity * h.water_compressibility);
         if (h.specific_storage <= 0)
-            throw InputError(place_of(storage ? *storage : static_cast<const toml::node &>(hy)),
+            throw InputError(place_of(given_or(hy, "specific_storage")),
                              "key 'hydraulics.specific_storage': \"auto\" gives S = 0; give "
                              "compressibilities or a value");
     }
     const auto *perm = hy.get("permeability");
     if (perm->is_string() && perm->as_string()->get() == "auto") {
         // Eq 5: kappa_s = gamma_w lambda b0^3 / (24 eta)
-        const double lambda = get_or(hy, "flaw_density", 0.0);
+        const double lambda = number_of(hy, "hydraulics.flaw_density");
         h.permeability =
             water_unit_weight * lambda * std::pow(h.aperture, 3) / (24.0 * h.viscosity);
         if (h.permeability <= 0)
@@ -166,12 +189,12 @@ void read_hydraulics(Scenario &sc, const toml::table &doc) {
     } else {
         h.permeability = si(*perm);
     }
-    if (const auto *th = hy.get("damage_thresholds")) {
-        const auto &a = *th->as_array();
+    {
+        const auto &a = *value_of(hy, "hydraulics.damage_thresholds").as_array();
         if (a.size() != 2 || si(*a.get(0)) < 0 || si(*a.get(1)) <= si(*a.get(0)) ||
             si(*a.get(1)) > 1)
             throw InputError(
-                place_of(*th),
+                place_of(given_or(hy, "damage_thresholds")),
                 "key 'hydraulics.damage_thresholds': expected [c1, c2] with 0 <= c1 < c2 <= 1");
         h.c1 = si(*a.get(0));
         h.c2 = si(*a.get(1));
@@ -229,54 +252,50 @@ void read_solid(Scenario &sc, const toml::table &doc) {
         sc.material.tensile_strength = si(*t);
     if (const auto *c = mat.get("cohesion"))
         sc.material.cohesion = si(*c);
-    sc.material.friction_angle = get_or(mat, "friction_angle", 0.5235987755982988);
+    sc.material.friction_angle = number_of(mat, "material.friction_angle");
     if (const auto *phi = mat.get("friction_angle"); phi && sc.material.friction_angle >= 1.5707963)
         throw InputError(place_of(*phi), "key 'material.friction_angle': must be below 90 deg");
+    sc.material.weibull_seed =
+        static_cast<unsigned long>(integer_of(sub(mat, "weibull"), "material.weibull.seed"));
     if (const auto *w = mat.get("weibull")) {
         const auto &wt = *w->as_table();
         sc.material.weibull_shape = si(*wt.get("shape"));
-        if (const auto *seed = wt.get("seed"))
-            sc.material.weibull_seed = static_cast<unsigned long>(seed->as_integer()->get());
         if (!sc.material.tensile_strength && !sc.material.cohesion)
             throw InputError(place_of(*w), "table 'material.weibull': there is no tensile_strength "
                                            "or cohesion to draw");
     }
+    // The crack analysis and the failure criteria read these with or without a [damage] table.
+    const auto &dmg = sub(doc, "damage");
+    sc.damage.nearest = text_of(dmg, "damage.links") == "nearest";
+    sc.damage.tension = sc.damage.shear = false;
+    for (const auto &c : *value_of(dmg, "damage.criteria").as_array()) {
+        const auto &name = c.as_string()->get();
+        (name == "tension" ? sc.damage.tension : sc.damage.shear) = true;
+    }
+    sc.damage.tip_radius = number_of(dmg, "damage.tip_radius");
+    sc.damage.initiation_links = integer_of(dmg, "damage.initiation_links");
     if (const auto *d = doc.get("damage")) {
         const auto &dt = *d->as_table();
         sc.damage.enabled = true;
-        if (const auto *links = dt.get("links"))
-            sc.damage.nearest = links->as_string()->get() == "nearest";
-        if (const auto *crit = dt.get("criteria")) {
-            sc.damage.tension = sc.damage.shear = false;
-            for (const auto &c : *crit->as_array()) {
-                const auto &name = c.as_string()->get();
-                (name == "tension" ? sc.damage.tension : sc.damage.shear) = true;
-            }
-            if (!sc.damage.tension && !sc.damage.shear)
-                throw InputError(place_of(*crit),
-                                 "key 'damage.criteria': name at least one of tension, shear");
-        }
-        const toml::node &where = dt.contains("criteria") ? *dt.get("criteria") : *d;
+        if (!sc.damage.tension && !sc.damage.shear)
+            throw InputError(place_of(given_or(dt, "criteria")),
+                             "key 'damage.criteria': name at least one of tension, shear");
+        const toml::node &where = given_or(dt, "criteria");
         if (sc.damage.tension && !sc.material.tensile_strength)
             throw InputError(place_of(where), "the tension criterion needs "
                                               "'material.tensile_strength'");
         if (sc.damage.shear && !sc.material.cohesion)
             throw InputError(place_of(where), "the shear criterion needs 'material.cohesion'");
-        sc.damage.tip_radius = get_or(dt, "tip_radius", 4.0);
-        if (const auto *n = dt.get("initiation_links"))
-            sc.damage.initiation_links = n->as_integer()->get();
     }
     const auto &mech = sub(doc, "mechanics");
-    if (const auto *plane = mech.get("plane")) {
-        sc.mechanics.plane_stress = plane->as_string()->get() == "stress";
-        if (sc.dimension == 3)
-            throw InputError(place_of(*plane), "key 'mechanics.plane': only for dimension = 2");
-    }
+    sc.mechanics.plane_stress = text_of(mech, "mechanics.plane") == "stress";
+    if (const auto *plane = mech.get("plane"); plane && sc.dimension == 3)
+        throw InputError(place_of(*plane), "key 'mechanics.plane': only for dimension = 2");
     const auto &av = sub(mech, "artificial_viscosity");
-    sc.mechanics.alpha = get_or(av, "alpha", 1.0);
-    sc.mechanics.beta = get_or(av, "beta", 1.0);
-    sc.mechanics.hourglass = get_or(mech, "hourglass", 0.1);
-    sc.mechanics.damping = get_or(mech, "damping", 0.0);
+    sc.mechanics.alpha = number_of(av, "mechanics.artificial_viscosity.alpha");
+    sc.mechanics.beta = number_of(av, "mechanics.artificial_viscosity.beta");
+    sc.mechanics.hourglass = number_of(mech, "mechanics.hourglass");
+    sc.mechanics.damping = number_of(mech, "mechanics.damping");
     if (const auto *dt = mech.get("dt"))
         sc.mechanics.dt = si(*dt), sc.mechanics.dt_place = place_of(*dt);
     const auto &loading = sub(doc, "loading");
@@ -295,10 +314,9 @@ void read_solid(Scenario &sc, const toml::table &doc) {
             support.hi = point(*box.get(1));
             check_box_inside(sc, support.lo, support.hi, *t.get("box"),
                              fmt::format("loading.fixed.{}.box", k));
-            const std::string which =
-                t.contains("components") ? t.get("components")->as_string()->get() : "all";
+            const std::string &which = text_of(t, "loading.fixed[].components");
             if (which == "z" && sc.dimension == 2)
-                throw InputError(place_of(*t.get("components")),
+                throw InputError(place_of(given_or(t, "components")),
                                  fmt::format("key 'loading.fixed.{}.components': no z in 2D", k));
             support.mask = which == "all" ? static_cast<std::uint8_t>((1u << sc.dimension) - 1)
                                           : static_cast<std::uint8_t>(1u << (which == "x"   ? 0
@@ -336,9 +354,8 @@ void read_solid(Scenario &sc, const toml::table &doc) {
         sc.platens.top = si(*t);
     if (const auto *b = pl.get("bottom"))
         sc.platens.bottom = si(*b);
-    if (const auto *l = pl.get("lateral"))
-        sc.platens.lateral_fixed = l->as_string()->get() == "fixed";
-    sc.platens.ramp = get_or(pl, "ramp", 0.0);
+    sc.platens.lateral_fixed = text_of(pl, "loading.platens.lateral") == "fixed";
+    sc.platens.ramp = number_of(pl, "loading.platens.ramp");
     if (sc.platens.any()) {
         // A platen that is named without a velocity does not exist; one without the other is held.
         if (!sc.platens.top)
@@ -374,7 +391,7 @@ void read_flaws(Scenario &sc, const toml::table &doc) {
         FlawSpec flaw;
         flaw.place = place_of(f);
         flaw.center = point(*f.get("center"));
-        flaw.circle = f.contains("shape") && f.get("shape")->as_string()->get() == "circle";
+        flaw.circle = text_of(f, "flaws[].shape") == "circle";
         if (flaw.circle) {
             if (!f.contains("radius"))
                 throw InputError(place_of(f), fmt::format("flaws.{}: a circle needs 'radius'", k));
@@ -395,8 +412,8 @@ void read_flaws(Scenario &sc, const toml::table &doc) {
                     fmt::format("key 'flaws.{}.radius': only for shape = \"circle\"", k));
             flaw.length = si(*f.get("length"));
         }
-        flaw.width = get_or(f, "width", 0.0);
-        flaw.angle = get_or(f, "angle", 0.0);
+        flaw.width = number_of(f, "flaws[].width");
+        flaw.angle = number_of(f, "flaws[].angle");
         if (const auto *d = f.get("depth")) {
             if (sc.dimension == 2)
                 throw InputError(place_of(*d),
@@ -417,11 +434,10 @@ void read_flaws(Scenario &sc, const toml::table &doc) {
 
 void read_seepage_and_time(Scenario &sc, const toml::table &doc) {
     const auto &sp = sub(doc, "seepage");
-    if (const auto *s = sp.get("scheme"))
-        sc.seepage.scheme =
-            s->as_string()->get() == "brookshaw" ? SeepageScheme::Brookshaw : SeepageScheme::Paper;
-    if (const auto *s = sp.get("integration")) {
-        const auto &v = s->as_string()->get();
+    sc.seepage.scheme = text_of(sp, "seepage.scheme") == "brookshaw" ? SeepageScheme::Brookshaw
+                                                                     : SeepageScheme::Paper;
+    {
+        const auto &v = text_of(sp, "seepage.integration");
         sc.seepage.integration = v == "implicit" ? Integration::Implicit
                                  : v == "steady" ? Integration::Steady
                                                  : Integration::Explicit;
@@ -430,12 +446,13 @@ void read_seepage_and_time(Scenario &sc, const toml::table &doc) {
         sc.seepage.dt = si(*dt);
         sc.seepage.dt_place = place_of(*dt);
     }
-    sc.seepage.dt_growth = get_or(sp, "dt_growth", 1.0);
+    sc.seepage.dt_growth = number_of(sp, "seepage.dt_growth");
     if (sc.seepage.dt_growth < 1.0)
-        throw InputError(place_of(*sp.get("dt_growth")), "key 'seepage.dt_growth': must be >= 1");
+        throw InputError(place_of(given_or(sp, "dt_growth")),
+                         "key 'seepage.dt_growth': must be >= 1");
     if (const auto *m = sp.get("dt_max"))
         sc.seepage.dt_max = si(*m);
-    sc.seepage.tolerance = get_or(sp, "tolerance", 1e-10);
+    sc.seepage.tolerance = number_of(sp, "seepage.tolerance");
     if (sc.seepage.integration == Integration::Steady && !sc.has_hydraulics)
         throw InputError(place_of(*sp.get("integration")),
                          "key 'seepage.integration': \"steady\" needs a [hydraulics] table");
@@ -481,19 +498,17 @@ void read_coupling(Scenario &sc, const toml::table &doc) {
         sc.hydraulics.stress_a = si(*sp->as_table()->get("a"));
         sc.hydraulics.stress_modulus = si(*sp->as_table()->get("biot_modulus"));
     }
+    const auto &c = sub(doc, "coupling"); // empty unless coupled (refused above)
+    sc.coupling.osmotic_force = flag_of(c, "coupling.osmotic_force");
+    sc.coupling.biot_source = flag_of(c, "coupling.biot_source");
     if (!sc.coupled())
         return;
-    const auto &c = sub(doc, "coupling");
-    if (const auto *o = c.get("osmotic_force"))
-        sc.coupling.osmotic_force = o->as_boolean()->get();
-    if (const auto *b = c.get("biot_source")) {
-        sc.coupling.biot_source = b->as_boolean()->get();
-        // J - 1 of the in-plane F misses the out-of-plane strain of plane stress.
-        if (sc.coupling.biot_source && sc.mechanics.plane_stress)
-            throw InputError(place_of(*b), "key 'coupling.biot_source': needs plane strain (or "
-                                           "3D): in plane stress the volume change has an "
-                                           "out-of-plane part the skeleton does not track");
-    }
+    // J - 1 of the in-plane F misses the out-of-plane strain of plane stress.
+    if (sc.coupling.biot_source && sc.mechanics.plane_stress)
+        throw InputError(place_of(given_or(c, "biot_source")),
+                         "key 'coupling.biot_source': needs plane strain (or "
+                         "3D): in plane stress the volume change has an "
+                         "out-of-plane part the skeleton does not track");
     if (const auto *dt = c.get("seepage_dt")) {
         if (sc.seepage.dt)
             throw InputError(place_of(*dt), "key 'coupling.seepage_dt': seepage.dt is given too; "
@@ -520,12 +535,9 @@ void read_coupling(Scenario &sc, const toml::table &doc) {
 
 void read_output(Scenario &sc, const toml::table &doc) {
     const auto &out = sub(doc, "output");
-    if (const auto *c = out.get("checkpoint")) {
-        const auto &ct = *c->as_table();
-        sc.output.checkpoint_every = ct.get("every")->as_integer()->get();
-        if (const auto *k = ct.get("keep"))
-            sc.output.checkpoint_keep = k->as_integer()->get();
-    }
+    sc.output.checkpoint_keep = integer_of(sub(out, "checkpoint"), "output.checkpoint.keep");
+    if (const auto *c = out.get("checkpoint"))
+        sc.output.checkpoint_every = c->as_table()->get("every")->as_integer()->get();
     if (const auto *t = out.get("times")) {
         for (auto &e : *t->as_array()) {
             const double v = si(e);
@@ -579,8 +591,7 @@ void read_output(Scenario &sc, const toml::table &doc) {
                                                           name, is_seepage ? "seepage" : "solid",
                                                           is_seepage ? "hydraulics" : "material"));
         }
-    if (const auto *im = out.get("images"))
-        sc.output.images = im->as_boolean()->get();
+    sc.output.images = flag_of(out, "output.images");
     if (const auto *ps = out.get("probes")) {
         const auto &arr = *ps->as_array();
         for (std::size_t k = 0; k < arr.size(); ++k) {
@@ -611,13 +622,10 @@ void read_output(Scenario &sc, const toml::table &doc) {
             check_point_inside(sc, line.from, *l.get("from"),
                                fmt::format("output.lines.{}.from", k));
             check_point_inside(sc, line.to, *l.get("to"), fmt::format("output.lines.{}.to", k));
-            if (const auto *p = l.get("points")) {
-                line.points = static_cast<int>(p->as_integer()->get());
-                if (line.points < 2)
-                    throw InputError(
-                        place_of(*p),
-                        fmt::format("key 'output.lines.{}.points': need at least 2", k));
-            }
+            line.points = static_cast<int>(integer_of(l, "output.lines[].points"));
+            if (line.points < 2)
+                throw InputError(place_of(given_or(l, "points")),
+                                 fmt::format("key 'output.lines.{}.points': need at least 2", k));
             sc.output.lines.push_back(line);
         }
     }
@@ -654,13 +662,11 @@ double damaged_permeability(const Scenario::Hydraulics &h) {
 Scenario read_scenario(const toml::table &doc, const std::string &source) {
     Scenario sc;
     sc.source = source;
-    int dimension = 2;
-    if (const auto *d = doc.get("dimension")) {
-        if (!d->is_integer() || (d->as_integer()->get() != 2 && d->as_integer()->get() != 3))
-            throw InputError(place_of(*d),
-                             "key 'dimension': must be the integer 2 or 3 (no quotes)");
-        dimension = static_cast<int>(d->as_integer()->get());
-    }
+    // Read before the validation, which needs it for the length of points.
+    const auto &d = value_of(doc, "dimension");
+    if (!d.is_integer() || (d.as_integer()->get() != 2 && d.as_integer()->get() != 3))
+        throw InputError(place_of(d), "key 'dimension': must be the integer 2 or 3 (no quotes)");
+    const int dimension = static_cast<int>(d.as_integer()->get());
     validate_document(doc, dimension);
     sc.dimension = dimension;
     sc.name = doc.get("name")->as_string()->get();
@@ -669,8 +675,7 @@ Scenario read_scenario(const toml::table &doc, const std::string &source) {
         throw InputError(
             place_of(*doc.get("name")),
             "key 'name': must be a non-empty name without '/' (it names the output folder)");
-    if (const auto *s = doc.get("seed"))
-        sc.seed = static_cast<unsigned long>(s->as_integer()->get());
+    sc.seed = static_cast<unsigned long>(integer_of(doc, "seed"));
     read_domain(sc, doc);
     read_hydraulics(sc, doc);
     read_solid(sc, doc);

@@ -334,9 +334,8 @@ void resolve_table(toml::table &out, const toml::table &in, const std::string &p
         const auto leaf = leaf_of(s.path);
         if (const auto *node = in.get(leaf)) {
             resolve_into(out, leaf, *node, s, std::string(s.path));
-        } else if (!s.fallback.empty()) {
-            auto parsed = toml::parse(fmt::format("v = {}", s.fallback));
-            out.insert_or_assign(leaf, *parsed.get("v"));
+        } else if (const auto *fallback = key_default(s.path)) {
+            out.insert_or_assign(leaf, *fallback);
         }
     }
 }
@@ -425,6 +424,20 @@ const KeySpec *find_key(std::string_view pattern) {
         if (s.path == pattern)
             return &s;
     return nullptr;
+}
+
+const toml::node *key_default(std::string_view pattern) {
+    // Parsed once; keyed by the full schema path (a toml key may hold '.' and '[]').
+    static const toml::table defaults = [] {
+        toml::table t;
+        for (const auto &s : scenario_keys())
+            if (!s.fallback.empty()) {
+                auto parsed = toml::parse(fmt::format("v = {}", s.fallback));
+                t.insert_or_assign(s.path, *parsed.get("v"));
+            }
+        return t;
+    }();
+    return defaults.get(pattern);
 }
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {

@@ -1,5 +1,7 @@
 #include "ehm/sim/edge_tractions.hpp"
 
+#include "ehm/time/ramp.hpp"
+
 #include <cmath>
 #include <fmt/format.h>
 
@@ -52,9 +54,8 @@ template <int Dim> void EdgeTractions<Dim>::apply(double t, SolidModel<Dim> &sol
     std::fill(load_.begin(), load_.end(), Vec<Dim>::Zero());
     for (std::size_t k = 0; k < loaded_.size(); ++k) {
         const auto &tr = sc_.tractions[k];
-        double scale = 1.0;
-        if (t < tr.ramp)
-            scale = 0.5 * (1.0 - std::cos(M_PI * t / tr.ramp)), rising = true;
+        const double scale = cosine_ramp(t, tr.ramp);
+        rising = rising || t < tr.ramp;
         for (std::size_t q = 0; q < loaded_[k].size(); ++q)
             if (!detached_[loaded_[k][q]])
                 load_[loaded_[k][q]] += (tr.pressure * scale) * unit_[k][q];

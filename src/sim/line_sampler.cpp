@@ -56,6 +56,16 @@ template <int Dim> Vec<Dim> LineSampler<Dim>::sample(int k, std::span<const Vec<
     return v;
 }
 
+template <int Dim>
+double LineSampler<Dim>::sample(int k, const FrameField &field, int c) const {
+    if (offset_[k] == offset_[k + 1])
+        return std::numeric_limits<double>::quiet_NaN();
+    double v = 0.0;
+    for (std::size_t e = offset_[k]; e < offset_[k + 1]; ++e)
+        v += weight_[e] * field.at(source_[e], c);
+    return v;
+}
+
 template class LineSampler<2>;
 template class LineSampler<3>;
 

@@ -1,6 +1,7 @@
 #include "ehm/sim/run_control.hpp"
 
 #include "ehm/core/error.hpp"
+#include "ehm/io/atomic_file.hpp"
 #include "ehm/sim/driver.hpp"
 
 #include <algorithm>
@@ -274,6 +275,18 @@ void check_memory(const Scenario &sc, double bytes) {
                                      "than the {:.3g} GiB of memory available; use a coarser "
                                      "spacing or a smaller domain",
                                      bytes / (1u << 30), available / (1u << 30)));
+}
+
+void make_run_folders(const std::filesystem::path &out, const Scenario &sc,
+                      std::initializer_list<const char *> subfolders) {
+    std::error_code ec;
+    for (const char *sub : subfolders) {
+        std::filesystem::create_directories(out / sub, ec);
+        if (ec)
+            throw RunError(
+                fmt::format("cannot create {}: {}", (out / sub).string(), ec.message()));
+    }
+    io::write_file_atomic(out / "scenario.resolved.toml", resolved_text(sc));
 }
 
 } // namespace ehm

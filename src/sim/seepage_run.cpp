@@ -1,5 +1,7 @@
 #include "ehm/sim/seepage_run.hpp"
 
+#include "ehm/time/ramp.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -44,9 +46,7 @@ template <int Dim> double SeepageRun<Dim>::step(double limit) {
     // forward Euler keeps held heads out of the rates and takes them after the update).
     const double end = time_ + dt;
     for (const auto &r : model_.ramped)
-        model_.seepage->hold(r.particle,
-                             end >= r.ramp ? r.head
-                                           : r.head * 0.5 * (1.0 - std::cos(M_PI * end / r.ramp)));
+        model_.seepage->hold(r.particle, r.head * cosine_ramp(end, r.ramp));
     if (implicit_) {
         const auto report = implicit_->step(head_, dt, source_);
         linear_iterations_ += report.iterations;
@@ -87,33 +87,26 @@ template <int Dim> std::span<const Vec<Dim>> SeepageRun<Dim>::darcy() {
     return darcy_;
 }
 
-template <int Dim> void SeepageRun<Dim>::save(io::CheckpointWriter &w) const {
-    w.add<double>("head", head_);
-    w.add_value<double>("dt", dt_);
-    w.add_value<double>("time", time_);
-    w.add_value<long>("steps", steps_);
-    w.add_value<double>("dt_min_used", dt_min_used_);
-    w.add_value<double>("dt_max_used", dt_max_used_);
-    w.add_value<long>("linear_iterations", linear_iterations_);
-    if (implicit_) {
-        w.add<double>("implicit_previous", implicit_->previous());
-        w.add_value<double>("implicit_previous_dt", implicit_->previous_dt());
-    }
-}
-
-template <int Dim> void SeepageRun<Dim>::restore(const io::CheckpointReader &r) {
-    r.fill<double>("head", std::span<double>(head_));
-    dt_ = r.value<double>("dt");
-    time_ = r.value<double>("time");
-    steps_ = r.value<long>("steps");
-    dt_min_used_ = r.value<double>("dt_min_used");
-    dt_max_used_ = r.value<double>("dt_max_used");
-    linear_iterations_ = r.value<long>("linear_iterations");
-    if (implicit_) {
-        const auto previous = r.get<double>("implicit_previous");
-        implicit_->restore_previous(previous, r.value<double>("implicit_previous_dt"));
-    }
-    darcy_fresh_ = false;
+template <int Dim> void SeepageRun<Dim>::register_fields(FieldStore &store) {
+    store.keep("head", head_);
+    store.keep_value("dt", dt_);
+    store.keep_value("time", time_);
+    store.keep_value("steps", steps_);
+    store.keep_value("dt_min_used", dt_min_used_);
+    store.keep_value("dt_max_used", dt_max_used_);
+    store.keep_value("linear_iterations", linear_iterations_);
+    if (!implicit_)
+        return;
+    store.keep_custom(
+        "implicit_previous",
+        [this](io::CheckpointWriter &w) {
+            w.add<double>("implicit_previous", implicit_->previous());
+            w.add_value<double>("implicit_previous_dt", implicit_->previous_dt());
+        },
+        [this](const io::CheckpointReader &r) {
+            implicit_->restore_previous(r.get<double>("implicit_previous"),
+                                        r.value<double>("implicit_previous_dt"));
+        });
 }
 
 template <int Dim> double SeepageRun<Dim>::stored_water() const {

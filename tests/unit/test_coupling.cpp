@@ -4,7 +4,7 @@
 #include "ehm/coupling/seepage_force.hpp"
 #include "ehm/links/kernel.hpp"
 #include "ehm/seepage/implicit_solver.hpp"
-#include "ehm/sim/model_setup.hpp"
+#include "ehm/setup/model_setup.hpp"
 #include "scenario_text.hpp"
 
 #include <cmath>

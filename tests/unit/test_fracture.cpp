@@ -4,7 +4,7 @@
 #include "ehm/fracture/link_fracture.hpp"
 #include "ehm/fracture/weibull.hpp"
 #include "ehm/mechanics/solid_model.hpp"
-#include "ehm/sim/solid_setup.hpp"
+#include "ehm/setup/solid_setup.hpp"
 #include "scenario_text.hpp"
 #include "solid_fixtures.hpp"
 

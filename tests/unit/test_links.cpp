@@ -1,7 +1,7 @@
 #include "ehm/geom/lattice.hpp"
 #include "ehm/links/kernel.hpp"
 #include "ehm/links/link_list.hpp"
-#include "ehm/sim/model_setup.hpp"
+#include "ehm/setup/model_setup.hpp"
 #include "scenario_text.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 #include "ehm/links/kernel.hpp"
 #include "ehm/seepage/implicit_solver.hpp"
 #include "ehm/seepage/stable_step.hpp"
-#include "ehm/sim/model_setup.hpp"
+#include "ehm/setup/model_setup.hpp"
 #include "ehm/sim/seepage_run.hpp"
 #include "scenario_text.hpp"
 

@@ -5,7 +5,7 @@
 //  - smooth start (H = H1 (1 - x/L) + A sin(pi x / L)):  the sine decays as exp(-(pi / L)^2 D t).
 // The dry start's jump at the held edge excites the lattice's odd-even modes, which the
 // paper's two-pass operator never damps (guide); the smooth start does not.
-#include "ehm/sim/model_setup.hpp"
+#include "ehm/setup/model_setup.hpp"
 #include "ehm/sim/seepage_run.hpp"
 #include "scenario_text.hpp"
 

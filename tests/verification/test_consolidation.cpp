@@ -1,8 +1,8 @@
 // Terzaghi's one-dimensional consolidation (examples/consolidation.toml) against the series
 // solution: the full Biot coupling (coupling.biot_source), an edge traction and a drained edge.
 #include "ehm/sim/edge_tractions.hpp"
-#include "ehm/sim/hydro_coupling.hpp"
-#include "ehm/sim/solid_driver.hpp"
+#include "ehm/coupling/hydro_coupling.hpp"
+#include "ehm/sim/solid_stage.hpp"
 #include "run_helpers.hpp"
 
 #include <cmath>

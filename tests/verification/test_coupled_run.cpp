@@ -1,6 +1,6 @@
 // End-to-end checks of the hydro-mechanical coupling (sim/hydro_coupling.hpp) against
 // independent solutions.
-#include "ehm/sim/hydro_coupling.hpp"
+#include "ehm/coupling/hydro_coupling.hpp"
 #include "run_helpers.hpp"
 #include "scenario_text.hpp"
 

@@ -2,7 +2,7 @@
 // case is `bench/cases/five_spot_validation.sh`): symmetry about both diagonals, and the
 // steady state against an independent finite-difference solve of the same patch wells.
 #include "ehm/config/document.hpp"
-#include "ehm/sim/model_setup.hpp"
+#include "ehm/setup/model_setup.hpp"
 #include "ehm/sim/seepage_run.hpp"
 #include "five_spot_reference.hpp"
 

@@ -1,6 +1,6 @@
 // Results do not depend on the thread count: every loop is in gather form and every
 // reduction that reaches a result is serial.
-#include "ehm/sim/model_setup.hpp"
+#include "ehm/setup/model_setup.hpp"
 #include "ehm/sim/seepage_run.hpp"
 #include "scenario_text.hpp"
 

@@ -34,8 +34,8 @@ struct FlawSpec {
     double radius = 0.0;
     Point3 center{};
     double length = 0.0;
-    double width = 0.0;
-    double angle = 0.0;
+    double width{}; // defaults: the schema's (read_scenario)
+    double angle{};
     std::optional<double> depth;          // 3D: extent along y
     std::optional<double> water_pressure; // a reservoir slot when set
     double water_ramp = 0.0;              // s; the pressure rises smoothly over this time
@@ -50,31 +50,35 @@ struct ProbeSpec {
 struct LineSpec {
     std::string name;
     Point3 from{}, to{};
-    int points = 101;
+    int points{}; // default: the schema's (read_scenario)
 };
 
 enum class SeepageScheme { Paper, Brookshaw };
 enum class Integration { Explicit, Implicit, Steady };
 
+// A member whose key has a default in the schema (schema_keys.cpp) has none here ({}):
+// read_scenario sets it from the scenario or that default, so each default is written once
+// and scenario.resolved.toml echoes what runs. Members of a section the scenario does not have
+// ([hydraulics], [material] and the solid's tables) are left at {} and are not used.
 struct Scenario {
     std::string source; // file the scenario came from
     std::string name;
-    int dimension = 2;
-    unsigned long seed = 1;
+    int dimension{};
+    unsigned long seed{};
 
     Point3 box_lo{}, box_hi{};
     double spacing = 0.0;
     SourcePlace spacing_place;
-    double horizon = 3.015; // in spacings
+    double horizon{}; // in spacings
 
     struct Hydraulics {
         double permeability = 0.0;     // kappa_s, m/s
         double specific_storage = 0.0; // S, 1/m (resolved from "auto")
-        double rock_compressibility = 0.0, water_compressibility = 0.0, porosity = 0.0;
-        double initial_pressure = 0.0;
-        double aperture = 0.0, viscosity = 0.0;
-        double c1 = 0.0, c2 = 0.5;
-        double biot = 1.0; // alpha of Eq 13 (coupled runs)
+        double rock_compressibility{}, water_compressibility{}, porosity{};
+        double initial_pressure{};
+        double aperture{}, viscosity{};
+        double c1{}, c2{}; // damage_thresholds
+        double biot{};     // alpha of Eq 13 (coupled runs)
         // Eqs 20-22: kappa_t(D) exp(a sigma'_m / H'); a = 0 (the default) leaves it alone.
         double stress_a = 0.0, stress_modulus = 0.0;
         std::vector<PressureBoundary> boundaries;
@@ -88,31 +92,31 @@ struct Scenario {
     [[nodiscard]] bool coupled() const { return has_hydraulics && has_material; }
 
     struct Coupling {
-        bool osmotic_force = true; // Eq 16 on the skeleton
-        bool biot_source = false;  // -alpha d(tr e)/dt / S in the seepage (full Biot)
+        bool osmotic_force{}; // Eq 16 on the skeleton
+        bool biot_source{};   // -alpha d(tr e)/dt / S in the seepage (full Biot)
     } coupling;
 
     struct Material {
         double density = 0.0, young = 0.0, poisson = 0.0;
         std::optional<double> tensile_strength, cohesion; // means, Pa
-        double friction_angle = 0.5235987755982988;       // rad
+        double friction_angle{};                          // rad
         std::optional<double> weibull_shape;              // omega; unset = homogeneous
-        unsigned long weibull_seed = 1;
+        unsigned long weibull_seed{};
     } material;
 
     struct Damage {
         bool enabled = false; // a [damage] table exists
-        bool nearest = false; // mechanical links limited to the nearest ring
-        bool tension = true, shear = true;
-        double tip_radius = 4.0; // spacings
-        long initiation_links = 5;
+        bool nearest{};       // mechanical links limited to the nearest ring
+        bool tension{}, shear{};
+        double tip_radius{}; // spacings
+        long initiation_links{};
     } damage;
 
     struct Mechanics {
-        bool plane_stress = false;
-        double alpha = 1.0, beta = 1.0;
-        double hourglass = 0.1;
-        double damping = 0.0;
+        bool plane_stress{};
+        double alpha{}, beta{};
+        double hourglass{};
+        double damping{};
         std::optional<double> dt;
         SourcePlace dt_place;
     } mechanics;
@@ -136,19 +140,19 @@ struct Scenario {
 
     struct Platens {
         std::optional<double> top, bottom; // velocity along the loading axis; unset = no platen
-        bool lateral_fixed = false;
-        double ramp = 0.0; // s; the velocities rise smoothly from 0 over this time
+        bool lateral_fixed{};
+        double ramp{}; // s; the velocities rise smoothly from 0 over this time
         [[nodiscard]] bool any() const { return top.has_value() || bottom.has_value(); }
     } platens;
 
     struct Seepage {
-        SeepageScheme scheme = SeepageScheme::Paper;
-        Integration integration = Integration::Explicit;
+        SeepageScheme scheme{};
+        Integration integration{};
         std::optional<double> dt;
         SourcePlace dt_place;
-        double dt_growth = 1.0;
+        double dt_growth{};
         std::optional<double> dt_max;
-        double tolerance = 1e-10;
+        double tolerance{};
     } seepage;
 
     std::optional<double> end_time;
@@ -159,11 +163,11 @@ struct Scenario {
         std::optional<long> every_steps;
         std::optional<double> every_time;
         std::vector<std::string> fields;
-        bool images = true;
+        bool images{};
         std::vector<LineSpec> lines;
         std::vector<ProbeSpec> probes;
         long checkpoint_every = 0; // steps; 0 = no checkpoints
-        long checkpoint_keep = 2;
+        long checkpoint_keep{};
     } output;
 
     toml::table resolved;               // every value after defaults and overrides, in SI

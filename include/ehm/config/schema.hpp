@@ -44,6 +44,11 @@ struct KeySpec {
 std::span<const KeySpec> scenario_keys();
 const KeySpec *find_key(std::string_view pattern);
 
+// The default of the key at schema path `pattern` ("domain.horizon", "flaws[].width"), parsed
+// from its `fallback` text; nullptr for a key without one. The resolved echo and the Scenario
+// reader both take defaults from here, so each is written once, in schema_keys.cpp.
+const toml::node *key_default(std::string_view pattern);
+
 // Checks every key of the document against the schema: unknown keys (with a suggestion),
 // wrong types, unknown or wrong units, values out of range, missing required keys.
 // `dimension` sets the expected length of points and boxes. Throws InputError.

@@ -10,7 +10,8 @@
 // sign from row to row and drive the lattice's odd-even mode). The load is the total stress
 // on the edge: in a coupled run the skeleton takes all of it unless the edge is drained
 // (docs/model.md, Edge tractions).
-#include "ehm/sim/solid_setup.hpp"
+#include "ehm/setup/solid_setup.hpp"
+#include "ehm/time/stage.hpp"
 
 #include <string>
 #include <vector>
@@ -49,6 +50,30 @@ private:
     std::vector<Vec<Dim>> load_;              // per particle
     std::vector<std::uint8_t> detached_;      // per particle
     bool steady_ = false;                     // every ramp is complete and the load set
+};
+
+// The tractions as the stepper's stage: each step's load at its middle, detached rows let go
+// after breaks (and after a restore), a settlement column per traction in history.csv.
+template <int Dim> class TractionStage final : public Stage {
+public:
+    TractionStage(EdgeTractions<Dim> &tractions, SolidModel<Dim> &solid)
+        : tractions_(tractions), solid_(solid) {}
+    void register_fields(Registry &registry) override {
+        const auto names = tractions_.column_names();
+        for (std::size_t k = 0; k < names.size(); ++k)
+            registry.history.add_column(names[k],
+                                        [this, k] { return tractions_.displacement(k, solid_); });
+    }
+    void start() override { tractions_.apply(0.0, solid_); }
+    void restored() override { tractions_.links_changed(solid_); }
+    void begin_step(StepWindow &w) override { tractions_.apply(w.middle, solid_); }
+    void links_changed(const StepWindow &, const LinkBreaks &) override {
+        tractions_.links_changed(solid_);
+    }
+
+private:
+    EdgeTractions<Dim> &tractions_;
+    SolidModel<Dim> &solid_;
 };
 
 } // namespace ehm

@@ -3,6 +3,7 @@
 // phi(x) = sum_j V_j W(x - X_j) phi_j / sum_j V_j W(x - X_j), over owned and ghost particles,
 // so that points near a wall see the mirrored field. Weights are computed once.
 #include "ehm/config/scenario.hpp"
+#include "ehm/core/field_store.hpp"
 #include "ehm/geom/particles.hpp"
 
 #include <span>
@@ -20,6 +21,8 @@ public:
     // NaN where no particle is within reach (inside an empty flaw).
     [[nodiscard]] double sample(int k, std::span<const double> field) const;
     [[nodiscard]] Vec<Dim> sample(int k, std::span<const Vec<Dim>> field) const;
+    // Component c of a frame field (field_store.hpp).
+    [[nodiscard]] double sample(int k, const FrameField &field, int c = 0) const;
 
 private:
     std::vector<Vec<Dim>> where_;

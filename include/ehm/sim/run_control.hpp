@@ -7,6 +7,7 @@
 
 #include <csignal>
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +43,11 @@ void check_resume_scenario(const io::CheckpointReader &ck, const Scenario &sc);
 // ("seepage", "solid"); otherwise the folder prepared for a fresh run (nullopt).
 std::optional<io::CheckpointReader> open_output_folder(const RunOptions &opt, const Scenario &sc,
                                                        const std::string &kind);
+
+// A fresh or resumed run's folders (InputError-free: a RunError when one cannot be made) and
+// scenario.resolved.toml.
+void make_run_folders(const std::filesystem::path &out, const Scenario &sc,
+                      std::initializer_list<const char *> subfolders);
 
 // Writes checkpoints/step_NNNNNNNNNNNN.ckpt and keeps the newest `keep`.
 class CheckpointFiles {

@@ -2,10 +2,10 @@
 // The seepage time stepper: explicit (forward Euler at a checked stable step), implicit
 // (backward Euler, optionally growing steps) or steady (one solve). Steps are shortened to
 // land exactly on requested times.
-#include "ehm/io/checkpoint.hpp"
+#include "ehm/core/field_store.hpp"
 #include "ehm/seepage/implicit_solver.hpp"
 #include "ehm/seepage/stable_step.hpp"
-#include "ehm/sim/model_setup.hpp"
+#include "ehm/setup/model_setup.hpp"
 
 #include <memory>
 #include <optional>
@@ -44,9 +44,10 @@ public:
     [[nodiscard]] double smallest_dt() const { return dt_min_used_; }
     [[nodiscard]] double largest_dt() const { return dt_max_used_; }
     [[nodiscard]] long linear_iterations() const { return linear_iterations_; }
-    // Everything the next step depends on, for checkpoints (docs/reliability.md).
-    void save(io::CheckpointWriter &w) const;
-    void restore(const io::CheckpointReader &r);
+    // Everything the next step depends on, kept in checkpoints (docs/reliability.md); after a
+    // restore, restored().
+    void register_fields(FieldStore &store);
+    void restored() { darcy_fresh_ = false; }
 
     // Water stored relative to t = 0, sum S_i V_i (H_i - H_i(0)) over owned particles (m^3).
     [[nodiscard]] double stored_water() const;

@@ -1,4 +1,4 @@
-#include "ehm/sim/model_setup.hpp"
+#include "ehm/setup/model_setup.hpp"
 
 #include "ehm/boundary/ghosts.hpp"
 

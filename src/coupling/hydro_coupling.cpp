@@ -1,4 +1,4 @@
-#include "ehm/sim/hydro_coupling.hpp"
+#include "ehm/coupling/hydro_coupling.hpp"
 
 #include "ehm/coupling/pore_pressure_force.hpp"
 #include "ehm/coupling/seepage_force.hpp"
@@ -252,7 +252,7 @@ template <int Dim> void HydroCoupling<Dim>::set_biot_source(double span) {
 
 template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
     const auto &sp = model_->particles;
-    run_->darcy(); // refreshes the ghost heads
+    (void)run_->darcy(); // refreshes the ghost heads
     const auto head = run_->head();
     std::vector<double> p(head.size());
     for (std::size_t k = 0; k < head.size(); ++k)
@@ -307,49 +307,97 @@ template <int Dim> double HydroCoupling<Dim>::permeability(Index j) const {
     return i < 0 ? 0.0 : model_->seepage->permeability()[i];
 }
 
-template <int Dim> void HydroCoupling<Dim>::save(io::CheckpointWriter &w) const {
-    run_->save(w);
-    const Index n = model_->particles.owned;
-    const auto &kappa = model_->seepage->permeability();
-    w.add<double>("coupling_damage", damage_);
-    w.add<double>("coupling_permeability",
-                  std::span<const double>(kappa.data(), static_cast<std::size_t>(n)));
-    w.add_vectors<Dim>("coupling_seepage_force", std::span<const Vec<Dim>>(seepage_force_));
-    w.add_vectors<Dim>("coupling_load", std::span<const Vec<Dim>>(load_));
-    w.add<double>("coupling_volume_seen", volume_seen_);
-    w.add<std::uint8_t>("coupling_rebase", rebase_);
-    w.add_value<double>("coupling_dt", dt_);
-    w.add_value<double>("coupling_stable_times_rate", stable_times_rate_);
-    w.add_value<double>("coupling_dt_smallest", dt_smallest_);
-    w.add_value<int>("coupling_damage_stale", damage_stale_ ? 1 : 0);
-    w.add_value<double>("coupling_pressure_peak", pressure_peak_);
-    w.add_value<double>("coupling_force_peak", force_peak_);
-    w.add_value<double>("coupling_force_max", force_max_);
-    w.add_vectors<Dim>("coupling_force_max_at", std::span<const Vec<Dim>>(&force_max_at_, 1));
+template <int Dim> void HydroCoupling<Dim>::register_fields(Registry &registry) {
+    auto &f = registry.fields;
+    run_->register_fields(f);
+    f.keep("coupling_damage", damage_);
+    f.keep_custom(
+        "coupling_permeability",
+        [this](io::CheckpointWriter &w) {
+            const auto &kappa = model_->seepage->permeability();
+            w.add<double>("coupling_permeability",
+                          std::span<const double>(kappa.data(), model_->particles.owned));
+        },
+        [this](const io::CheckpointReader &r) {
+            kappa_restored_.resize(model_->particles.owned);
+            r.fill<double>("coupling_permeability", std::span<double>(kappa_restored_));
+        });
+    f.keep<Dim, 1>("coupling_seepage_force", seepage_force_);
+    f.keep<Dim, 1>("coupling_load", load_);
+    f.keep("coupling_volume_seen", volume_seen_);
+    f.keep("coupling_rebase", rebase_);
+    f.keep_value("coupling_dt", dt_);
+    f.keep_value("coupling_stable_times_rate", stable_times_rate_);
+    f.keep_value("coupling_dt_smallest", dt_smallest_);
+    f.keep_custom(
+        "coupling_damage_stale",
+        [this](io::CheckpointWriter &w) {
+            w.add_value<int>("coupling_damage_stale", damage_stale_ ? 1 : 0);
+        },
+        [this](const io::CheckpointReader &r) {
+            damage_stale_ = r.value<int>("coupling_damage_stale") != 0;
+        });
+    f.keep_value("coupling_pressure_peak", pressure_peak_);
+    f.keep_value("coupling_force_peak", force_peak_);
+    f.keep_value("coupling_force_max", force_max_);
+    f.keep<Dim, 1>("coupling_force_max_at", std::span<Vec<Dim>>(&force_max_at_, 1));
+    register_frame_fields(f);
 }
 
-template <int Dim> void HydroCoupling<Dim>::restore(const io::CheckpointReader &r) {
-    run_->restore(r);
-    r.fill<double>("coupling_damage", std::span<double>(damage_));
-    std::vector<double> kappa(model_->particles.owned);
-    r.fill<double>("coupling_permeability", std::span<double>(kappa));
-    model_->seepage->set_permeability(kappa);
+template <int Dim> void HydroCoupling<Dim>::restored() {
+    run_->restored();
+    model_->seepage->set_permeability(kappa_restored_);
     run_->permeability_changed(); // the implicit operator of the restored permeability
-    r.fill_vectors<Dim>("coupling_seepage_force", std::span<Vec<Dim>>(seepage_force_));
-    r.fill_vectors<Dim>("coupling_load", std::span<Vec<Dim>>(load_));
     solid_.solid->set_particle_load(load_);
-    if (!volume_seen_.empty()) {
-        r.fill<double>("coupling_volume_seen", std::span<double>(volume_seen_));
-        r.fill<std::uint8_t>("coupling_rebase", std::span<std::uint8_t>(rebase_));
-    }
-    dt_ = r.value<double>("coupling_dt");
-    stable_times_rate_ = r.value<double>("coupling_stable_times_rate");
-    dt_smallest_ = r.value<double>("coupling_dt_smallest");
-    damage_stale_ = r.value<int>("coupling_damage_stale") != 0;
-    pressure_peak_ = r.value<double>("coupling_pressure_peak");
-    force_peak_ = r.value<double>("coupling_force_peak");
-    force_max_ = r.value<double>("coupling_force_max");
-    r.fill_vectors<Dim>("coupling_force_max_at", std::span<Vec<Dim>>(&force_max_at_, 1));
+}
+
+template <int Dim> void HydroCoupling<Dim>::register_frame_fields(FieldStore &store) {
+    const Index n = solid_.particles.owned;
+    store.add_frame_field("pressure", "pressure_Pa", 1, [this, n](auto &v) {
+        fill_scalars(v, n, [&](Index i) { return pressure(i); });
+    });
+    store.add_frame_field("darcy_velocity", "darcy_velocity_m_per_s", 3, [this, n](auto &v) {
+        fill_vectors<Dim>(v, n, [&](Index i) { return darcy(i); });
+    });
+    store.add_frame_field("osmotic_force", "osmotic_force_N_per_m3", 3, [this, n](auto &v) {
+        fill_vectors<Dim>(v, n, [&](Index i) { return seepage_force(i); });
+    });
+    store.add_frame_field("permeability", "permeability_m_per_s", 1, [this, n](auto &v) {
+        fill_scalars(v, n, [&](Index i) { return permeability(i); });
+    });
+}
+
+template <int Dim> void HydroCoupling<Dim>::add_maps(FrameWriter<Dim> &writer) const {
+    constexpr int up = Dim - 1;
+    writer.add_map({"pressure", "pressure", "pore pressure (MPa)", "pressure_Pa", 0, 1e-6});
+    writer.add_map(
+        {"darcy_velocity", "darcy_speed", "Darcy speed (m/s)", "darcy_velocity_m_per_s", -1, 1.0});
+    writer.add_map({"darcy_velocity", "darcy_vertical", "vertical Darcy velocity (m/s)",
+                    "darcy_velocity_m_per_s", up, 1.0});
+    writer.add_map({"osmotic_force", "osmotic_force", "osmotic force, magnitude (MN/m3)",
+                    "osmotic_force_N_per_m3", -1, 1e-6});
+}
+
+template <int Dim> void HydroCoupling<Dim>::summary(nlohmann::json &j) const {
+    const auto &run = *run_;
+    j["pore_pressure_peak_Pa"] = pressure_peak_;
+    j["osmotic_force_peak_N_per_m3"] = force_peak_;
+    j["osmotic_force_max_N_per_m3"] = force_max_;
+    j["osmotic_force_max_at_m"] =
+        std::vector<double>(force_max_at_.data(), force_max_at_.data() + Dim);
+    j["coupling"] = {{"biot_coefficient", biot_},
+                     {"osmotic_force_applied", sc_.coupling.osmotic_force},
+                     {"seepage_particles", model_->particles.owned},
+                     {"reservoir_particles", model_->reservoirs},
+                     {"near_flaw_particles", near_flaw_particles()},
+                     {"seepage_steps", run.steps()},
+                     {"seepage_time_s", run.time()},
+                     {"seepage_dt_s", dt_},
+                     {"smallest_seepage_dt_s", dt_smallest_},
+                     {"stable_seepage_dt_s", run.stable_dt()},
+                     {"integration", run.is_implicit() ? "implicit" : "explicit"},
+                     {"linear_iterations", run.linear_iterations()},
+                     {"seconds", seconds_}};
 }
 
 template class HydroCoupling<2>;

@@ -1,4 +1,4 @@
-#include "ehm/sim/solid_setup.hpp"
+#include "ehm/setup/solid_setup.hpp"
 
 #include "ehm/fracture/weibull.hpp"
 #include "ehm/links/kernel.hpp"

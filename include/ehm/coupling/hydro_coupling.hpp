@@ -22,16 +22,17 @@
 // proportion to their lengths, so the water the skeleton squeezes out is conserved exactly.
 // With Eqs 20-22 (`hydraulics.stress_permeability`) the permeability follows the skeleton's
 // mean effective stress and is refreshed before each call's seepage steps.
-#include "ehm/io/checkpoint.hpp"
-#include "ehm/sim/model_setup.hpp"
+#include "ehm/setup/model_setup.hpp"
+#include "ehm/setup/solid_setup.hpp"
+#include "ehm/sim/frame_writer.hpp"
 #include "ehm/sim/seepage_run.hpp"
-#include "ehm/sim/solid_setup.hpp"
+#include "ehm/time/stage.hpp"
 
 #include <memory>
 
 namespace ehm {
 
-template <int Dim> class HydroCoupling {
+template <int Dim> class HydroCoupling final : public Stage {
 public:
     // Refuses (InputError) a seepage step above the stable limit of the initial permeability,
     // and, with the Biot source, one longer than the mechanical step `mechanical_dt`.
@@ -65,8 +66,24 @@ public:
     // Wall time spent in advance_to and push_skeleton.
     [[nodiscard]] double seconds() const { return seconds_; }
 
-    void save(io::CheckpointWriter &w) const;
-    void restore(const io::CheckpointReader &r);
+    // The stepper's stage: step 1 before the skeleton's step, or, with the Biot source, at the
+    // new positions between its kicks; breaks mark the damage stale.
+    void seepage(StepWindow &w) override {
+        if (!sc_.coupling.biot_source)
+            advance_to(w.end);
+    }
+    void midstep(StepWindow &w) override {
+        if (sc_.coupling.biot_source)
+            advance_to(w.end);
+    }
+    void links_changed(const StepWindow &, const LinkBreaks &b) override { links_broke(b.touched); }
+    void register_fields(Registry &registry) override;
+    void restored() override;
+    void summary(nlohmann::json &j) const override;
+    // The frame fields (pore pressure, Darcy velocity, seepage force, permeability per skeleton
+    // particle) and their maps.
+    void register_frame_fields(FieldStore &store);
+    void add_maps(FrameWriter<Dim> &writer) const;
 
 private:
     void refresh_permeability();
@@ -96,6 +113,7 @@ private:
     double dt_smallest_ = 0.0;
     bool damage_stale_ = false;
     double seconds_ = 0.0;
+    std::vector<double> kappa_restored_; // the checkpoint's permeability, set by restored()
     double pressure_peak_ = 0.0, force_peak_ = 0.0, force_max_ = 0.0;
     Vec<Dim> force_max_at_ = Vec<Dim>::Zero();
 };

@@ -1,0 +1,62 @@
+#pragma once
+// The one writer of frames: fields/frame_<step>.vtu with the store's frame fields of the
+// requested output keys (then those written always), the fields.pvd collection, and the
+// colour maps images/<stem>_<step>.png that the stages register, each drawn from a frame field
+// by name. Registered as the last stage, so the stages' frame hooks (logs, damage) run first.
+#include "ehm/core/field_store.hpp"
+#include "ehm/geom/lattice.hpp"
+#include "ehm/io/csv_log.hpp"
+#include "ehm/time/stage.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace ehm {
+
+// A colour map of one component of a frame field, or of its magnitude (component -1).
+struct MapSpec {
+    std::string key;   // drawn when this output key is requested
+    std::string stem;  // images/<stem>_<step>.png
+    std::string title; // "pore pressure (MPa)"
+    std::string field; // frame field name
+    int component = 0; // -1: the magnitude of a 3-component field
+    double scale = 1.0;
+};
+
+struct FrameWriterOptions {
+    std::filesystem::path out;
+    std::vector<std::string> keys; // output.fields, in order
+    bool images = false;
+    bool step_in_title = false; // "title, step N, t = T" (mechanical runs) or "title, t = T"
+};
+
+template <int Dim> class FrameWriter final : public Stage {
+public:
+    // `points` gives the positions the frame is drawn at (reference or current), `count`
+    // particles of `particles` (the lattice's maps index them).
+    FrameWriter(FrameWriterOptions options, FieldStore &store, const Lattice<Dim> &lattice,
+                const Particles<Dim> &particles, std::function<std::span<const Vec<Dim>>()> points);
+
+    void add_map(MapSpec map) { maps_.push_back(std::move(map)); }
+    void register_fields(Registry &registry) override;
+    void frame(long step, double time) override;
+    void summary(nlohmann::json &j) const override { j["output_frames"] = frames_.size(); }
+
+private:
+    void write_maps(long step, double time);
+
+    FrameWriterOptions options_;
+    FieldStore &store_;
+    const Lattice<Dim> &lattice_;
+    const Particles<Dim> &particles_;
+    std::function<std::span<const Vec<Dim>>()> points_;
+    std::vector<MapSpec> maps_;
+    FrameList frames_;
+};
+
+// Short human time: "0.1 d", "12 ms", "3.5 h".
+std::string human_time(double seconds);
+
+} // namespace ehm

@@ -1,0 +1,11 @@
+#pragma once
+// Runs and checks of scenarios with a [material] table: the solid, dry or coupled with the
+// seepage (both [hydraulics] and [material]).
+#include "ehm/sim/driver.hpp"
+
+namespace ehm {
+
+template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions &options);
+template <int Dim> std::string check_solid(const Scenario &sc);
+
+} // namespace ehm

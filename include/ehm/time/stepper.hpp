@@ -1,0 +1,67 @@
+#pragma once
+// The run loop, written once for every kind of run (as LAMMPS' Verlet::run or CabanaPD's
+// Solver): it knows no physics. It owns the schedule, the field store and history.csv,
+// calls the stages' phases in the order of the paper's Fig 13, guards the state before every
+// output and checkpoint, writes checkpoints from the store, answers SIGINT/SIGTERM with a
+// checkpoint and an "interrupted" summary, draws the progress line and assembles
+// summary.json from its own counters and the stages' parts (docs/developer.md).
+#include "ehm/core/field_store.hpp"
+#include "ehm/io/checkpoint.hpp"
+#include "ehm/time/history_log.hpp"
+#include "ehm/time/schedule.hpp"
+#include "ehm/time/stage.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ehm {
+
+struct StepperOptions {
+    std::filesystem::path out;
+    std::string kind;          // "seepage", "solid", "coupled": checked on --resume
+    std::string scenario_text; // the resolved scenario, kept in every checkpoint
+    std::string scenario_name;
+    int dimension = 2;
+    long checkpoint_every = 0, checkpoint_keep = 2;
+    Index particles = 0; // for the throughput
+    bool quiet = false;
+};
+
+class Stepper {
+public:
+    Stepper(StepperOptions options, Schedule &schedule, FieldStore &store);
+
+    // Stages in the order their hooks run within each phase; the frame writer last.
+    void add(Stage &stage) { stages_.push_back(&stage); }
+    // Runs to the schedule's end, fresh or from a checkpoint; returns summary.json's content
+    // (also written). Throws RunError (a guard failed) or Interrupted.
+    nlohmann::json run(const std::optional<io::CheckpointReader> &resume_from);
+
+    [[nodiscard]] HistoryLog &history() { return history_; }
+
+private:
+    void advance();
+    void output(const StepDue &due, bool guarded = true);
+    void guard();
+    void save_checkpoint(const std::string &name);
+    [[noreturn]] void interrupt(int signal, bool checkpoint_written);
+    [[nodiscard]] nlohmann::json summary(const std::string &status) const;
+    [[nodiscard]] double seconds_since(std::chrono::steady_clock::time_point t) const;
+
+    StepperOptions options_;
+    Schedule &schedule_;
+    FieldStore &store_;
+    HistoryLog history_;
+    std::vector<Stage *> stages_;
+    long step_ = 0;      // steps done
+    double time_ = 0.0;  // simulated time
+    long first_ = 0;     // steps done when this process started
+    std::chrono::steady_clock::time_point start_;
+    double output_seconds_ = 0.0;
+};
+
+} // namespace ehm

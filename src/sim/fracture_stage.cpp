@@ -1,0 +1,149 @@
+#include "ehm/sim/fracture_stage.hpp"
+
+#include "ehm/io/png_writer.hpp"
+#include "ehm/sim/frame_writer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace ehm {
+
+template <int Dim>
+FractureStage<Dim>::FractureStage(const Scenario &sc, SolidSetup<Dim> &setup,
+                                  const SolidStage<Dim> &solid_stage, FieldStore &store,
+                                  const std::filesystem::path &out)
+    : sc_(sc), setup_(setup), solid_stage_(solid_stage), fracture_(*setup.fracture), out_(out),
+      log_(out / "cracks.csv", Dim == 2 ? "step,time_s,x_m,y_m,mode,i,j,s_max_Pa,s_min_Pa"
+                                        : "step,time_s,x_m,y_m,z_m,mode,i,j,s_max_Pa,s_min_Pa"),
+      tension_breaks_(setup.particles.owned, 0), shear_breaks_(setup.particles.owned, 0),
+      cracks_(flaw_tips(setup.slots), sc.spacing, sc.damage.tip_radius,
+              sc.damage.initiation_links) {
+    store.add_frame_field("", "crack_mode", 1, [this](std::vector<double> &v) {
+        v.resize(setup_.particles.owned);
+        for (Index i = 0; i < setup_.particles.owned; ++i)
+            v[i] = crack_mode(i);
+    });
+}
+
+template <int Dim> void FractureStage<Dim>::register_fields(Registry &registry) {
+    auto &f = registry.fields;
+    f.keep("tension_breaks", tension_breaks_);
+    f.keep("shear_breaks", shear_breaks_);
+    f.keep_custom(
+        "crack_analysis",
+        [this](io::CheckpointWriter &w) { w.add<double>("crack_analysis", cracks_.state()); },
+        [this](const io::CheckpointReader &r) {
+            cracks_.restore(r.get<double>("crack_analysis"));
+        });
+    f.keep_text(
+        "cracks.csv", [this] { return log_.text(); },
+        [this](std::string text) { log_.restore(std::move(text)); });
+}
+
+template <int Dim> double FractureStage<Dim>::crack_mode(Index i) const {
+    if (tension_breaks_[i] + shear_breaks_[i] == 0 || setup_.damage[i] < 0.25)
+        return 0.0;
+    return tension_breaks_[i] >= shear_breaks_[i] ? 1.0 : 2.0;
+}
+
+// Eq 26 with the effective stress: the skeleton's stress (the pore pressure acts as a load,
+// hydro_coupling.hpp).
+template <int Dim> void FractureStage<Dim>::fracture(StepWindow &w, LinkBreaks &breaks) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto &solid = *setup_.solid;
+    events_ = fracture_.break_links(solid.cauchy());
+    midpoints_.clear();
+    std::string rows;
+    for (const auto &e : events_) {
+        breaks.touched.push_back(e.i);
+        breaks.touched.push_back(e.j);
+        midpoints_.push_back(0.5 * (solid.position()[e.i] + solid.position()[e.j]));
+        auto &count = e.mode == FailureMode::Tension ? tension_breaks_ : shear_breaks_;
+        for (Index q : {e.i, e.j})
+            if (count[q] < 65535)
+                ++count[q];
+        const auto &m = midpoints_.back();
+        rows += fmt::format("{},{:.9g},", w.step, w.end);
+        for (int d = 0; d < Dim; ++d)
+            rows += fmt::format("{:.9g},", m[d]);
+        rows += fmt::format("{},{},{},{:.6g},{:.6g}\n", mode_name(e.mode), e.i, e.j, e.s_max,
+                            e.s_min);
+    }
+    log_.append_later(rows);
+    std::sort(breaks.touched.begin(), breaks.touched.end());
+    breaks.touched.erase(std::unique(breaks.touched.begin(), breaks.touched.end()),
+                         breaks.touched.end());
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <int Dim>
+void FractureStage<Dim>::links_changed(const StepWindow &w, const LinkBreaks &) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto [strain, stress] = solid_stage_.nominal();
+    cracks_.record({w.step, w.end, stress, strain}, events_, midpoints_);
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <int Dim> void FractureStage<Dim>::frame(long step, double time) {
+    link_damage(setup_.particles, setup_.links, std::span<double>(setup_.damage),
+                setup_.damage_length);
+    if (sc_.output.images)
+        write_mode_map(step, time);
+}
+
+template <int Dim> void FractureStage<Dim>::write_mode_map(long step, double time) const {
+    constexpr int up = Dim - 1;
+    const auto &lattice = setup_.lattice;
+    io::GridImage img;
+    img.nx = lattice.count[0];
+    img.ny = lattice.count[up];
+    img.values.assign(static_cast<std::size_t>(img.nx) * img.ny, std::nan(""));
+    img.title = fmt::format("broken links by mode, step {}, t = {}", step, human_time(time));
+    img.categories = {{"intact", 236, 228, 204},
+                      {"tension", 30, 90, 210},
+                      {"shear", 210, 40, 40},
+                      {"platen", 90, 90, 90}};
+    const int slice = Dim == 3 ? lattice.count[1] / 2 : 0;
+    for (Index i = 0; i < setup_.particles.owned; ++i) {
+        const auto &c = setup_.particles.cell[i];
+        if (Dim == 3 && c[1] != slice)
+            continue;
+        img.values[static_cast<std::size_t>(c[up]) * img.nx + c[0]] =
+            setup_.kind[i] == SolidKind::Rock ? crack_mode(i) : 3.0;
+    }
+    io::write_png_map(out_ / "images" / fmt::format("damage_{:06d}.png", step), img);
+}
+
+template <int Dim> void FractureStage<Dim>::summary(nlohmann::json &j) const {
+    const auto &s = setup_;
+    const Index n = s.particles.owned;
+    Index free_particles = 0, detached = 0;
+    for (Index i = 0; i < n; ++i) {
+        bool intact = false;
+        for (LinkIndex k = s.links.offset[i]; k < s.links.offset[i + 1] && !intact; ++k)
+            intact = s.links.factor[k] != 0.0;
+        free_particles += !intact && s.kind[i] == SolidKind::Rock;
+        // no regular correction matrix left: F = 0, no stress
+        detached += s.kind[i] == SolidKind::Rock && !(s.solid->deformation()[i].determinant() > 0);
+    }
+    nlohmann::json fr;
+    fr["tension_breaks"] = cracks_.tension_breaks();
+    fr["shear_breaks"] = cracks_.shear_breaks();
+    fr["free_particles"] = free_particles;
+    fr["detached_particles"] = detached;
+    fr["intact_tensile_strength_Pa"] = sc_.material.tensile_strength.value_or(0.0);
+    fr["intact_compressive_strength_Pa"] =
+        fracture_.criteria().compressive_strength(sc_.material.cohesion.value_or(0.0));
+    fr["bookkeeping_seconds"] = seconds_;
+    if (const auto f = cracks_.first_break())
+        fr["first_break"] = {
+            {"step", f->step}, {"nominal_stress_Pa", f->stress}, {"nominal_strain", f->strain}};
+    fr["tips"] = cracks_.tips_json();
+    j["fracture"] = fr;
+}
+
+template class FractureStage<2>;
+template class FractureStage<3>;
+
+} // namespace ehm

@@ -1,0 +1,87 @@
+#include "ehm/sim/frame_writer.hpp"
+
+#include "ehm/io/vtu_writer.hpp"
+#include "ehm/sim/frame_helpers.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+namespace ehm {
+
+std::string human_time(double s) {
+    if (s == 0)
+        return "0 s";
+    if (s >= 86400.0 * 0.1)
+        return fmt::format("{:.4g} d", s / 86400.0);
+    if (s >= 3600.0)
+        return fmt::format("{:.4g} h", s / 3600.0);
+    if (s >= 1.0)
+        return fmt::format("{:.4g} s", s);
+    if (s >= 1e-3)
+        return fmt::format("{:.4g} ms", s * 1e3);
+    return fmt::format("{:.4g} us", s * 1e6);
+}
+
+template <int Dim>
+FrameWriter<Dim>::FrameWriter(FrameWriterOptions options, FieldStore &store,
+                              const Lattice<Dim> &lattice, const Particles<Dim> &particles,
+                              std::function<std::span<const Vec<Dim>>()> points)
+    : options_(std::move(options)), store_(store), lattice_(lattice), particles_(particles),
+      points_(std::move(points)), frames_(options_.out / "fields.pvd") {}
+
+template <int Dim> void FrameWriter<Dim>::register_fields(Registry &registry) {
+    registry.fields.keep_text(
+        "frames", [this] { return frames_.text(); },
+        [this](std::string text) { frames_.restore(text); });
+}
+
+template <int Dim> void FrameWriter<Dim>::frame(long step, double time) {
+    const Index n = particles_.owned;
+    const auto n_values = [&](const FrameField &f) {
+        return static_cast<std::size_t>(n) * static_cast<std::size_t>(f.components);
+    };
+    std::vector<io::PointArray> arrays;
+    auto add = [&](const std::string &name) {
+        const auto &f = store_.field(name);
+        arrays.push_back({f.name, f.components,
+                          std::vector<double>(f.values.begin(), f.values.begin() + n_values(f))});
+    };
+    for (const auto &key : options_.keys)
+        for (const auto &name : store_.fields_of(key))
+            add(name);
+    for (const auto &name : store_.fields_of(""))
+        add(name);
+    const auto file = fmt::format("fields/frame_{:06d}.vtu", step);
+    io::write_vtu(options_.out / file, vtu_points<Dim>(points_(), n), arrays);
+    frames_.add(time, file);
+    if (options_.images)
+        write_maps(step, time);
+}
+
+template <int Dim> void FrameWriter<Dim>::write_maps(long step, double time) {
+    const std::string when = options_.step_in_title
+                                 ? fmt::format("step {}, t = {}", step, human_time(time))
+                                 : fmt::format("t = {}", human_time(time));
+    for (const auto &key : options_.keys)
+        for (const auto &m : maps_) {
+            if (m.key != key)
+                continue;
+            const auto &f = store_.field(m.field);
+            const std::function<double(Index)> value = [&](Index i) {
+                if (m.component >= 0)
+                    return f.at(i, m.component);
+                double sum = 0.0;
+                for (int c = 0; c < f.components; ++c)
+                    sum += f.at(i, c) * f.at(i, c);
+                return std::sqrt(sum);
+            };
+            write_field_image(options_.out / "images" / fmt::format("{}_{:06d}.png", m.stem, step),
+                              lattice_, particles_, fmt::format("{}, {}", m.title, when), m.scale,
+                              value);
+        }
+}
+
+template class FrameWriter<2>;
+template class FrameWriter<3>;
+
+} // namespace ehm

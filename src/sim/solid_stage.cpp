@@ -1,0 +1,322 @@
+#include "ehm/sim/solid_stage.hpp"
+
+#include "ehm/mechanics/kinematics.hpp"
+#include "ehm/time/ramp.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <fmt/format.h>
+#include <numeric>
+
+namespace ehm {
+namespace {
+
+void put_matrix(const Eigen::Matrix3d &m, double *out) {
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            out[3 * r + c] = m(r, c);
+}
+
+Eigen::Matrix3d get_matrix(const FrameField &f, Index i) {
+    Eigen::Matrix3d m;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            m(r, c) = f.at(i, 3 * r + c);
+    return m;
+}
+
+double von_mises(const Eigen::Matrix3d &s) {
+    const Eigen::Matrix3d dev = s - s.trace() / 3.0 * Eigen::Matrix3d::Identity();
+    return std::sqrt(1.5 * dev.cwiseProduct(dev).sum());
+}
+
+} // namespace
+
+template <int Dim>
+std::pair<double, double> mechanical_step(const Scenario &sc, const SolidModel<Dim> &solid) {
+    double stable = solid.stable_step();
+    if (sc.coupled() && sc.coupling.biot_source) {
+        // The Biot source makes the pore water a spring on the skeleton's volume change: the
+        // undrained P-wave modulus M_d + alpha^2 rho_w g / S sets the wave speed.
+        const double md = solid.parameters().law.p_wave_modulus();
+        const double a = sc.hydraulics.biot;
+        stable *= std::sqrt(md / (md + a * a * water_unit_weight / sc.hydraulics.specific_storage));
+    }
+    if (sc.mechanics.dt && *sc.mechanics.dt > stable)
+        throw InputError(
+            sc.mechanics.dt_place,
+            fmt::format("key 'mechanics.dt': {:.4g} s is above the stable step {:.4g} s{}",
+                        *sc.mechanics.dt, stable,
+                        sc.coupled() && sc.coupling.biot_source
+                            ? " (of the undrained skeleton: coupling.biot_source)"
+                            : ""));
+    return {sc.mechanics.dt.value_or(0.5 * stable), stable};
+}
+
+CurveSummary summarise_curve(const std::vector<double> &strain, const std::vector<double> &stress) {
+    CurveSummary c;
+    for (std::size_t k = 0; k < stress.size(); ++k)
+        if (stress[k] > c.peak_stress)
+            c.peak_stress = stress[k], c.peak_strain = strain[k];
+    auto in_band = [&](std::size_t k) {
+        return stress[k] >= 0.1 * c.peak_stress && stress[k] <= 0.5 * c.peak_stress;
+    };
+    double n = 0, mx = 0, my = 0;
+    for (std::size_t k = 0; k < stress.size(); ++k)
+        if (in_band(k))
+            ++n, mx += strain[k], my += stress[k];
+    if (n < 2)
+        return c;
+    mx /= n, my /= n;
+    double sxy = 0, sxx = 0;
+    for (std::size_t k = 0; k < stress.size(); ++k)
+        if (in_band(k))
+            sxy += (strain[k] - mx) * (stress[k] - my), sxx += (strain[k] - mx) * (strain[k] - mx);
+    c.modulus = sxx > 0 ? sxy / sxx : 0.0;
+    return c;
+}
+
+template <int Dim>
+SolidStage<Dim>::SolidStage(const Scenario &sc, SolidSetup<Dim> &setup, FieldStore &store,
+                            double dt, double stable)
+    : sc_(sc), setup_(setup), solid_(*setup.solid), store_(store), dt_(dt), stable_(stable) {
+    constexpr int up = Dim - 1;
+    for (Index i = 0; i < setup.particles.owned; ++i) {
+        if (setup.kind[i] == SolidKind::TopPlaten)
+            top_.push_back(i);
+        if (setup.kind[i] == SolidKind::BottomPlaten)
+            bottom_.push_back(i);
+    }
+    for (int d = 0; d < Dim; ++d)
+        if (d != up)
+            width_ *= setup.sample.size()[d];
+    separation0_ = mean_up(top_) - mean_up(bottom_);
+    height_ = setup.sample.size()[up];
+}
+
+template <int Dim> double SolidStage<Dim>::mean_up(const std::vector<Index> &set) const {
+    double sum = 0.0;
+    for (Index i : set)
+        sum += solid_.position()[i][Dim - 1];
+    return set.empty() ? 0.0 : sum / static_cast<double>(set.size());
+}
+
+template <int Dim> std::pair<double, double> SolidStage<Dim>::nominal() const {
+    constexpr int up = Dim - 1;
+    double top = 0.0, bottom = 0.0;
+    for (Index i : top_)
+        top += setup_.particles.volume[i] * solid_.force()[i][up];
+    for (Index i : bottom_)
+        bottom += setup_.particles.volume[i] * solid_.force()[i][up];
+    // Compression positive, the mean of the platens' forces (one platen: its own).
+    const double platens = double(!top_.empty()) + double(!bottom_.empty());
+    const double stress = top_.empty() ? 0.0 : (top - bottom) / (platens * width_);
+    const double strain =
+        top_.empty() ? 0.0 : (separation0_ - (mean_up(top_) - mean_up(bottom_))) / height_;
+    return {strain, stress};
+}
+
+template <int Dim> void SolidStage<Dim>::register_fields(Registry &registry) {
+    auto &f = registry.fields;
+    f.keep_value("external_work", external_work_);
+    f.keep_value("initial_kinetic_energy", kinetic0_);
+    f.keep_growing("curve_strain", curve_strain_);
+    f.keep_growing("curve_stress", curve_stress_);
+    f.keep<Dim, 1>("position", solid_.position());
+    f.keep<Dim, 1>("velocity", solid_.velocity());
+    f.keep<Dim, 1>("force", solid_.force_for_restore());
+    // F and the stresses of the last evaluation, which the coupling reads before the first
+    // step (Eq 20 without the Biot source; the detached count of the summary): after breaks
+    // they belong to the gradients before them, so they are restored, not evaluated again.
+    f.keep<Dim, Dim>("deformation", solid_.deformation_for_restore());
+    f.keep<Dim, Dim>("cauchy", solid_.cauchy_for_restore());
+    f.keep("link_factor", setup_.links.factor);
+    register_frame_fields(f);
+    auto &h = registry.history;
+    h.add_column("strain", [this] { return strain_; });
+    h.add_column("stress_Pa", [this] { return stress_; });
+    h.add_column("kinetic_energy_J", [this] { return solid_.kinetic_energy(); });
+    h.add_column("strain_energy_J", [this] { return solid_.strain_energy(); });
+    h.add_column("external_work_J", [this] { return external_work_; });
+}
+
+template <int Dim> void SolidStage<Dim>::start() {
+    if (sc_.platens.ramp > 0.0)
+        solid_.set_prescribed_scale(0.0);
+    solid_.evaluate_forces();
+    kinetic0_ = solid_.kinetic_energy();
+}
+
+template <int Dim> void SolidStage<Dim>::restored() {
+    std::vector<Index> everyone(static_cast<std::size_t>(setup_.particles.owned));
+    std::iota(everyone.begin(), everyone.end(), Index{0});
+    solid_.links_changed(everyone);
+}
+
+// External work: the platens' and the loads' (pore water, tractions), by the trapezoid of the
+// powers the two kicks use.
+template <int Dim> void SolidStage<Dim>::begin_step(StepWindow &w) {
+    power_before_ = solid_.external_power();
+    if (sc_.platens.ramp > 0.0) // the velocity at the middle of the step
+        solid_.set_prescribed_scale(cosine_ramp(w.middle, sc_.platens.ramp));
+}
+
+template <int Dim> void SolidStage<Dim>::drift(StepWindow &) {
+    power_before_ += solid_.load_power();
+    solid_.kick_drift(dt_);
+}
+
+template <int Dim> void SolidStage<Dim>::kick(StepWindow &) {
+    solid_.kick(dt_);
+    external_work_ +=
+        0.5 * dt_ * (power_before_ + solid_.external_power() + solid_.load_power());
+}
+
+template <int Dim> void SolidStage<Dim>::links_changed(const StepWindow &, const LinkBreaks &b) {
+    solid_.links_changed(b.touched);
+}
+
+template <int Dim> void SolidStage<Dim>::guard(GuardFailure &failure) const {
+    const double diagonal = setup_.sample.size().norm();
+    for (Index i = 0; i < setup_.particles.owned; ++i) {
+        std::string what;
+        if (!solid_.position()[i].allFinite())
+            what = "position is not finite";
+        else if (!solid_.velocity()[i].allFinite())
+            what = "velocity is not finite";
+        else if ((solid_.position()[i] - setup_.particles.position[i]).norm() > 10.0 * diagonal)
+            what = fmt::format("displacement exceeds 10 sample diagonals ({:.3g} m)",
+                               10.0 * diagonal);
+        if (!what.empty()) {
+            failure = {"solid", i, what};
+            return;
+        }
+    }
+    const double kinetic = solid_.kinetic_energy();
+    const bool body = sc_.body_force[0] != 0 || sc_.body_force[1] != 0 || sc_.body_force[2] != 0;
+    if (!body && kinetic > 1e3 * (std::abs(external_work_) + kinetic0_) + 1e-30)
+        failure = {"solid", -1,
+                   fmt::format("kinetic energy {:.3g} J exceeds 1000 times the work put in "
+                               "({:.3g} J)",
+                               kinetic, std::abs(external_work_) + kinetic0_)};
+}
+
+template <int Dim> void SolidStage<Dim>::history(long, double) {
+    std::tie(strain_, stress_) = nominal();
+    curve_strain_.push_back(strain_);
+    curve_stress_.push_back(stress_);
+}
+
+template <int Dim> void SolidStage<Dim>::summary(nlohmann::json &j) const {
+    const auto &law = solid_.parameters().law;
+    const double cp = std::sqrt(law.p_wave_modulus() / sc_.material.density);
+    j["rock_particles"] = setup_.rock_particles;
+    j["platen_particles"] = setup_.particles.owned - setup_.rock_particles;
+    j["links"] = setup_.links.size();
+    j["cut_links"] = setup_.cut_links;
+    j["mechanics"] = {
+        {"dt_s", dt_},
+        {"stable_dt_s", stable_},
+        {"stable_dt_in_dx_over_cp", stable_ * cp / sc_.spacing},
+        {"plane", Dim == 3 ? "3d" : (sc_.mechanics.plane_stress ? "stress" : "strain")}};
+    const auto curve = summarise_curve(curve_strain_, curve_stress_);
+    j["peak_stress_Pa"] = curve.peak_stress;
+    j["peak_strain"] = curve.peak_strain;
+    j["elastic_modulus_Pa"] = curve.modulus;
+    j["external_work_J"] = external_work_;
+}
+
+// The full 3 x 3 effective stress: in 2D plane strain sigma_zz = lambda tr(e), plane stress 0.
+template <int Dim> void SolidStage<Dim>::effective_stress(std::vector<double> &v) const {
+    const Index n = setup_.particles.owned;
+    const auto &law = solid_.parameters().law;
+    v.assign(9 * static_cast<std::size_t>(n), 0.0);
+    for (Index i = 0; i < n; ++i) {
+        const auto &f = solid_.deformation()[i];
+        Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+        s.topLeftCorner<Dim, Dim>() = solid_.cauchy()[i];
+        if (Dim == 2 && !sc_.mechanics.plane_stress && f.determinant() > 0)
+            s(2, 2) = law.lambda * almansi<Dim>(f).trace();
+        put_matrix(s, v.data() + 9 * i);
+    }
+}
+
+// The skeleton's stress is the effective stress; the total stress of Eq 13 subtracts alpha p
+// (coupled runs).
+template <int Dim> void SolidStage<Dim>::total_stress(std::vector<double> &v) {
+    const auto &effective = store_.field("effective_stress_Pa");
+    v = effective.values;
+    if (!store_.has_field("pressure_Pa"))
+        return;
+    const auto &pore = store_.field("pressure_Pa");
+    const double biot = sc_.hydraulics.biot;
+    for (Index i = 0; i < setup_.particles.owned; ++i) {
+        Eigen::Matrix3d s = get_matrix(effective, i);
+        s -= biot * pore.at(i) * Eigen::Matrix3d::Identity();
+        put_matrix(s, v.data() + 9 * i);
+    }
+}
+
+template <int Dim> void SolidStage<Dim>::register_frame_fields(FieldStore &store) {
+    const Index n = setup_.particles.owned;
+    auto vectors = [n](std::vector<double> &v, auto &&value) { fill_vectors<Dim>(v, n, value); };
+    auto scalars = [n](std::vector<double> &v, auto &&value) { fill_scalars(v, n, value); };
+    store.add_frame_field("displacement", "displacement_m", 3, [this, vectors](auto &v) {
+        vectors(v, [&](Index i) {
+            return Vec<Dim>(solid_.position()[i] - setup_.particles.position[i]);
+        });
+    });
+    store.add_frame_field("velocity", "velocity_m_per_s", 3, [this, vectors](auto &v) {
+        vectors(v, [&](Index i) { return Vec<Dim>(solid_.velocity()[i]); });
+    });
+    store.add_frame_field("stress", "stress_Pa", 9, [this](auto &v) { total_stress(v); });
+    store.add_frame_field("effective_stress", "effective_stress_Pa", 9,
+                          [this](auto &v) { effective_stress(v); });
+    store.add_frame_field("strain", "almansi_strain", 9, [this, n](auto &v) {
+        v.assign(9 * static_cast<std::size_t>(n), 0.0);
+        for (Index i = 0; i < n; ++i) {
+            Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+            if (solid_.deformation()[i].determinant() > 0)
+                m.topLeftCorner<Dim, Dim>() = almansi<Dim>(solid_.deformation()[i]);
+            put_matrix(m, v.data() + 9 * i);
+        }
+    });
+    store.add_frame_field("max_principal_stress", "max_principal_stress_Pa", 1,
+                          [this, scalars](auto &v) {
+                              const auto &sig = store_.field("stress_Pa");
+                              scalars(v, [&](Index i) {
+                                  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(
+                                             get_matrix(sig, i), Eigen::EigenvaluesOnly)
+                                      .eigenvalues()[2];
+                              });
+                          });
+    store.add_frame_field("von_mises", "von_mises_stress_Pa", 1, [this, scalars](auto &v) {
+        const auto &sig = store_.field("stress_Pa");
+        scalars(v, [&](Index i) { return von_mises(get_matrix(sig, i)); });
+    });
+    store.add_frame_field("damage", "damage", 1, [this, scalars](auto &v) {
+        scalars(v, [&](Index i) { return setup_.damage[i]; });
+    });
+    store.add_frame_field("", "platen", 1, [this, scalars](auto &v) {
+        scalars(v, [&](Index i) { return static_cast<double>(setup_.kind[i]); });
+    });
+}
+
+template <int Dim> void SolidStage<Dim>::add_maps(FrameWriter<Dim> &writer) const {
+    constexpr int up = Dim - 1;
+    writer.add_map({"max_principal_stress", "max_principal_stress", "max principal stress (MPa)",
+                    "max_principal_stress_Pa", 0, 1e-6});
+    writer.add_map(
+        {"von_mises", "von_mises", "von Mises stress (MPa)", "von_mises_stress_Pa", 0, 1e-6});
+    writer.add_map({"stress", "stress_vertical", "vertical stress (MPa)", "stress_Pa",
+                    3 * up + up, 1e-6});
+    writer.add_map(
+        {"displacement", "displacement", "displacement (mm)", "displacement_m", -1, 1e3});
+}
+
+template std::pair<double, double> mechanical_step(const Scenario &, const SolidModel<2> &);
+template std::pair<double, double> mechanical_step(const Scenario &, const SolidModel<3> &);
+template class SolidStage<2>;
+template class SolidStage<3>;
+
+} // namespace ehm
