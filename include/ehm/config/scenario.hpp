@@ -88,7 +88,7 @@ struct Scenario {
 
     bool has_hydraulics = false; // [hydraulics]: the seepage model runs
     bool has_material = false;   // [material]: the solid model runs
-    // Both: the hydro-mechanical coupling (sim/hydro_coupling.hpp).
+    // Both: the hydro-mechanical coupling (coupling/hydro_coupling.hpp).
     [[nodiscard]] bool coupled() const { return has_hydraulics && has_material; }
 
     struct Coupling {
