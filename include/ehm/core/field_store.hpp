@@ -125,7 +125,15 @@ template <class T> void FieldStore::keep_growing(const std::string &name, std::v
 
 template <int R, int C>
 void FieldStore::keep(const std::string &name, std::vector<Eigen::Matrix<double, R, C>> &values) {
-    keep<R, C>(name, std::span<Eigen::Matrix<double, R, C>>(values));
+    using M = Eigen::Matrix<double, R, C>;
+    // The vector, not a span of it: it may be resized between registration and use.
+    kept_.push_back({name,
+                     [&values, name](io::CheckpointWriter &w) {
+                         w.add_matrices<R, C>(name, std::span<const M>(values));
+                     },
+                     [&values, name](const io::CheckpointReader &r) {
+                         r.fill_matrices<R, C>(name, std::span<M>(values));
+                     }});
 }
 
 template <int R, int C>
