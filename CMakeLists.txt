@@ -25,6 +25,9 @@ add_library(ehm
     src/config/schema_keys.cpp
     src/config/document.cpp
     src/config/scenario.cpp
+    src/config/scenario_flow.cpp
+    src/config/scenario_solid.cpp
+    src/config/scenario_output.cpp
     src/geom/lattice.cpp
     src/geom/flaw.cpp
     src/links/cell_list.cpp
@@ -54,8 +57,8 @@ add_library(ehm
     src/sim/crack_analysis.cpp
     src/coupling/seepage_force.cpp
     src/coupling/pore_pressure_force.cpp
-    src/setup/model_setup.cpp
-    src/sim/seepage_run.cpp
+    src/setup/seepage_setup.cpp
+    src/sim/seepage_stepper.cpp
     src/sim/frame_helpers.cpp
     src/setup/solid_setup.cpp
     src/coupling/hydro_coupling.cpp

@@ -11,6 +11,78 @@
 
 namespace {
 
+// What the command line asked for; the subcommands' options write into it.
+struct Arguments {
+    std::string file;
+    std::string out;
+    std::vector<std::string> sets;
+    int threads = 0;
+    bool quiet = false;
+    bool force = false;
+    std::string resume;
+};
+
+void add_run_command(CLI::App &app, Arguments &args) {
+    auto *run = app.add_subcommand("run", "Run a scenario and write its output folder");
+    run->add_option("FILE", args.file, "Scenario file (TOML)")->required();
+    run->add_option("--out", args.out, "Output folder (default: out/<scenario name>)");
+    run->add_option("--set", args.sets, "Override a value: key.path=value (TOML, or a string)")
+        ->take_all();
+    run->add_option("--threads", args.threads, "OpenMP threads (default: all cores)")
+        ->check(CLI::Range(1, 4096));
+    run->add_flag("--quiet", args.quiet, "No progress line or warnings");
+    run->add_flag("--force", args.force, "Overwrite an output folder that holds another run");
+    run->add_option("--resume", args.resume,
+                    "Continue the run in this output folder from its latest checkpoint")
+        ->excludes("--out");
+}
+
+void add_check_command(CLI::App &app, Arguments &args) {
+    auto *check =
+        app.add_subcommand("check", "Validate a scenario and print counts, steps and memory");
+    check->add_option("FILE", args.file, "Scenario file (TOML)")->required();
+    check->add_option("--set", args.sets, "Override a value: key.path=value")->take_all();
+}
+
+void add_schema_command(CLI::App &app) {
+    app.add_subcommand("schema", "Print the reference of every scenario key (Markdown)");
+}
+
+ehm::RunOptions run_options(const Arguments &args, const ehm::Scenario &sc) {
+    ehm::RunOptions opt;
+    opt.out = !args.resume.empty() ? std::filesystem::path(args.resume)
+              : args.out.empty()   ? std::filesystem::path("out") / sc.name
+                                   : std::filesystem::path(args.out);
+    opt.resume = !args.resume.empty();
+    opt.force = args.force;
+    opt.quiet = args.quiet;
+    opt.threads = args.threads;
+    return opt;
+}
+
+// The subcommand the parse chose; library errors propagate to the caller.
+int run_subcommand(const CLI::App &app, const Arguments &args) {
+    if (app.got_subcommand("schema")) {
+        fmt::print("{}", ehm::schema_markdown());
+        return 0;
+    }
+    const auto sc = ehm::load_scenario(args.file, args.sets);
+    if (app.got_subcommand("check")) {
+        fmt::print("{}", ehm::check_scenario(sc));
+        return 0;
+    }
+    const ehm::RunOptions opt = run_options(args, sc);
+    const auto summary = ehm::run_scenario(sc, opt);
+    if (!args.quiet)
+        fmt::print(
+            "{}: {} particles, {} steps to t = {:.6g} s in {:.2f} s ({:.3g} particle-steps/s); "
+            "output in {}\n",
+            sc.name, summary["particles"].get<long>(), summary["steps"].get<long>(),
+            summary["simulated_time_s"].get<double>(), summary["wall_seconds"].get<double>(),
+            summary["particle_steps_per_second"].get<double>(), opt.out.string());
+    return 0;
+}
+
 int report_input_error(const ehm::InputError &e) {
     fmt::print(stderr, "error: {}\n", e.formatted());
     return 2;
@@ -24,33 +96,10 @@ int main(int argc, char **argv) {
     app.set_version_flag("--version", std::string("ehmsph ") + EHM_VERSION);
     app.require_subcommand(1);
 
-    std::string file;
-    std::string out;
-    std::vector<std::string> sets;
-    int threads = 0;
-    bool quiet = false;
-
-    auto *run = app.add_subcommand("run", "Run a scenario and write its output folder");
-    run->add_option("FILE", file, "Scenario file (TOML)")->required();
-    run->add_option("--out", out, "Output folder (default: out/<scenario name>)");
-    run->add_option("--set", sets, "Override a value: key.path=value (TOML, or a string)")
-        ->take_all();
-    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")
-        ->check(CLI::Range(1, 4096));
-    run->add_flag("--quiet", quiet, "No progress line or warnings");
-    bool force = false;
-    std::string resume;
-    run->add_flag("--force", force, "Overwrite an output folder that holds another run");
-    run->add_option("--resume", resume,
-                    "Continue the run in this output folder from its latest checkpoint")
-        ->excludes("--out");
-
-    auto *check =
-        app.add_subcommand("check", "Validate a scenario and print counts, steps and memory");
-    check->add_option("FILE", file, "Scenario file (TOML)")->required();
-    check->add_option("--set", sets, "Override a value: key.path=value")->take_all();
-
-    app.add_subcommand("schema", "Print the reference of every scenario key (Markdown)");
+    Arguments args;
+    add_run_command(app, args);
+    add_check_command(app, args);
+    add_schema_command(app);
 
     try {
         app.parse(argc, argv);
@@ -60,32 +109,7 @@ int main(int argc, char **argv) {
     }
 
     try {
-        if (app.got_subcommand("schema")) {
-            fmt::print("{}", ehm::schema_markdown());
-            return 0;
-        }
-        const auto sc = ehm::load_scenario(file, sets);
-        if (app.got_subcommand("check")) {
-            fmt::print("{}", ehm::check_scenario(sc));
-            return 0;
-        }
-        ehm::RunOptions opt;
-        opt.out = !resume.empty() ? std::filesystem::path(resume)
-                  : out.empty()   ? std::filesystem::path("out") / sc.name
-                                  : std::filesystem::path(out);
-        opt.resume = !resume.empty();
-        opt.force = force;
-        opt.quiet = quiet;
-        opt.threads = threads;
-        const auto summary = ehm::run_scenario(sc, opt);
-        if (!quiet)
-            fmt::print(
-                "{}: {} particles, {} steps to t = {:.6g} s in {:.2f} s ({:.3g} particle-steps/s); "
-                "output in {}\n",
-                sc.name, summary["particles"].get<long>(), summary["steps"].get<long>(),
-                summary["simulated_time_s"].get<double>(), summary["wall_seconds"].get<double>(),
-                summary["particle_steps_per_second"].get<double>(), opt.out.string());
-        return 0;
+        return run_subcommand(app, args);
     } catch (const ehm::InputError &e) {
         return report_input_error(e);
     } catch (const ehm::Interrupted &e) {

@@ -44,3 +44,12 @@ target_link_libraries(five_spot_fd PRIVATE Eigen3::Eigen)
 add_executable(solid_figures verification/tools/solid_figures.cpp)
 target_link_libraries(solid_figures PRIVATE ehm)
 target_include_directories(solid_figures PRIVATE support)
+
+# The house limits on size (docs/developer.md): no function over 80 lines, no file over 600.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+    add_test(NAME style.sizes
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_sizes.py
+                     ${PROJECT_SOURCE_DIR})
+    set_tests_properties(style.sizes PROPERTIES LABELS style)
+endif()

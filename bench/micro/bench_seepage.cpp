@@ -1,7 +1,8 @@
 // Micro-benchmarks of the seepage passes: particle-steps per second of one explicit step.
 #include "ehm/config/document.hpp"
-#include "ehm/setup/model_setup.hpp"
-#include "ehm/sim/seepage_run.hpp"
+#include "ehm/setup/seepage_setup.hpp"
+#include "ehm/sim/run_control.hpp"
+#include "ehm/sim/seepage_stepper.hpp"
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -27,15 +28,16 @@ template <int Dim> void explicit_step(benchmark::State &state, const char *schem
     const int n = static_cast<int>(state.range(0));
     omp_set_num_threads(static_cast<int>(state.range(1)));
     const auto sc = square(n, scheme, Dim);
-    auto m = build_model<Dim>(sc);
-    SeepageRun<Dim> run(sc, *m);
+    auto m = build_seepage_sample<Dim>(sc);
+    SeepageStepper<Dim> run(sc, *m);
     for (auto _ : state)
         run.step(1e300);
     const double particles = static_cast<double>(m->particles.owned);
     state.counters["particles"] = particles;
     state.counters["particle_steps_per_s"] =
         benchmark::Counter(particles, benchmark::Counter::kIsIterationInvariantRate);
-    state.counters["bytes_per_particle"] = double(model_bytes(*m, false)) / particles;
+    state.counters["bytes_per_particle"] =
+        memory_bytes(sc, double(m->particles.size()), double(m->links.size())) / particles;
 }
 
 void paper_2d(benchmark::State &s) {

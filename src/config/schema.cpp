@@ -156,24 +156,124 @@ void check_point(const toml::node &node, const KeySpec &s, const std::string &ke
 void check_table(const toml::table &t, const std::string &pattern, const std::string &display,
                  int dim);
 
+[[noreturn]] void fail_kind(const toml::node &node, const KeySpec &s, const std::string &key) {
+    fail(node, fmt::format("key '{}': expected {}", key, kind_text(s)));
+}
+
+void check_table_array(const toml::node &node, const KeySpec &s, const std::string &pattern,
+                       const std::string &key, int dim) {
+    auto arr = node.as_array();
+    if (!arr || !arr->is_array_of_tables())
+        fail_kind(node, s, key);
+    for (std::size_t k = 0; k < arr->size(); ++k)
+        check_table(*arr->get(k)->as_table(), pattern + "[]", fmt::format("{}.{}", key, k), dim);
+}
+
+void check_quantity_ramp(const toml::node &node, const KeySpec &s, const std::string &key) {
+    const auto *t = node.as_table();
+    if (!t) {
+        check_quantity(node, s, key);
+        return;
+    }
+    for (auto &&[k, v] : *t)
+        if (k.str() != "value" && k.str() != "ramp")
+            fail(v, fmt::format("key '{}.{}': unknown; give value and ramp", key, k.str()));
+    const auto *value = t->get("value");
+    if (!value)
+        fail(node, fmt::format("key '{}': missing 'value'", key));
+    check_quantity(*value, s, key + ".value");
+    if (const auto *ramp = t->get("ramp")) {
+        KeySpec as_time = s;
+        as_time.kind = KeyKind::Quantity;
+        as_time.unit = "s";
+        as_time.range = Range::NonNegative;
+        check_quantity(*ramp, as_time, key + ".ramp");
+    }
+}
+
+void check_integer(const toml::node &node, const KeySpec &s, const std::string &key) {
+    if (!node.is_integer())
+        fail_kind(node, s, key);
+    check_range(node, number_of(node), s, key);
+    if (!s.choices.empty() && !in_choices(std::to_string(node.as_integer()->get()), s.choices))
+        fail(node, fmt::format("key '{}': must be one of {}, got {}", key, s.choices,
+                               node.as_integer()->get()));
+}
+
+void check_string(const toml::node &node, const KeySpec &s, const std::string &key) {
+    if (!node.is_string())
+        fail_kind(node, s, key);
+    if (!s.choices.empty() && !in_choices(node.as_string()->get(), s.choices))
+        fail(node, fmt::format("key '{}': '{}' is not one of {}", key, node.as_string()->get(),
+                               s.choices));
+}
+
+void check_box(const toml::node &node, const KeySpec &s, const std::string &key, int dim) {
+    auto arr = node.as_array();
+    if (!arr || arr->size() != 2)
+        fail_kind(node, s, key);
+    check_point(*arr->get(0), s, key + ".lo", dim);
+    check_point(*arr->get(1), s, key + ".hi", dim);
+}
+
+void check_quantity_list(const toml::node &node, const KeySpec &s, const std::string &key) {
+    auto arr = node.as_array();
+    if (!arr)
+        fail_kind(node, s, key);
+    KeySpec plain = s;
+    plain.kind = KeyKind::Quantity;
+    for (std::size_t k = 0; k < arr->size(); ++k)
+        check_quantity(*arr->get(k), plain, fmt::format("{}[{}]", key, k));
+}
+
+void check_number_list(const toml::node &node, const KeySpec &s, const std::string &key) {
+    auto arr = node.as_array();
+    if (!arr)
+        fail_kind(node, s, key);
+    for (auto &e : *arr)
+        if (!e.is_number())
+            fail_kind(e, s, key);
+}
+
+void check_string_list(const toml::node &node, const KeySpec &s, const std::string &key) {
+    auto arr = node.as_array();
+    if (!arr)
+        fail_kind(node, s, key);
+    for (auto &e : *arr) {
+        if (!e.is_string())
+            fail_kind(e, s, key);
+        if (!s.choices.empty() && !in_choices(e.as_string()->get(), s.choices))
+            fail(e, fmt::format("key '{}': '{}' is not one of {}", key, e.as_string()->get(),
+                                s.choices));
+    }
+}
+
+void check_steps_or_time(const toml::node &node, const KeySpec &s, const std::string &key) {
+    if (auto i = node.as_integer()) {
+        if (i->get() <= 0)
+            fail(node, fmt::format("key '{}': a step count must be > 0", key));
+        return;
+    }
+    KeySpec as_time = s;
+    as_time.kind = KeyKind::Quantity;
+    as_time.unit = "s";
+    as_time.range = Range::Positive;
+    check_quantity(node, as_time, key);
+}
+
+// Checks one value against its key's spec; `pattern` is the key's schema path, `key` the
+// path to name in messages (with array indices).
 void check_value(const toml::node &node, const KeySpec &s, const std::string &pattern,
                  const std::string &key, int dim) {
-    auto wrong = [&] { fail(node, fmt::format("key '{}': expected {}", key, kind_text(s))); };
     switch (s.kind) {
     case KeyKind::Table:
         if (!node.is_table())
-            wrong();
+            fail_kind(node, s, key);
         check_table(*node.as_table(), pattern, key, dim);
         return;
-    case KeyKind::TableArray: {
-        auto arr = node.as_array();
-        if (!arr || !arr->is_array_of_tables())
-            wrong();
-        for (std::size_t k = 0; k < arr->size(); ++k)
-            check_table(*arr->get(k)->as_table(), pattern + "[]", fmt::format("{}.{}", key, k),
-                        dim);
+    case KeyKind::TableArray:
+        check_table_array(node, s, pattern, key, dim);
         return;
-    }
     case KeyKind::Quantity:
         check_quantity(node, s, key);
         return;
@@ -182,108 +282,42 @@ void check_value(const toml::node &node, const KeySpec &s, const std::string &pa
             return;
         check_quantity(node, s, key);
         return;
-    case KeyKind::QuantityRamp: {
-        const auto *t = node.as_table();
-        if (!t) {
-            check_quantity(node, s, key);
-            return;
-        }
-        for (auto &&[k, v] : *t)
-            if (k.str() != "value" && k.str() != "ramp")
-                fail(v, fmt::format("key '{}.{}': unknown; give value and ramp", key, k.str()));
-        const auto *value = t->get("value");
-        if (!value)
-            fail(node, fmt::format("key '{}': missing 'value'", key));
-        check_quantity(*value, s, key + ".value");
-        if (const auto *ramp = t->get("ramp")) {
-            KeySpec as_time = s;
-            as_time.kind = KeyKind::Quantity;
-            as_time.unit = "s";
-            as_time.range = Range::NonNegative;
-            check_quantity(*ramp, as_time, key + ".ramp");
-        }
+    case KeyKind::QuantityRamp:
+        check_quantity_ramp(node, s, key);
         return;
-    }
     case KeyKind::Number:
         if (!node.is_number())
-            wrong();
+            fail_kind(node, s, key);
         check_range(node, number_of(node), s, key);
         return;
     case KeyKind::Integer:
-        if (!node.is_integer())
-            wrong();
-        check_range(node, number_of(node), s, key);
-        if (!s.choices.empty() && !in_choices(std::to_string(node.as_integer()->get()), s.choices))
-            fail(node, fmt::format("key '{}': must be one of {}, got {}", key, s.choices,
-                                   node.as_integer()->get()));
+        check_integer(node, s, key);
         return;
     case KeyKind::Boolean:
         if (!node.is_boolean())
-            wrong();
+            fail_kind(node, s, key);
         return;
     case KeyKind::String:
-        if (!node.is_string())
-            wrong();
-        if (!s.choices.empty() && !in_choices(node.as_string()->get(), s.choices))
-            fail(node, fmt::format("key '{}': '{}' is not one of {}", key, node.as_string()->get(),
-                                   s.choices));
+        check_string(node, s, key);
         return;
     case KeyKind::Point:
         check_point(node, s, key, dim);
         return;
-    case KeyKind::Box: {
-        auto arr = node.as_array();
-        if (!arr || arr->size() != 2)
-            wrong();
-        check_point(*arr->get(0), s, key + ".lo", dim);
-        check_point(*arr->get(1), s, key + ".hi", dim);
+    case KeyKind::Box:
+        check_box(node, s, key, dim);
         return;
-    }
-    case KeyKind::QuantityList: {
-        auto arr = node.as_array();
-        if (!arr)
-            wrong();
-        KeySpec plain = s;
-        plain.kind = KeyKind::Quantity;
-        for (std::size_t k = 0; k < arr->size(); ++k)
-            check_quantity(*arr->get(k), plain, fmt::format("{}[{}]", key, k));
+    case KeyKind::QuantityList:
+        check_quantity_list(node, s, key);
         return;
-    }
-    case KeyKind::NumberList: {
-        auto arr = node.as_array();
-        if (!arr)
-            wrong();
-        for (auto &e : *arr)
-            if (!e.is_number())
-                fail(e, fmt::format("key '{}': expected {}", key, kind_text(s)));
+    case KeyKind::NumberList:
+        check_number_list(node, s, key);
         return;
-    }
-    case KeyKind::StringList: {
-        auto arr = node.as_array();
-        if (!arr)
-            wrong();
-        for (auto &e : *arr) {
-            if (!e.is_string())
-                fail(e, fmt::format("key '{}': expected {}", key, kind_text(s)));
-            if (!s.choices.empty() && !in_choices(e.as_string()->get(), s.choices))
-                fail(e, fmt::format("key '{}': '{}' is not one of {}", key, e.as_string()->get(),
-                                    s.choices));
-        }
+    case KeyKind::StringList:
+        check_string_list(node, s, key);
         return;
-    }
-    case KeyKind::StepsOrTime: {
-        if (auto i = node.as_integer()) {
-            if (i->get() <= 0)
-                fail(node, fmt::format("key '{}': a step count must be > 0", key));
-            return;
-        }
-        KeySpec as_time = s;
-        as_time.kind = KeyKind::Quantity;
-        as_time.unit = "s";
-        as_time.range = Range::Positive;
-        check_quantity(node, as_time, key);
+    case KeyKind::StepsOrTime:
+        check_steps_or_time(node, s, key);
         return;
-    }
     }
 }
 

@@ -13,12 +13,28 @@ namespace ehm {
 
 template <int Dim>
 HydroCoupling<Dim>::HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid, double mechanical_dt)
-    : sc_(sc), solid_(solid), model_(build_model<Dim>(sc)), biot_(sc.hydraulics.biot) {
-    run_ = std::make_unique<SeepageRun<Dim>>(sc, *model_);
-    const auto &sp = model_->particles;
-    const auto &kp = solid.particles;
-    // Skeleton cells are the seepage cells shifted by the platen layers along the loading axis.
-    const auto &count = solid.lattice.count;
+    : sc_(sc), solid_(solid), model_(build_seepage_sample<Dim>(sc)), biot_(sc.hydraulics.biot_coefficient) {
+    run_ = std::make_unique<SeepageStepper<Dim>>(sc, *model_);
+    match_particles();
+    const auto &seepage_particles = model_->particles;
+    flaw_damage_ = model_->damage;
+    damage_ = flaw_damage_;
+    seepage_force_.assign(seepage_particles.owned, Vec<Dim>::Zero());
+    load_.assign(solid.particles.owned, Vec<Dim>::Zero());
+    near_water_ = near_water(seepage_particles, model_->links, water_, water_,
+                             2.0 * sc.spacing * (1.0 + 1e-9));
+    choose_seepage_step(mechanical_dt);
+    if (sc.hydraulics.stress_permeability_a != 0.0)
+        refresh_permeability();
+    push_skeleton();
+}
+
+// A rock particle of the skeleton is the seepage particle in the same lattice cell; skeleton
+// cells are the seepage cells shifted by the platen layers along the loading axis.
+template <int Dim> void HydroCoupling<Dim>::match_particles() {
+    const auto &seepage_particles = model_->particles;
+    const auto &skeleton_particles = solid_.particles;
+    const auto &count = solid_.lattice.count;
     auto cell_index = [&](const std::array<int, Dim> &c) {
         std::size_t k = 0;
         for (int d = Dim - 1; d >= 0; --d)
@@ -29,73 +45,55 @@ HydroCoupling<Dim>::HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid, do
     for (int d = 0; d < Dim; ++d)
         cells *= static_cast<std::size_t>(count[d]);
     std::vector<Index> at_cell(cells, -1);
-    for (Index i = 0; i < kp.owned; ++i)
-        at_cell[cell_index(kp.cell[i])] = i;
-    solid_of_.assign(sp.owned, -1);
-    seepage_of_.assign(kp.owned, -1);
-    for (Index i = 0; i < sp.owned; ++i) {
-        auto c = sp.cell[i];
-        c[SolidSetup<Dim>::up()] += solid.bottom_platen ? solid.platen_layers : 0;
+    for (Index i = 0; i < skeleton_particles.owned; ++i)
+        at_cell[cell_index(skeleton_particles.cell[i])] = i;
+    solid_of_.assign(seepage_particles.owned, -1);
+    seepage_of_.assign(skeleton_particles.owned, -1);
+    for (Index i = 0; i < seepage_particles.owned; ++i) {
+        auto c = seepage_particles.cell[i];
+        c[SolidSetup<Dim>::up()] += solid_.bottom_platen ? solid_.platen_layers : 0;
         const Index j = at_cell[cell_index(c)];
         if (j < 0)
             continue; // water in a flaw
         solid_of_[i] = j;
         seepage_of_[j] = i;
     }
-    for (Index j = 0; j < kp.owned; ++j)
-        if (solid.kind[j] == SolidKind::Rock && seepage_of_[j] < 0)
+    for (Index j = 0; j < skeleton_particles.owned; ++j)
+        if (solid_.kind[j] == SolidKind::Rock && seepage_of_[j] < 0)
             throw RunError(fmt::format("coupling: skeleton particle {} has no seepage particle "
                                        "(the two lattices disagree)",
                                        j));
-
-    water_.assign(sp.size(), 0);
-    for (Index i = 0; i < sp.size(); ++i) {
-        const Index source = i < sp.owned ? i : sp.ghost[i - sp.owned].source;
+    water_.assign(seepage_particles.size(), 0);
+    for (Index i = 0; i < seepage_particles.size(); ++i) {
+        const Index source =
+            i < seepage_particles.owned ? i : seepage_particles.ghost[i - seepage_particles.owned].source;
         water_[i] = solid_of_[source] < 0;
     }
-    flaw_damage_ = model_->damage;
-    damage_ = flaw_damage_;
-    seepage_force_.assign(sp.owned, Vec<Dim>::Zero());
-    load_.assign(kp.owned, Vec<Dim>::Zero());
-    const double near = 2.0 * sc.spacing * (1.0 + 1e-9);
-    const auto &links = model_->links;
-    for (Index i = 0; i < sp.owned; ++i) {
-        if (solid_of_[i] < 0)
-            continue;
-        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-            const Index j = links.partner[k];
-            if (j < sp.owned && solid_of_[j] < 0 && links.r0[k].norm() <= near) {
-                near_water_.push_back(i);
-                break;
-            }
-        }
-    }
+}
 
+template <int Dim> void HydroCoupling<Dim>::choose_seepage_step(double mechanical_dt) {
     // Explicit seepage: the stable step scales as 1 / largest_rate(); kept as their product so
     // the step follows the permeability as cracks open (refresh_permeability).
     if (!run_->is_implicit())
         stable_times_rate_ = run_->stable_dt() * largest_rate();
     dt_requested_ = run_->planned_dt();
-    if (sc.coupling.biot_source) {
+    if (sc_.coupling.biot_source) {
         // The source makes the water a spring on the skeleton's volume, as stiff as the
         // skeleton itself: held between seepage steps it would drive the mechanics unstable.
-        if (sc.seepage.dt && *sc.seepage.dt > mechanical_dt * (1.0 + 1e-9))
-            throw InputError(sc.seepage.dt_place,
+        if (sc_.seepage.dt && *sc_.seepage.dt > mechanical_dt * (1.0 + 1e-9))
+            throw InputError(sc_.seepage.dt_place,
                              fmt::format("key 'coupling.seepage_dt': {:.4g} s is longer than "
                                          "the mechanical step {:.4g} s; with "
                                          "coupling.biot_source the seepage steps at least once "
                                          "per mechanical step",
-                                         *sc.seepage.dt, mechanical_dt));
+                                         *sc_.seepage.dt, mechanical_dt));
         dt_requested_ = std::min(dt_requested_, mechanical_dt);
-        volume_seen_.assign(sp.owned, 1.0); // the reference state: J = 1
-        source_.assign(sp.owned, 0.0);
-        rebase_.assign(kp.owned, 0);
+        volume_seen_.assign(model_->particles.owned, 1.0); // the reference state: J = 1
+        source_.assign(model_->particles.owned, 0.0);
+        rebase_.assign(solid_.particles.owned, 0);
     }
     dt_ = dt_requested_;
     dt_smallest_ = dt_;
-    if (sc.hydraulics.stress_a != 0.0)
-        refresh_permeability();
-    push_skeleton();
 }
 
 template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
@@ -111,7 +109,7 @@ template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
     const PermeabilityLaw law{sc_.hydraulics.permeability, damaged_permeability(sc_.hydraulics),
                               sc_.hydraulics.c1, sc_.hydraulics.c2};
     std::vector<double> kappa(n);
-    if (sc_.hydraulics.stress_a == 0.0) {
+    if (sc_.hydraulics.stress_permeability_a == 0.0) {
         for (Index i = 0; i < n; ++i)
             kappa[i] = law(damage_[i]); // Eqs 6-7
     } else {
@@ -127,7 +125,7 @@ template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
             double factor = 1.0;
             if (solid_of_[i] >= 0 && !sigma.empty())
                 factor =
-                    stress_permeability(1.0, sc_.hydraulics.stress_a, sc_.hydraulics.stress_modulus,
+                    stress_permeability(1.0, sc_.hydraulics.stress_permeability_a, sc_.hydraulics.stress_permeability_modulus,
                                         plane * sigma[solid_of_[i]].trace() / 3.0, 0.0, 0.0);
             if (!std::isfinite(factor))
                 throw RunError(
@@ -135,7 +133,7 @@ template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
                                 "{} is not finite (mean effective stress {:.4g} Pa, "
                                 "a / H' = {:.4g} 1/Pa)",
                                 i, plane * sigma[solid_of_[i]].trace() / 3.0,
-                                sc_.hydraulics.stress_a / sc_.hydraulics.stress_modulus));
+                                sc_.hydraulics.stress_permeability_a / sc_.hydraulics.stress_permeability_modulus));
             kappa[i] = factor * law(damage_[i]); // Eqs 6-7, 20-22
         }
     }
@@ -153,29 +151,8 @@ template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
     dt_smallest_ = std::min(dt_smallest_, dt_);
 }
 
-// The explicit step limit follows max_i sum_j kappa_ij |w_ij| / S_i (w the Brookshaw weights; for
-// the paper scheme the same sum with |W'_ij| / r_ij): the Gershgorin bound of the operator's
-// spectral radius, exact in its scaling for uniform changes and monotone in every kappa.
 template <int Dim> double HydroCoupling<Dim>::largest_rate() const {
-    const auto &m = *model_->seepage;
-    const auto &links = model_->links;
-    const auto &kappa = m.permeability();
-    const auto &weight = m.laplacian_weight();
-    const bool brookshaw = m.scheme() == SeepageScheme::Brookshaw;
-    double largest = 0.0;
-    for (Index i = 0; i < model_->particles.owned; ++i) {
-        if (m.fixed()[i])
-            continue;
-        double sum = 0.0;
-        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-            const double w = brookshaw ? std::abs(weight[k])
-                                       : std::abs(links.dwdr[k]) / links.r0[k].norm() *
-                                             model_->particles.volume[links.partner[k]];
-            sum += 0.5 * (kappa[i] + kappa[links.partner[k]]) * w;
-        }
-        largest = std::max(largest, sum / m.storage()[i]);
-    }
-    return largest;
+    return gershgorin_rate(*model_->seepage, model_->particles, model_->links);
 }
 
 template <int Dim> void HydroCoupling<Dim>::advance_to(double time) {
@@ -190,7 +167,7 @@ template <int Dim> void HydroCoupling<Dim>::advance_to(double time) {
     if (!(step_size() > 0.0) || time - run_->time() < (1.0 - 1e-9) * step_size())
         return; // the seepage step is longer than the mechanical one: not due yet
     const auto start = std::chrono::steady_clock::now();
-    if (damage_stale_ || sc_.hydraulics.stress_a != 0.0)
+    if (damage_stale_ || sc_.hydraulics.stress_permeability_a != 0.0)
         refresh_permeability();
     // Each step ends a step later, or on the mechanical time when it is that close: the seepage
     // clock stays on the mechanical one instead of drifting by round-off.
@@ -251,17 +228,17 @@ template <int Dim> void HydroCoupling<Dim>::set_biot_source(double span) {
 }
 
 template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
-    const auto &sp = model_->particles;
+    const auto &seepage_particles = model_->particles;
     (void)run_->darcy(); // refreshes the ghost heads
     const auto head = run_->head();
     std::vector<double> p(head.size());
     for (std::size_t k = 0; k < head.size(); ++k)
         p[k] = water_unit_weight * head[k];
-    std::vector<Vec<Dim>> pore(sp.owned);
-    pore_pressure_force(sp, model_->links, biot_, std::span<const double>(p),
+    std::vector<Vec<Dim>> pore(seepage_particles.owned);
+    pore_pressure_force(seepage_particles, model_->links, biot_, std::span<const double>(p),
                         std::span<const std::uint8_t>(water_), std::span<Vec<Dim>>(pore));
     const double w0 = CubicSpline<Dim>(sc_.horizon * sc_.spacing).value(0.0);
-    ehm::seepage_force(sp, model_->links, w0, sc_.hydraulics.porosity,
+    ehm::seepage_force(seepage_particles, model_->links, w0, sc_.hydraulics.porosity,
                        std::span<const double>(model_->seepage->permeability()),
                        std::span<const double>(head), {}, std::span<Vec<Dim>>(seepage_force_));
     const bool osmotic = sc_.coupling.osmotic_force;
@@ -275,15 +252,15 @@ template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
                        : Vec<Dim>(pore[i] + (osmotic ? seepage_force_[i] : Vec<Dim>::Zero()));
     }
     solid_.solid->set_particle_load(load_);
-    for (Index i = 0; i < sp.owned; ++i)
+    for (Index i = 0; i < seepage_particles.owned; ++i)
         if (solid_of_[i] >= 0)
             pressure_peak_ = std::max(pressure_peak_, p[i]);
     if (run_->steps() > 0) { // t = 0 holds the initial jump from the flaw to dry rock
         for (Index i : near_water_)
             force_peak_ = std::max(force_peak_, seepage_force_[i].norm());
-        for (Index i = 0; i < sp.owned; ++i)
+        for (Index i = 0; i < seepage_particles.owned; ++i)
             if (solid_of_[i] >= 0 && seepage_force_[i].norm() > force_max_)
-                force_max_ = seepage_force_[i].norm(), force_max_at_ = sp.position[i];
+                force_max_ = seepage_force_[i].norm(), force_max_at_ = seepage_particles.position[i];
     }
 }
 

@@ -66,12 +66,34 @@ void seepage_force(const Particles<Dim> &p, const LinkList<Dim> &links, double w
     }
 }
 
+template <int Dim>
+std::vector<Index> near_water(const Particles<Dim> &p, const LinkList<Dim> &links,
+                              std::span<const std::uint8_t> water,
+                              std::span<const std::uint8_t> excluded, double distance) {
+    std::vector<Index> near;
+    for (Index i = 0; i < p.owned; ++i) {
+        if (excluded[i])
+            continue;
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const Index j = links.partner[k];
+            if (j < p.owned && water[j] && links.r0[k].norm() <= distance) {
+                near.push_back(i);
+                break;
+            }
+        }
+    }
+    return near;
+}
+
 #define EHM_INSTANTIATE(D)                                                                         \
     template void kernel_average(const Particles<D> &, const LinkList<D> &, double,                \
                                  std::span<const Vec<D>>, std::span<Vec<D>>);                      \
     template void seepage_force(const Particles<D> &, const LinkList<D> &, double, double,         \
                                 std::span<const double>, std::span<const double>,                  \
-                                std::span<const Vec<D>>, std::span<Vec<D>>);
+                                std::span<const Vec<D>>, std::span<Vec<D>>);                      \
+    template std::vector<Index> near_water(const Particles<D> &, const LinkList<D> &,              \
+                                           std::span<const std::uint8_t>,                          \
+                                           std::span<const std::uint8_t>, double);
 EHM_INSTANTIATE(2)
 EHM_INSTANTIATE(3)
 #undef EHM_INSTANTIATE

@@ -187,58 +187,168 @@ std::vector<std::string> tick_labels(double lo, double hi, int count, double uni
     return labels;
 }
 
+// --- map pictures -------------------------------------------------------------------------
+
+// The pixel geometry both kinds of map share: cell size, font metrics and the map's place.
+struct MapLayout {
+    int cell;
+    int map_w, map_h;
+    int ts; // font dot size in pixels
+    int char_w, char_h;
+    int margin;
+    int map_x, map_y;
+};
+
+// Integer pixels per cell keep every cell the same size; the height cap keeps tall grids from
+// producing pictures that no screen shows whole.
+MapLayout map_layout(int nx, int ny, int target_width) {
+    constexpr int max_map_height = 1000;
+    MapLayout l{};
+    l.cell = std::max(1, std::max(target_width, 1) / nx);
+    l.cell = std::min(l.cell, std::max(1, max_map_height / ny));
+    l.map_w = nx * l.cell;
+    l.map_h = ny * l.cell;
+    l.ts = target_width >= 400 ? 2 : 1;
+    l.char_w = 6 * l.ts;
+    l.char_h = 7 * l.ts;
+    l.margin = 6 * l.ts;
+    l.map_x = l.margin;
+    l.map_y = l.margin + l.char_h + 2 * l.margin;
+    return l;
+}
+
+// The picture is as wide as its content or its title, whichever is wider.
+int picture_width(const MapLayout &l, int content_w, const std::string &title) {
+    const int title_w = 2 * l.margin + static_cast<int>(title.size()) * l.char_w;
+    return std::max(content_w, title_w);
+}
+
+void draw_title(Canvas &canvas, const MapLayout &l, const std::string &title) {
+    canvas.text(l.margin, l.margin, title, l.ts, black);
+}
+
+// Paints every grid cell with colour_of(value) and frames the map.
+template <class ColourOf>
+void draw_cells(Canvas &canvas, const MapLayout &l, const GridImage &image, ColourOf colour_of) {
+    const int nx = image.nx;
+    const int ny = image.ny;
+    for (int py = 0; py < l.map_h; ++py) {
+        const int j = ny - 1 - py / l.cell; // row 0 of the grid at the bottom of the picture
+        for (int px = 0; px < l.map_w; ++px) {
+            const double v = image.values[static_cast<std::size_t>(j) * nx + px / l.cell];
+            canvas.put(l.map_x + px, l.map_y + py, colour_of(v));
+        }
+    }
+    canvas.frame(l.map_x, l.map_y, l.map_w, l.map_h, black);
+}
+
+// The categorical legend: a framed swatch and a label per category, one row each.
+struct Legend {
+    int key_x, key_w, row_h;
+};
+
+void draw_legend(Canvas &canvas, const MapLayout &l, const Legend &legend,
+                 const std::vector<GridImage::Category> &categories) {
+    for (std::size_t k = 0; k < categories.size(); ++k) {
+        const auto &c = categories[k];
+        const int y = l.map_y + static_cast<int>(k) * legend.row_h;
+        canvas.fill(legend.key_x, y, legend.key_w, l.char_h, Rgb{c.r, c.g, c.b});
+        canvas.frame(legend.key_x, y, legend.key_w, l.char_h, black);
+        canvas.text(legend.key_x + legend.key_w + 3 * l.ts, y, c.label, l.ts, black);
+    }
+}
+
 // The categorical variant of write_png_map: same layout, a legend instead of the bar.
 void write_category_map(const std::filesystem::path &path, const GridImage &image,
                         int target_width) {
-    const int nx = image.nx;
-    const int ny = image.ny;
-    constexpr int max_map_height = 1000;
-    int cell = std::max(1, std::max(target_width, 1) / nx);
-    cell = std::min(cell, std::max(1, max_map_height / ny));
-    const int map_w = nx * cell;
-    const int map_h = ny * cell;
-    const int ts = target_width >= 400 ? 2 : 1;
-    const int char_w = 6 * ts;
-    const int char_h = 7 * ts;
-    const int margin = 6 * ts;
+    const MapLayout l = map_layout(image.nx, image.ny, target_width);
     std::size_t label_chars = 0;
     for (const auto &c : image.categories)
         label_chars = std::max(label_chars, c.label.size());
-    const int map_x = margin;
-    const int map_y = margin + char_h + 2 * margin;
-    const int key_x = map_x + map_w + 3 * margin;
-    const int key_w = 10 * ts;
-    const int row_h = char_h + 4 * ts;
-    const int content_w = key_x + key_w + 2 * ts + static_cast<int>(label_chars) * char_w + margin;
-    const int title_w = 2 * margin + static_cast<int>(image.title.size()) * char_w;
-    const int width = std::max(content_w, title_w);
-    const int legend_h = static_cast<int>(image.categories.size()) * row_h;
-    const int height = map_y + std::max(map_h, legend_h) + margin + 1;
+    const Legend legend{l.map_x + l.map_w + 3 * l.margin, 10 * l.ts, l.char_h + 4 * l.ts};
+    const int content_w = legend.key_x + legend.key_w + 2 * l.ts +
+                          static_cast<int>(label_chars) * l.char_w + l.margin;
+    const int width = picture_width(l, content_w, image.title);
+    const int legend_h = static_cast<int>(image.categories.size()) * legend.row_h;
+    const int height = l.map_y + std::max(l.map_h, legend_h) + l.margin + 1;
 
     Canvas canvas(width, height);
-    canvas.text(margin, margin, image.title, ts, black);
+    draw_title(canvas, l, image.title);
     const auto count = static_cast<double>(image.categories.size());
-    for (int py = 0; py < map_h; ++py) {
-        const int j = ny - 1 - py / cell;
-        for (int px = 0; px < map_w; ++px) {
-            const double v = image.values[static_cast<std::size_t>(j) * nx + px / cell];
-            if (std::isnan(v) || v < 0 || v >= count) {
-                canvas.put(map_x + px, map_y + py, nan_colour);
-                continue;
-            }
-            const auto &c = image.categories[static_cast<std::size_t>(v)];
-            canvas.put(map_x + px, map_y + py, Rgb{c.r, c.g, c.b});
-        }
-    }
-    canvas.frame(map_x, map_y, map_w, map_h, black);
-    for (std::size_t k = 0; k < image.categories.size(); ++k) {
-        const auto &c = image.categories[k];
-        const int y = map_y + static_cast<int>(k) * row_h;
-        canvas.fill(key_x, y, key_w, char_h, Rgb{c.r, c.g, c.b});
-        canvas.frame(key_x, y, key_w, char_h, black);
-        canvas.text(key_x + key_w + 3 * ts, y, c.label, ts, black);
-    }
+    draw_cells(canvas, l, image, [&](double v) {
+        if (std::isnan(v) || v < 0 || v >= count)
+            return nan_colour;
+        const auto &c = image.categories[static_cast<std::size_t>(v)];
+        return Rgb{c.r, c.g, c.b};
+    });
+    draw_legend(canvas, l, legend, image.categories);
     write_png_rgb(path, width, height, canvas.rgb);
+}
+
+// Colour range: the finite data range unless the caller fixed it (e.g. the same range for
+// every frame of a run).
+std::pair<double, double> colour_range(const GridImage &image) {
+    double lo = 0.0, hi = 0.0;
+    bool any_finite = false;
+    for (double v : image.values) {
+        if (!std::isfinite(v))
+            continue;
+        lo = any_finite ? std::min(lo, v) : v;
+        hi = any_finite ? std::max(hi, v) : v;
+        any_finite = true;
+    }
+    if (image.min)
+        lo = *image.min;
+    if (image.max)
+        hi = *image.max;
+    if (lo > hi)
+        std::swap(lo, hi);
+    if (!(hi > lo)) { // a uniform field: still a valid picture, no division by zero
+        lo -= 1.0;
+        hi += 1.0;
+    }
+    return {lo, hi};
+}
+
+constexpr int tick_count = 5;
+
+// The vertical colour bar beside the map, with its ticks and their labels.
+struct ColourBar {
+    int x, y, w, h;
+    int tick_len;
+    int label_x;
+};
+
+ColourBar colour_bar(const MapLayout &l) {
+    ColourBar bar{};
+    bar.x = l.map_x + l.map_w + 3 * l.margin;
+    bar.y = l.map_y;
+    bar.w = 10 * l.ts;
+    // A short map still gets a bar tall enough to separate its five labels.
+    bar.h = std::max(l.map_h, tick_count * (l.char_h + 2 * l.ts) * 2);
+    bar.tick_len = 2 * l.ts;
+    bar.label_x = bar.x + bar.w + bar.tick_len + 2 * l.ts;
+    return bar;
+}
+
+void draw_colour_bar(Canvas &canvas, const ColourBar &bar) {
+    for (int py = 0; py < bar.h; ++py) {
+        const double t = bar.h > 1 ? 1.0 - static_cast<double>(py) / (bar.h - 1) : 0.5;
+        canvas.fill(bar.x, bar.y + py, bar.w, 1, viridis(t));
+    }
+    canvas.frame(bar.x, bar.y, bar.w, bar.h, black);
+}
+
+void draw_ticks(Canvas &canvas, const MapLayout &l, const ColourBar &bar,
+                const std::vector<std::string> &labels) {
+    for (int k = 0; k < tick_count; ++k) {
+        // Tick 0 is the minimum, at the bottom of the bar.
+        const double up = static_cast<double>(k) / (tick_count - 1);
+        const int ty = bar.y + static_cast<int>(std::lround((bar.h - 1) * (1.0 - up)));
+        canvas.fill(bar.x + bar.w, ty, bar.tick_len, std::max(1, l.ts / 2), black);
+        canvas.text(bar.label_x, ty - l.char_h / 2, labels[static_cast<std::size_t>(k)], l.ts,
+                    black);
+    }
 }
 
 } // namespace
@@ -265,87 +375,25 @@ void write_png_map(const std::filesystem::path &path, const GridImage &image, in
         write_category_map(path, image, target_width);
         return;
     }
-    // Colour range: the finite data range unless the caller fixed it (e.g. the same range for
-    // every frame of a run).
-    double lo = 0.0, hi = 0.0;
-    bool any_finite = false;
-    for (double v : image.values) {
-        if (!std::isfinite(v))
-            continue;
-        lo = any_finite ? std::min(lo, v) : v;
-        hi = any_finite ? std::max(hi, v) : v;
-        any_finite = true;
-    }
-    if (image.min)
-        lo = *image.min;
-    if (image.max)
-        hi = *image.max;
-    if (lo > hi)
-        std::swap(lo, hi);
-    if (!(hi > lo)) { // a uniform field: still a valid picture, no division by zero
-        lo -= 1.0;
-        hi += 1.0;
-    }
-
-    // Layout. Integer pixels per cell keep every cell the same size; the height cap keeps tall
-    // grids from producing pictures that no screen shows whole.
-    constexpr int max_map_height = 1000;
-    int cell = std::max(1, std::max(target_width, 1) / nx);
-    cell = std::min(cell, std::max(1, max_map_height / ny));
-    const int map_w = nx * cell;
-    const int map_h = ny * cell;
-
-    const int ts = target_width >= 400 ? 2 : 1; // font dot size in pixels
-    const int char_w = 6 * ts;
-    const int char_h = 7 * ts;
-    const int margin = 6 * ts;
-    constexpr int tick_count = 5;
+    const auto [lo, hi] = colour_range(image);
+    const MapLayout l = map_layout(nx, ny, target_width);
     const std::vector<std::string> labels = tick_labels(lo, hi, tick_count, image.unit_scale);
     std::size_t label_chars = 0;
     for (const auto &s : labels)
         label_chars = std::max(label_chars, s.size());
-
-    const int map_x = margin;
-    const int map_y = margin + char_h + 2 * margin;
-    const int bar_x = map_x + map_w + 3 * margin;
-    const int bar_w = 10 * ts;
-    // A short map still gets a bar tall enough to separate its five labels.
-    const int bar_h = std::max(map_h, tick_count * (char_h + 2 * ts) * 2);
-    const int tick_len = 2 * ts;
-    const int label_x = bar_x + bar_w + tick_len + 2 * ts;
-    const int content_w = label_x + static_cast<int>(label_chars) * char_w + margin;
-    const int title_w = 2 * margin + static_cast<int>(image.title.size()) * char_w;
-    const int width = std::max(content_w, title_w);
-    const int height = map_y + bar_h + char_h / 2 + margin + 1;
+    const ColourBar bar = colour_bar(l);
+    const int content_w = bar.label_x + static_cast<int>(label_chars) * l.char_w + l.margin;
+    const int width = picture_width(l, content_w, image.title);
+    const int height = l.map_y + bar.h + l.char_h / 2 + l.margin + 1;
 
     Canvas canvas(width, height);
-    canvas.text(margin, margin, image.title, ts, black);
-
+    draw_title(canvas, l, image.title);
     const double span = hi - lo;
-    for (int py = 0; py < map_h; ++py) {
-        const int j = ny - 1 - py / cell; // row 0 of the grid at the bottom of the picture
-        for (int px = 0; px < map_w; ++px) {
-            const double v = image.values[static_cast<std::size_t>(j) * nx + px / cell];
-            canvas.put(map_x + px, map_y + py,
-                       std::isnan(v) ? nan_colour : viridis((v - lo) / span));
-        }
-    }
-    canvas.frame(map_x, map_y, map_w, map_h, black);
-
-    for (int py = 0; py < bar_h; ++py) {
-        const double t = bar_h > 1 ? 1.0 - static_cast<double>(py) / (bar_h - 1) : 0.5;
-        canvas.fill(bar_x, map_y + py, bar_w, 1, viridis(t));
-    }
-    canvas.frame(bar_x, map_y, bar_w, bar_h, black);
-
-    for (int k = 0; k < tick_count; ++k) {
-        // Tick 0 is the minimum, at the bottom of the bar.
-        const double up = static_cast<double>(k) / (tick_count - 1);
-        const int ty = map_y + static_cast<int>(std::lround((bar_h - 1) * (1.0 - up)));
-        canvas.fill(bar_x + bar_w, ty, tick_len, std::max(1, ts / 2), black);
-        canvas.text(label_x, ty - char_h / 2, labels[static_cast<std::size_t>(k)], ts, black);
-    }
-
+    draw_cells(canvas, l, image, [lo = lo, span](double v) {
+        return std::isnan(v) ? nan_colour : viridis((v - lo) / span);
+    });
+    draw_colour_bar(canvas, bar);
+    draw_ticks(canvas, l, bar, labels);
     write_png_rgb(path, width, height, canvas.rgb);
 }
 

@@ -87,17 +87,63 @@ template <int Dim> Vec<Dim> reflect(Vec<Dim> v, std::uint8_t flip) {
     return v;
 }
 
-} // namespace
+// One free row of the paper operator (two passes through the Darcy velocity), scaled by
+// inv_s = 1/S_i: its entries go to acc, its constant part to shift.
+template <int Dim>
+void add_paper_row(const SeepageModel<Dim> &m, const DarcyRows<Dim> &darcy, Index i, double inv_s,
+                   RowAccumulator &acc, double &shift) {
+    const auto &p = m.particles();
+    const auto &L = m.links();
+    // rate_i = (1/S_i) [ a_i . v_i - sum_j V_j grad_ij . v_j ], v_ghost = s R v_source
+    auto add_velocity = [&](Index k, const Vec<Dim> &w) {
+        for (LinkIndex e = darcy.offset[k]; e < darcy.offset[k + 1]; ++e)
+            acc.add(darcy.col[e], inv_s * w.dot(darcy.coef[e]));
+        shift += inv_s * w.dot(darcy.constant[k]);
+    };
+    Vec<Dim> a = Vec<Dim>::Zero();
+    for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+        const Index j = L.partner[k];
+        const Vec<Dim> g = p.volume[j] * L.grad[k];
+        a += g;
+        const Source s = source_of(p, j);
+        add_velocity(s.col, -s.sign * reflect<Dim>(g, s.flip));
+    }
+    add_velocity(i, a);
+}
 
-template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim> &m) {
+// One free row of the Brookshaw Laplacian, scaled by inv_s = 1/S_i: its entries go to acc,
+// its constant part (the ghosts' offsets) to shift.
+template <int Dim>
+void add_brookshaw_row(const SeepageModel<Dim> &m, Index i, double inv_s, RowAccumulator &acc,
+                       double &shift) {
     const auto &p = m.particles();
     const auto &L = m.links();
     const auto &kappa = m.permeability();
-    const Index n = p.owned;
-    AffineOperator<Dim> op;
-    std::vector<std::vector<std::int32_t>> row_cols(n);
-    std::vector<std::vector<double>> row_vals(n);
-    std::vector<double> shift(n, 0.0);
+    for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+        const Index j = L.partner[k];
+        const double c = inv_s * 0.5 * (kappa[i] + kappa[j]) * m.laplacian_weight()[k];
+        const Source s = source_of(p, j);
+        acc.add(i, c);
+        acc.add(s.col, -c * s.sign);
+        shift -= c * s.offset;
+    }
+}
+
+// The operator row by row, before it is packed into one CSR matrix.
+struct OperatorRows {
+    std::vector<std::vector<std::int32_t>> cols;
+    std::vector<std::vector<double>> vals;
+    std::vector<double> shift;
+};
+
+// Every owned row with sorted columns and the diagonal always in the pattern; reservoir
+// (fixed) rows stay empty but for that diagonal.
+template <int Dim> OperatorRows assemble_rows(const SeepageModel<Dim> &m) {
+    const Index n = m.particles().owned;
+    OperatorRows rows;
+    rows.cols.resize(n);
+    rows.vals.resize(n);
+    rows.shift.assign(n, 0.0);
     DarcyRows<Dim> darcy;
     if (m.scheme() == SeepageScheme::Paper)
         darcy = darcy_rows(m);
@@ -110,58 +156,40 @@ template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim>
             acc.add(i, 0.0); // keep the diagonal in the pattern
             if (!m.fixed()[i]) {
                 const double inv_s = 1.0 / m.storage()[i];
-                if (m.scheme() == SeepageScheme::Paper) {
-                    // rate_i = (1/S_i) [ a_i . v_i - sum_j V_j grad_ij . v_j ], v_ghost = s R
-                    // v_source
-                    auto add_velocity = [&](Index k, const Vec<Dim> &w) {
-                        for (LinkIndex e = darcy.offset[k]; e < darcy.offset[k + 1]; ++e)
-                            acc.add(darcy.col[e], inv_s * w.dot(darcy.coef[e]));
-                        shift[i] += inv_s * w.dot(darcy.constant[k]);
-                    };
-                    Vec<Dim> a = Vec<Dim>::Zero();
-                    for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
-                        const Index j = L.partner[k];
-                        const Vec<Dim> g = p.volume[j] * L.grad[k];
-                        a += g;
-                        const Source s = source_of(p, j);
-                        add_velocity(s.col, -s.sign * reflect<Dim>(g, s.flip));
-                    }
-                    add_velocity(i, a);
-                } else {
-                    for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
-                        const Index j = L.partner[k];
-                        const double c =
-                            inv_s * 0.5 * (kappa[i] + kappa[j]) * m.laplacian_weight()[k];
-                        const Source s = source_of(p, j);
-                        acc.add(i, c);
-                        acc.add(s.col, -c * s.sign);
-                        shift[i] -= c * s.offset;
-                    }
-                }
+                if (m.scheme() == SeepageScheme::Paper)
+                    add_paper_row(m, darcy, i, inv_s, acc, rows.shift[i]);
+                else
+                    add_brookshaw_row(m, i, inv_s, acc, rows.shift[i]);
             }
             acc.flush([&](std::int64_t c, double v) {
-                row_cols[i].push_back(static_cast<std::int32_t>(c)), row_vals[i].push_back(v);
+                rows.cols[i].push_back(static_cast<std::int32_t>(c)), rows.vals[i].push_back(v);
             });
         }
     }
+    return rows;
+}
+
+// Packs the rows into the operator's row-major matrix with 32-bit indices.
+template <int Dim> AffineOperator<Dim> pack_operator(Index n, OperatorRows &rows) {
+    AffineOperator<Dim> op;
     if (n >= std::numeric_limits<std::int32_t>::max())
         throw RunError("seepage: too many particles for one implicit matrix");
     std::vector<std::int32_t> row_start(n + 1, 0);
     std::int64_t total = 0;
     for (Index i = 0; i < n; ++i)
-        total += static_cast<std::int64_t>(row_cols[i].size());
+        total += static_cast<std::int64_t>(rows.cols[i].size());
     if (total >= std::numeric_limits<std::int32_t>::max())
         throw RunError("seepage: the implicit matrix has more than 2^31 entries; use more ranks or "
                        "explicit steps");
     for (Index i = 0; i < n; ++i)
-        row_start[i + 1] = row_start[i] + static_cast<std::int32_t>(row_cols[i].size());
-    op.shift = Eigen::Map<Eigen::VectorXd>(shift.data(), n);
+        row_start[i + 1] = row_start[i] + static_cast<std::int32_t>(rows.cols[i].size());
+    op.shift = Eigen::Map<Eigen::VectorXd>(rows.shift.data(), n);
     std::vector<std::int32_t> cols(row_start[n]);
     std::vector<double> vals(row_start[n]);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-        std::copy(row_cols[i].begin(), row_cols[i].end(), cols.begin() + row_start[i]);
-        std::copy(row_vals[i].begin(), row_vals[i].end(), vals.begin() + row_start[i]);
+        std::copy(rows.cols[i].begin(), rows.cols[i].end(), cols.begin() + row_start[i]);
+        std::copy(rows.vals[i].begin(), rows.vals[i].end(), vals.begin() + row_start[i]);
     }
     op.matrix.resize(n, n);
     op.matrix.resizeNonZeros(static_cast<Eigen::Index>(vals.size()));
@@ -169,6 +197,13 @@ template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim>
     std::copy(cols.begin(), cols.end(), op.matrix.innerIndexPtr());
     std::copy(vals.begin(), vals.end(), op.matrix.valuePtr());
     return op;
+}
+
+} // namespace
+
+template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim> &m) {
+    OperatorRows rows = assemble_rows(m);
+    return pack_operator<Dim>(m.particles().owned, rows);
 }
 
 template <int Dim>

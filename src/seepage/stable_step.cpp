@@ -45,6 +45,32 @@ StableStep explicit_stable_step(const SeepageModel<Dim> &model, int max_iteratio
     return out;
 }
 
+template <int Dim>
+double gershgorin_rate(const SeepageModel<Dim> &m, const Particles<Dim> &particles,
+                       const LinkList<Dim> &links) {
+    const auto &kappa = m.permeability();
+    const auto &weight = m.laplacian_weight();
+    const bool brookshaw = m.scheme() == SeepageScheme::Brookshaw;
+    double largest = 0.0;
+    for (Index i = 0; i < particles.owned; ++i) {
+        if (m.fixed()[i])
+            continue;
+        double sum = 0.0;
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const double w = brookshaw ? std::abs(weight[k])
+                                       : std::abs(links.dwdr[k]) / links.r0[k].norm() *
+                                             particles.volume[links.partner[k]];
+            sum += 0.5 * (kappa[i] + kappa[links.partner[k]]) * w;
+        }
+        largest = std::max(largest, sum / m.storage()[i]);
+    }
+    return largest;
+}
+
+template double gershgorin_rate(const SeepageModel<2> &, const Particles<2> &,
+                                const LinkList<2> &);
+template double gershgorin_rate(const SeepageModel<3> &, const Particles<3> &,
+                                const LinkList<3> &);
 template StableStep explicit_stable_step(const SeepageModel<2> &, int);
 template StableStep explicit_stable_step(const SeepageModel<3> &, int);
 

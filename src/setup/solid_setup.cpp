@@ -42,11 +42,9 @@ std::unique_ptr<LinkFracture<Dim>> make_fracture(const Scenario &sc, SolidSetup<
                                              sc.damage.shear));
 }
 
-} // namespace
-
-template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &sc) {
-    auto owner = std::make_unique<SolidSetup<Dim>>();
-    auto &s = *owner;
+// The sample's lattice extended by the platen layers, and the flaws' slots (dry: the skeleton
+// has no particles in a flaw; its water lives in the seepage model, hydro_coupling.hpp).
+template <int Dim> void make_lattice_and_slots(const Scenario &sc, SolidSetup<Dim> &s) {
     constexpr int up = SolidSetup<Dim>::up();
     Box<Dim> box;
     for (int d = 0; d < Dim; ++d)
@@ -74,8 +72,6 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
     s.lattice = make_lattice(extended, sc.spacing);
     for (std::size_t k = 0; k < sc.flaws.size(); ++k) {
         s.slots.push_back(make_slot<Dim>(sc.flaws[k], s.sample));
-        // The skeleton has no particles in a flaw: its water lives in the seepage model
-        // (hydro_coupling.hpp) and pushes on the faces from there.
         s.slots.back().has_water = false;
         // A flaw that reaches beyond the loading faces would cut into the platens.
         const auto &slot = s.slots.back();
@@ -96,13 +92,17 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
                                          k, into_top ? "top" : "bottom",
                                          Dim == 2 ? "edge" : "face"));
     }
-    s.particles = fill_lattice(s.lattice, s.slots);
+}
+
+// Links (paper Fig 12: with damage.links = "nearest", only the nearest ring interacts
+// mechanically), the initial damage and the particles' kinds.
+template <int Dim> void make_links_and_kinds(const Scenario &sc, SolidSetup<Dim> &s) {
+    constexpr int up = SolidSetup<Dim>::up();
     const double radius = sc.horizon * sc.spacing;
     s.links = build_links(s.particles, radius, s.slots, s.lattice.box);
     s.cut_links = std::count(s.links.factor.begin(), s.links.factor.end(), 0.0);
     s.damage_length = std::numeric_limits<double>::infinity();
     if (sc.damage.enabled && sc.damage.nearest) {
-        // Paper Fig 12: particles interact mechanically with their nearest ring only.
         s.damage_length = 1.5 * sc.spacing;
         for (LinkIndex k = 0; k < s.links.size(); ++k)
             if (s.links.r0[k].norm() > s.damage_length)
@@ -124,7 +124,10 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
     if (s.rock_particles == 0)
         throw InputError(sc.flaws.empty() ? SourcePlace{sc.source, 1, 1} : sc.flaws.front().place,
                          "the flaws leave no particle in the sample (empty domain)");
+}
 
+template <int Dim> SolidParameters solid_parameters(const Scenario &sc) {
+    const double radius = sc.horizon * sc.spacing;
     SolidParameters params;
     params.density = sc.material.density;
     params.young = sc.material.young;
@@ -140,8 +143,12 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
     params.hourglass = sc.mechanics.hourglass;
     params.damping = sc.mechanics.damping;
     params.kernel_at_zero = CubicSpline<Dim>(radius).value(0.0);
-    s.solid = std::make_unique<SolidModel<Dim>>(s.particles, s.links, params);
+    return params;
+}
 
+// Body force, initial velocity, fixed boxes (loading.fixed) and the platens' velocities.
+template <int Dim> void set_loading(const Scenario &sc, SolidSetup<Dim> &s) {
+    constexpr int up = SolidSetup<Dim>::up();
     Vec<Dim> body, v0;
     for (int d = 0; d < Dim; ++d)
         body[d] = sc.body_force[d], v0[d] = sc.initial_velocity[d];
@@ -172,6 +179,18 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
         v[up] = s.kind[i] == SolidKind::TopPlaten ? *sc.platens.top : *sc.platens.bottom;
         s.solid->prescribe(i, static_cast<std::uint8_t>(lateral | (1u << up)), v);
     }
+}
+
+} // namespace
+
+template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &sc) {
+    auto owner = std::make_unique<SolidSetup<Dim>>();
+    auto &s = *owner;
+    make_lattice_and_slots(sc, s);
+    s.particles = fill_lattice(s.lattice, s.slots);
+    make_links_and_kinds(sc, s);
+    s.solid = std::make_unique<SolidModel<Dim>>(s.particles, s.links, solid_parameters<Dim>(sc));
+    set_loading(sc, s);
     if (sc.damage.enabled)
         s.fracture = make_fracture(sc, s);
     return owner;

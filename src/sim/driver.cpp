@@ -34,9 +34,9 @@ std::vector<double> output_times(const Scenario &sc) {
     return t;
 }
 
-template <int Dim> nlohmann::json run_dim(const Scenario &sc, const RunOptions &opt) {
-    auto model = build_model<Dim>(sc);
-    SeepageRun<Dim> run(sc, *model); // refuses an unstable dt before anything is written
+template <int Dim> nlohmann::json run_seepage(const Scenario &sc, const RunOptions &opt) {
+    auto model = build_seepage_sample<Dim>(sc);
+    SeepageStepper<Dim> run(sc, *model); // refuses an unstable dt before anything is written
     for (const auto &w : model->warnings)
         if (!opt.quiet)
             fmt::print(stderr, "warning: {}\n", w);
@@ -62,11 +62,12 @@ template <int Dim> nlohmann::json run_dim(const Scenario &sc, const RunOptions &
     return stepper.run(resume_from);
 }
 
-template <int Dim> std::string check_dim(const Scenario &sc) {
-    auto model = build_model<Dim>(sc);
-    SeepageRun<Dim> run(sc, *model);
+template <int Dim> std::string check_seepage(const Scenario &sc) {
+    auto model = build_seepage_sample<Dim>(sc);
+    SeepageStepper<Dim> run(sc, *model);
     const double mib =
-        double(model_bytes(*model, sc.seepage.integration != Integration::Explicit)) / (1 << 20);
+        memory_bytes(sc, double(model->particles.size()), double(model->links.size())) /
+        (1 << 20);
     std::string out = fmt::format("scenario '{}' ({}D) is valid\n", sc.name, Dim);
     for (const auto &w : model->warnings)
         out += fmt::format("  warning: {}\n", w);
@@ -101,7 +102,7 @@ nlohmann::json run_scenario(const Scenario &sc, const RunOptions &opt) {
         check_memory(sc, memory_estimate(sc)); // before anything is allocated
         if (sc.has_material)
             return sc.dimension == 3 ? run_solid<3>(sc, opt) : run_solid<2>(sc, opt);
-        return sc.dimension == 3 ? run_dim<3>(sc, opt) : run_dim<2>(sc, opt);
+        return sc.dimension == 3 ? run_seepage<3>(sc, opt) : run_seepage<2>(sc, opt);
     } catch (const InputError &e) {
         throw locate_override_error(e, sc.source, sc.overrides);
     }
@@ -112,7 +113,7 @@ std::string check_scenario(const Scenario &sc) {
         check_memory(sc, memory_estimate(sc));
         if (sc.has_material)
             return sc.dimension == 3 ? check_solid<3>(sc) : check_solid<2>(sc);
-        return sc.dimension == 3 ? check_dim<3>(sc) : check_dim<2>(sc);
+        return sc.dimension == 3 ? check_seepage<3>(sc) : check_seepage<2>(sc);
     } catch (const InputError &e) {
         throw locate_override_error(e, sc.source, sc.overrides);
     }

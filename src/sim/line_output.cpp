@@ -23,10 +23,7 @@ LineOutput<Dim>::LineOutput(const Scenario &sc, const Particles<Dim> &particles,
 }
 
 template <int Dim> void LineOutput<Dim>::register_fields(Registry &registry) {
-    for (std::size_t k = 0; k < logs_.size(); ++k)
-        registry.fields.keep_text(
-            "line." + names_[k], [this, k] { return logs_[k].text(); },
-            [this, k](std::string text) { logs_[k].restore(std::move(text)); });
+    registry.fields.keep_logs("line", names_, logs_);
 }
 
 template <int Dim> void LineOutput<Dim>::frame(long, double time) {

@@ -8,7 +8,7 @@ namespace ehm {
 template <int Dim>
 ProbeOutput<Dim>::ProbeOutput(const Scenario &sc, const Particles<Dim> &particles,
                               FieldStore &store, const std::filesystem::path &out, bool coupled)
-    : store_(store), coupled_(coupled), biot_(sc.hydraulics.biot) {
+    : store_(store), coupled_(coupled), biot_(sc.hydraulics.biot_coefficient) {
     const std::string header =
         std::string(Dim == 2 ? "time_s,sxx_Pa,syy_Pa,sxy_Pa,szz_Pa,s1_Pa,s2_Pa,s3_Pa"
                              : "time_s,sxx_Pa,syy_Pa,szz_Pa,sxy_Pa,syz_Pa,sxz_Pa,s1_Pa,s2_Pa,"
@@ -23,10 +23,7 @@ ProbeOutput<Dim>::ProbeOutput(const Scenario &sc, const Particles<Dim> &particle
 }
 
 template <int Dim> void ProbeOutput<Dim>::register_fields(Registry &registry) {
-    for (std::size_t k = 0; k < logs_.size(); ++k)
-        registry.fields.keep_text(
-            "probe." + names_[k], [this, k] { return logs_[k].text(); },
-            [this, k](std::string text) { logs_[k].restore(std::move(text)); });
+    registry.fields.keep_logs("probe", names_, logs_);
 }
 
 template <int Dim> void ProbeOutput<Dim>::frame(long, double time) {

@@ -230,6 +230,22 @@ int InterruptWatch::signal() const {
     return g_signal.load();
 }
 
+double memory_bytes(const Scenario &sc, double particles, double links) {
+    // Per link: the CSR arrays (partner, reverse, r0, w, dW/dr, gradient, f_ij) and, for the
+    // solid, its gradients and hourglass weight; per particle: state and tensors. Checked
+    // against max RSS (bench/README.md): 2.3-2.6 KB per particle for 2D seepage.
+    const double vec = 8.0 * sc.dimension;
+    double per_link = 4 + 8 + 3 * vec + 3 * 8;
+    double per_particle = 200;
+    if (sc.has_material)
+        per_link += 2 * vec + 8, per_particle += 8 * 8.0 * sc.dimension * sc.dimension + 6 * vec;
+    if (sc.has_hydraulics && sc.seepage.integration != Integration::Explicit)
+        per_link += (sc.seepage.scheme == SeepageScheme::Paper ? 4.0 : 1.0) * 2 * 12;
+    if (sc.coupled()) // a second link list (the seepage model's) and its per-particle arrays
+        per_link += 4 + 8 + 3 * vec + 3 * 8, per_particle += 200;
+    return particles * per_particle + links * per_link;
+}
+
 double memory_estimate(const Scenario &sc) {
     double particles = 1.0, cross = 1.0;
     const int up = sc.dimension - 1;
@@ -243,19 +259,7 @@ double memory_estimate(const Scenario &sc) {
                  std::ceil(sc.horizon) * cross;
     const double h = sc.horizon;
     const double links = sc.dimension == 2 ? M_PI * h * h : 4.0 / 3.0 * M_PI * h * h * h;
-    // Per link: the CSR arrays (partner, reverse, r0, w, dW/dr, gradient, f_ij) and, for the
-    // solid, its gradients and hourglass weight; per particle: state and tensors. Checked
-    // against max RSS (bench/README.md): 2.3-2.6 KB per particle for 2D seepage.
-    const double vec = 8.0 * sc.dimension;
-    double per_link = 4 + 8 + 3 * vec + 3 * 8;
-    double per_particle = 200;
-    if (sc.has_material)
-        per_link += 2 * vec + 8, per_particle += 8 * 8.0 * sc.dimension * sc.dimension + 6 * vec;
-    if (sc.has_hydraulics && sc.seepage.integration != Integration::Explicit)
-        per_link += (sc.seepage.scheme == SeepageScheme::Paper ? 4.0 : 1.0) * 2 * 12;
-    if (sc.coupled()) // a second link list (the seepage model's) and its per-particle arrays
-        per_link += 4 + 8 + 3 * vec + 3 * 8, per_particle += 200;
-    return particles * (per_particle + links * per_link);
+    return memory_bytes(sc, particles, particles * links);
 }
 
 void check_memory(const Scenario &sc, double bytes) {

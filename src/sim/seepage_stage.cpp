@@ -31,41 +31,30 @@ template <int Dim> void put_vectors(std::span<const Vec<Dim>> v, std::vector<dou
 } // namespace
 
 template <int Dim>
-SeepageStage<Dim>::SeepageStage(const Scenario &sc, Model<Dim> &model, SeepageRun<Dim> &run)
+SeepageStage<Dim>::SeepageStage(const Scenario &sc, SeepageSample<Dim> &model, SeepageStepper<Dim> &run)
     : sc_(sc), model_(model), run_(run) {
     for (double h : model.initial_head)
         head_scale_ = std::max(head_scale_, std::abs(h));
     const auto &p = model.particles;
-    const auto &links = model.links;
-    const auto &held = model.seepage->fixed();
     std::vector<std::uint8_t> water(p.owned, 0);
     for (Index i = 0; i < p.owned; ++i)
         for (const auto &s : model.slots)
             water[i] = water[i] || (s.has_water && s.contains(p.position[i]));
-    for (Index i = 0; i < p.owned; ++i) {
-        if (held[i])
-            continue;
-        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-            const Index j = links.partner[k];
-            if (j < p.owned && water[j] && links.r0[k].norm() <= 2.0 * sc.spacing * (1 + 1e-9)) {
-                near_water_.push_back(i);
-                break;
-            }
-        }
-    }
+    near_water_ = near_water(p, model.links, water, model.seepage->fixed(),
+                             2.0 * sc.spacing * (1 + 1e-9));
 }
 
 template <int Dim> void SeepageStage<Dim>::register_fields(Registry &registry) {
     run_.register_fields(registry.fields);
-    registry.fields.keep_value("osmotic_peak", osmotic_peak_);
-    registry.fields.keep_value("osmotic_max", osmotic_max_);
+    registry.fields.keep_value("seepage_force_peak", seepage_force_peak_);
+    registry.fields.keep_value("seepage_force_max", seepage_force_max_);
     registry.fields.keep_custom(
-        "osmotic_max_at",
+        "seepage_force_max_at",
         [this](io::CheckpointWriter &w) {
-            w.add_vectors<Dim>("osmotic_max_at", std::span<const Vec<Dim>>(&osmotic_max_at_, 1));
+            w.add_vectors<Dim>("seepage_force_max_at", std::span<const Vec<Dim>>(&seepage_force_max_at_, 1));
         },
         [this](const io::CheckpointReader &r) {
-            r.fill_vectors<Dim>("osmotic_max_at", std::span<Vec<Dim>>(&osmotic_max_at_, 1));
+            r.fill_vectors<Dim>("seepage_force_max_at", std::span<Vec<Dim>>(&seepage_force_max_at_, 1));
         });
     register_frame_fields(registry.fields);
     auto &h = registry.history;
@@ -121,10 +110,10 @@ template <int Dim> void SeepageStage<Dim>::seepage_force(std::vector<double> &va
     if (run_.steps() == 0)
         return; // t = 0 holds the initial jump from the flaw to dry rock
     for (Index i : near_water_)
-        osmotic_peak_ = std::max(osmotic_peak_, force[i].norm());
+        seepage_force_peak_ = std::max(seepage_force_peak_, force[i].norm());
     for (Index i = 0; i < p.owned; ++i)
-        if (!model_.seepage->fixed()[i] && force[i].norm() > osmotic_max_)
-            osmotic_max_ = force[i].norm(), osmotic_max_at_ = p.position[i];
+        if (!model_.seepage->fixed()[i] && force[i].norm() > seepage_force_max_)
+            seepage_force_max_ = force[i].norm(), seepage_force_max_at_ = p.position[i];
 }
 
 template <int Dim> void SeepageStage<Dim>::seepage(StepWindow &w) {
@@ -180,10 +169,10 @@ template <int Dim> void SeepageStage<Dim>::summary(nlohmann::json &s) const {
     s["stored_water_m3"] = run_.stored_water();
     if (std::find(sc_.output.fields.begin(), sc_.output.fields.end(), "osmotic_force") !=
         sc_.output.fields.end()) {
-        s["osmotic_force_peak_N_per_m3"] = osmotic_peak_;
-        s["osmotic_force_max_N_per_m3"] = osmotic_max_;
+        s["osmotic_force_peak_N_per_m3"] = seepage_force_peak_;
+        s["osmotic_force_max_N_per_m3"] = seepage_force_max_;
         s["osmotic_force_max_at_m"] =
-            std::vector<double>(osmotic_max_at_.data(), osmotic_max_at_.data() + Dim);
+            std::vector<double>(seepage_force_max_at_.data(), seepage_force_max_at_.data() + Dim);
     }
 }
 

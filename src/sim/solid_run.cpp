@@ -175,11 +175,9 @@ template <int Dim> std::string check_solid(const Scenario &sc) {
             out += "  seepage step       none: no permeability anywhere (the flaw water only "
                    "pushes)\n";
     }
-    const std::size_t bytes =
-        setup->particles.owned * (8 * sizeof(Mat<Dim>) + 4 * sizeof(Vec<Dim>)) +
-        setup->links.size() *
-            (sizeof(std::int32_t) + sizeof(LinkIndex) + 3 * sizeof(Vec<Dim>) + 3 * sizeof(double));
-    out += fmt::format("  memory estimate    {:.1f} MiB\n", double(bytes) / (1 << 20));
+    const double bytes = memory_bytes(sc, double(setup->particles.size()),
+                                      double(setup->links.size()));
+    out += fmt::format("  memory estimate    {:.1f} MiB\n", bytes / (1 << 20));
     return out;
 }
 

@@ -39,7 +39,7 @@ std::pair<double, double> mechanical_step(const Scenario &sc, const SolidModel<D
         // The Biot source makes the pore water a spring on the skeleton's volume change: the
         // undrained P-wave modulus M_d + alpha^2 rho_w g / S sets the wave speed.
         const double md = solid.parameters().law.p_wave_modulus();
-        const double a = sc.hydraulics.biot;
+        const double a = sc.hydraulics.biot_coefficient;
         stable *= std::sqrt(md / (md + a * a * water_unit_weight / sc.hydraulics.specific_storage));
     }
     if (sc.mechanics.dt && *sc.mechanics.dt > stable)
@@ -249,7 +249,7 @@ template <int Dim> void SolidStage<Dim>::total_stress(std::vector<double> &v) {
     if (!store_.has_field("pressure_Pa"))
         return;
     const auto &pore = store_.field("pressure_Pa");
-    const double biot = sc_.hydraulics.biot;
+    const double biot = sc_.hydraulics.biot_coefficient;
     for (Index i = 0; i < setup_.particles.owned; ++i) {
         Eigen::Matrix3d s = get_matrix(effective, i);
         s -= biot * pore.at(i) * Eigen::Matrix3d::Identity();

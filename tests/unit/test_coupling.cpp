@@ -4,7 +4,7 @@
 #include "ehm/coupling/seepage_force.hpp"
 #include "ehm/links/kernel.hpp"
 #include "ehm/seepage/implicit_solver.hpp"
-#include "ehm/setup/model_setup.hpp"
+#include "ehm/setup/seepage_setup.hpp"
 #include "scenario_text.hpp"
 
 #include <cmath>
@@ -17,7 +17,7 @@ namespace {
 // Steady flow left (2 MPa) to right (0) through a 40 x 20 m block whose permeability is
 // 1e-6 m/s except where `low` says 1e-8; returns the model, its heads and the seepage force.
 struct LayeredFlow {
-    std::unique_ptr<Model<2>> m;
+    std::unique_ptr<SeepageSample<2>> m;
     std::vector<double> head;
     std::vector<Vec<2>> force;
 };
@@ -29,7 +29,7 @@ LayeredFlow layered_flow(const std::function<bool(const Vec<2> &)> &low) {
         "[[hydraulics.boundaries]]\nwhere = { edge = \"right\" }\npressure = \"0 MPa\"\n"
         "[seepage]\nscheme = \"brookshaw\"\nintegration = \"steady\"\ntolerance = 1e-13\n"));
     LayeredFlow f;
-    f.m = build_model<2>(sc);
+    f.m = build_seepage_sample<2>(sc);
     auto &m = *f.m;
     std::vector<double> kappa(m.particles.owned);
     for (Index i = 0; i < m.particles.owned; ++i)
@@ -119,10 +119,10 @@ namespace {
 // A 30 x 20 m block (no-flow walls: mirror ghosts everywhere) whose particles left of x = 10 m
 // are taken as flaw water; the pore pressure force for a given pressure field.
 struct PressureBlock {
-    std::unique_ptr<Model<2>> m;
+    std::unique_ptr<SeepageSample<2>> m;
     std::vector<std::uint8_t> water;
     PressureBlock() {
-        m = build_model<2>(ehm::testing::scenario_from(ehm::testing::box_scenario(30, 20)));
+        m = build_seepage_sample<2>(ehm::testing::scenario_from(ehm::testing::box_scenario(30, 20)));
         const auto &p = m->particles;
         water.resize(p.size());
         for (Index i = 0; i < p.size(); ++i) {

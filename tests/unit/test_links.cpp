@@ -1,7 +1,7 @@
 #include "ehm/geom/lattice.hpp"
 #include "ehm/links/kernel.hpp"
 #include "ehm/links/link_list.hpp"
-#include "ehm/setup/model_setup.hpp"
+#include "ehm/setup/seepage_setup.hpp"
 #include "scenario_text.hpp"
 
 #include <gtest/gtest.h>
@@ -39,7 +39,7 @@ TEST(Kernel, IsNormalisedAndItsDerivativeMatchesFiniteDifferences) {
 
 TEST(Links, InteriorParticleHasEveryLatticeNeighbourWithinTheHorizon) {
     auto sc = scenario_from(box_scenario(12, 12));
-    auto m = build_model<2>(sc);
+    auto m = build_seepage_sample<2>(sc);
     // Count lattice offsets with |r| <= 3.015 independently.
     int expected = 0;
     for (int a = -3; a <= 3; ++a)
@@ -93,7 +93,7 @@ TEST(Links, CorrectedGradientsAreExactIn3D) {
 TEST(Links, ACutLineCutsExactlyTheLinksThatCrossItAndRaisesDamageNextToIt) {
     auto sc = scenario_from(box_scenario(10, 8, 0, "") +
                             "[[flaws]]\ncenter = [5, 4]\nlength = 4\nangle = 0\n");
-    auto m = build_model<2>(sc);
+    auto m = build_seepage_sample<2>(sc);
     const auto &p = m->particles;
     const auto &L = m->links;
     for (Index i = 0; i < p.owned; ++i) {
@@ -127,10 +127,10 @@ TEST(Links, ACutLineCutsExactlyTheLinksThatCrossItAndRaisesDamageNextToIt) {
 
 TEST(Links, DrySlotsRemoveParticlesWaterSlotsKeepThemAsReservoirs) {
     const std::string slot = "[[flaws]]\ncenter = [5, 4]\nlength = 4\nwidth = 2\n";
-    auto dry = build_model<2>(scenario_from(box_scenario(10, 8) + slot));
+    auto dry = build_seepage_sample<2>(scenario_from(box_scenario(10, 8) + slot));
     EXPECT_EQ(dry->particles.owned, 80 - 8); // 4 x 2 cells inside
     auto wet =
-        build_model<2>(scenario_from(box_scenario(10, 8) + slot + "water_pressure = \"1 MPa\"\n"));
+        build_seepage_sample<2>(scenario_from(box_scenario(10, 8) + slot + "water_pressure = \"1 MPa\"\n"));
     EXPECT_EQ(wet->particles.owned, 80);
     EXPECT_EQ(wet->reservoirs, 8);
 }

@@ -135,7 +135,7 @@ TEST(Scenario, DefaultsAreTheSchemasFallbacks) {
     EXPECT_EQ(h.initial_pressure, schema_number("hydraulics.initial_pressure"));
     EXPECT_EQ(h.aperture, schema_number("hydraulics.aperture"));
     EXPECT_EQ(h.viscosity, schema_number("hydraulics.viscosity"));
-    EXPECT_EQ(h.biot, schema_number("hydraulics.biot_coefficient"));
+    EXPECT_EQ(h.biot_coefficient, schema_number("hydraulics.biot_coefficient"));
     const auto *th = key_default("hydraulics.damage_thresholds");
     ASSERT_TRUE(th && th->is_array() && th->as_array()->size() == 2);
     EXPECT_EQ(h.c1, th->as_array()->get(0)->value<double>().value());
@@ -194,7 +194,7 @@ TEST(Scenario, DefaultsAreTheSchemasFallbacks) {
     auto echoed = [&](const char *path) { return sc.resolved.at_path(path).value<double>(); };
     EXPECT_EQ(echoed("domain.horizon"), sc.horizon);
     EXPECT_EQ(echoed("hydraulics.porosity"), h.porosity);
-    EXPECT_EQ(echoed("hydraulics.biot_coefficient"), h.biot);
+    EXPECT_EQ(echoed("hydraulics.biot_coefficient"), h.biot_coefficient);
     EXPECT_EQ(echoed("hydraulics.aperture"), h.aperture);
     EXPECT_EQ(echoed("material.friction_angle"), sc.material.friction_angle);
     EXPECT_EQ(echoed("damage.tip_radius"), sc.damage.tip_radius);

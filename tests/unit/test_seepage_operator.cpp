@@ -1,8 +1,8 @@
 #include "ehm/links/kernel.hpp"
 #include "ehm/seepage/implicit_solver.hpp"
 #include "ehm/seepage/stable_step.hpp"
-#include "ehm/setup/model_setup.hpp"
-#include "ehm/sim/seepage_run.hpp"
+#include "ehm/setup/seepage_setup.hpp"
+#include "ehm/sim/seepage_stepper.hpp"
 #include "scenario_text.hpp"
 
 #include <Eigen/LU>
@@ -39,7 +39,7 @@ TEST_P(BothSchemes, LinearHeadGivesUniformDarcyVelocityAndNoChange) {
         "\n[[hydraulics.boundaries]]\nwhere = { edge = \"right\" }\npressure = " +
         std::to_string((h_left - g * 10) * water_unit_weight) + "\n";
     auto sc = scenario_from(with_scheme(box_scenario(10, 6, 0, bc), GetParam()));
-    auto m = build_model<2>(sc);
+    auto m = build_seepage_sample<2>(sc);
     std::vector<double> head(m->particles.size());
     for (Index i = 0; i < m->particles.owned; ++i)
         head[i] = h_left - g * m->particles.position[i].x();
@@ -68,7 +68,7 @@ TEST(Seepage, LinearHeadGivesUniformDarcyVelocityAtFreeEdges) {
     auto sc =
         scenario_from(box_scenario(12, 10, 0, bc) +
                       "[[flaws]]\ncenter = [6, 5]\nlength = 4\nwidth = 2\nangle = \"20 deg\"\n");
-    auto m = build_model<2>(sc);
+    auto m = build_seepage_sample<2>(sc);
     ASSERT_LT(m->particles.owned, 120); // the slot removed particles
     std::vector<double> head(m->particles.size());
     for (Index i = 0; i < m->particles.owned; ++i)
@@ -82,7 +82,7 @@ TEST(Seepage, LinearHeadGivesUniformDarcyVelocityAtFreeEdges) {
 }
 
 TEST_P(BothSchemes, ConstantHeadGivesNoFlow) {
-    auto m = build_model<2>(scenario_from(with_scheme(box_scenario(8, 8), GetParam())));
+    auto m = build_seepage_sample<2>(scenario_from(with_scheme(box_scenario(8, 8), GetParam())));
     std::vector<double> head(m->particles.size(), 42.0), rate(m->particles.owned);
     std::vector<Vec<2>> darcy(m->particles.size(), Vec<2>::Ones());
     m->seepage->head_rate(head, darcy, rate);
@@ -102,7 +102,7 @@ TEST_P(BothSchemes, AssembledOperatorMatchesMatrixFreePasses) {
     const std::string flaws =
         "[[flaws]]\ncenter = [6, 4]\nlength = 3\nwidth = 2\nwater_pressure = \"3 MPa\"\n"
         "[[flaws]]\ncenter = [3, 6]\nlength = 3\nangle = \"30 deg\"\n";
-    auto m = build_model<2>(
+    auto m = build_seepage_sample<2>(
         scenario_from(with_scheme(box_scenario(12, 9, 0, extra), GetParam()) + flaws));
     const auto op = assemble_operator(*m->seepage);
     std::mt19937 rng(3);
@@ -125,8 +125,8 @@ TEST_P(BothSchemes, AssembledOperatorMatchesMatrixFreePasses) {
 // A closed box (mirror walls everywhere) stores every drop: sum_i S_i V_i H_i is constant.
 TEST_P(BothSchemes, ClosedBoxConservesStoredWater) {
     auto sc = scenario_from(with_scheme(box_scenario(16, 12), GetParam()));
-    auto m = build_model<2>(sc);
-    SeepageRun<2> run(sc, *m);
+    auto m = build_seepage_sample<2>(sc);
+    SeepageStepper<2> run(sc, *m);
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(0, 50);
     for (Index i = 0; i < m->particles.owned; ++i)
@@ -151,7 +151,7 @@ INSTANTIATE_TEST_SUITE_P(Seepage, BothSchemes,
 // away from the walls it leaves such a field unchanged, while Brookshaw's damps it.
 TEST(Seepage, PaperSchemeIsBlindToTheCheckerboardBrookshawIsNot) {
     for (auto scheme : {SeepageScheme::Paper, SeepageScheme::Brookshaw}) {
-        auto m = build_model<2>(scenario_from(with_scheme(box_scenario(24, 24), scheme)));
+        auto m = build_seepage_sample<2>(scenario_from(with_scheme(box_scenario(24, 24), scheme)));
         const auto &p = m->particles;
         std::vector<double> head(p.size()), rate(p.owned);
         for (Index i = 0; i < p.owned; ++i)
@@ -176,7 +176,7 @@ TEST(Seepage, PaperSchemeIsBlindToTheCheckerboardBrookshawIsNot) {
 // operator on the infinite lattice: lambda_max = (kappa/S) max_xi |sum_j V B g_j sin(xi.r_j)|^2.
 TEST(Seepage, StableStepAgreesWithFourierAnalysisAndTheGuide) {
     auto sc = scenario_from(box_scenario(40, 40));
-    auto m = build_model<2>(sc);
+    auto m = build_seepage_sample<2>(sc);
     const auto step = explicit_stable_step(*m->seepage, 400);
 
     const CubicSpline<2> w(3.015);

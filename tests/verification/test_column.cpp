@@ -5,8 +5,8 @@
 //  - smooth start (H = H1 (1 - x/L) + A sin(pi x / L)):  the sine decays as exp(-(pi / L)^2 D t).
 // The dry start's jump at the held edge excites the lattice's odd-even modes, which the
 // paper's two-pass operator never damps (guide); the smooth start does not.
-#include "ehm/setup/model_setup.hpp"
-#include "ehm/sim/seepage_run.hpp"
+#include "ehm/setup/seepage_setup.hpp"
+#include "ehm/sim/seepage_stepper.hpp"
 #include "scenario_text.hpp"
 
 #include <cmath>
@@ -76,11 +76,11 @@ template <int Dim>
 double column_error(int cells, const std::string &scheme, const std::string &integration,
                     bool smooth = false) {
     const auto sc = ehm::testing::scenario_from(column(cells, scheme, integration, Dim));
-    auto m = build_model<Dim>(sc);
+    auto m = build_seepage_sample<Dim>(sc);
     if (smooth)
         for (Index i = 0; i < m->particles.owned; ++i)
             m->initial_head[i] = exact_head(m->particles.position[i].x(), 0, true);
-    SeepageRun<Dim> run(sc, *m);
+    SeepageStepper<Dim> run(sc, *m);
     if (integration == "steady")
         run.solve_steady();
     else

@@ -83,7 +83,7 @@ void compare_with_series(const Scenario &sc, std::initializer_list<double> times
     const auto &law = solid.parameters().law;
     const Terzaghi ref{
         setup->sample.size()[1],    law.p_wave_modulus(),
-        sc.hydraulics.biot,         sc.hydraulics.specific_storage / water_unit_weight,
+        sc.hydraulics.biot_coefficient,         sc.hydraulics.specific_storage / water_unit_weight,
         sc.hydraulics.permeability, sc.tractions.at(0).pressure,
         sc.tractions.at(0).ramp};
     // The edge load adds up to the edge's length (per unit thickness) times the pressure.
@@ -96,7 +96,7 @@ void compare_with_series(const Scenario &sc, std::initializer_list<double> times
                 "p0 = %.4g MPa, seepage %s\n",
                 ref.height * 1e3, ref.modulus * 1e-9, ref.cv(), t1, t1 / dt, p0 * 1e-6,
                 coupling.run().is_implicit() ? "implicit" : "explicit");
-    if (sc.hydraulics.biot == 1.0)
+    if (sc.hydraulics.biot_coefficient == 1.0)
         ASSERT_NEAR(p0, 0.5 * ref.load, 1e-3 * ref.load) << "the example's S = rho_w g m_v";
 
     const auto &parts = setup->particles;

@@ -2,8 +2,8 @@
 // case is `bench/cases/five_spot_validation.sh`): symmetry about both diagonals, and the
 // steady state against an independent finite-difference solve of the same patch wells.
 #include "ehm/config/document.hpp"
-#include "ehm/setup/model_setup.hpp"
-#include "ehm/sim/seepage_run.hpp"
+#include "ehm/setup/seepage_setup.hpp"
+#include "ehm/sim/seepage_stepper.hpp"
 #include "five_spot_reference.hpp"
 
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@ Scenario five_spot(const std::vector<std::string> &sets) {
 }
 
 // Max |p(x, y) - p(y, x)| and |p(x, y) - p(L - y, L - x)| relative to 8 MPa.
-double asymmetry(const Model<2> &m, std::span<const double> head) {
+double asymmetry(const SeepageSample<2> &m, std::span<const double> head) {
     std::map<std::pair<int, int>, double> at;
     for (Index i = 0; i < m.particles.owned; ++i)
         at[{m.particles.cell[i][0], m.particles.cell[i][1]}] = head[i];
@@ -38,8 +38,8 @@ TEST(FiveSpot, FieldIsSymmetricAboutBothDiagonals) {
     for (const char *scheme : {"paper", "brookshaw"}) {
         const auto sc = five_spot(
             {std::string("seepage.scheme=") + scheme, "time.end_time=0.5 d", "output.times=[]"});
-        auto m = build_model<2>(sc);
-        SeepageRun<2> run(sc, *m);
+        auto m = build_seepage_sample<2>(sc);
+        SeepageStepper<2> run(sc, *m);
         while (run.time() < *sc.end_time)
             run.step(*sc.end_time);
         EXPECT_LT(asymmetry(*m, run.head()), 1e-12) << scheme;
@@ -62,8 +62,8 @@ SteadyDifference steady_difference(double spacing) {
     const auto sc = load_scenario(std::string(EHM_SOURCE_DIR) + "/examples/five_spot.toml",
                                   {"domain.spacing=" + std::to_string(spacing),
                                    "seepage.scheme=brookshaw", "seepage.integration=steady"});
-    auto m = build_model<2>(sc);
-    SeepageRun<2> run(sc, *m);
+    auto m = build_seepage_sample<2>(sc);
+    SeepageStepper<2> run(sc, *m);
     run.solve_steady();
     SteadyDifference d;
     for (Index i = 0; i < m->particles.owned; ++i) {

@@ -1,7 +1,7 @@
 // Results do not depend on the thread count: every loop is in gather form and every
 // reduction that reaches a result is serial.
-#include "ehm/setup/model_setup.hpp"
-#include "ehm/sim/seepage_run.hpp"
+#include "ehm/setup/seepage_setup.hpp"
+#include "ehm/sim/seepage_stepper.hpp"
 #include "scenario_text.hpp"
 
 #include <gtest/gtest.h>
@@ -20,8 +20,8 @@ std::vector<double> run_with(int threads, const std::string &integration) {
         "[[flaws]]\ncenter = [30, 10]\nlength = 6\nwidth = 2\nwater_pressure = \"1 MPa\"\n"
         "[seepage]\nintegration = \"" +
         integration + "\"\n" + (integration == std::string("implicit") ? "dt = 0.5\n" : ""));
-    auto m = build_model<2>(sc);
-    SeepageRun<2> run(sc, *m);
+    auto m = build_seepage_sample<2>(sc);
+    SeepageStepper<2> run(sc, *m);
     for (int k = 0; k < 40; ++k)
         run.step(1e30);
     const auto h = run.head();

@@ -78,9 +78,9 @@ struct Scenario {
         double initial_pressure{};
         double aperture{}, viscosity{};
         double c1{}, c2{}; // damage_thresholds
-        double biot{};     // alpha of Eq 13 (coupled runs)
+        double biot_coefficient{};     // alpha of Eq 13 (coupled runs)
         // Eqs 20-22: kappa_t(D) exp(a sigma'_m / H'); a = 0 (the default) leaves it alone.
-        double stress_a = 0.0, stress_modulus = 0.0;
+        double stress_permeability_a = 0.0, stress_permeability_modulus = 0.0;
         std::vector<PressureBoundary> boundaries;
     } hydraulics;
 

@@ -69,6 +69,15 @@ public:
     template <class T> void keep_value(const std::string &name, T &value);
     void keep_text(const std::string &name, std::function<std::string()> get,
                    std::function<void(std::string)> set);
+    // Logs kept in memory (CsvLog: text() and restore()), under "<prefix>.<name>".
+    template <class Log>
+    void keep_logs(const std::string &prefix, const std::vector<std::string> &names,
+                   std::vector<Log> &logs) {
+        for (std::size_t k = 0; k < logs.size(); ++k)
+            keep_text(
+                prefix + "." + names[k], [&logs, k] { return logs[k].text(); },
+                [&logs, k](std::string text) { logs[k].restore(std::move(text)); });
+    }
     // State held inside another object (a solver's previous solution): its own save and
     // restore under `name`.
     void keep_custom(const std::string &name, std::function<void(io::CheckpointWriter &)> save,

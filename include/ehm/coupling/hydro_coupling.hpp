@@ -2,7 +2,7 @@
 // The two-way hydro-mechanical coupling (paper section 3.3, Fig 13): the seepage model of the
 // sample and the TLSPH skeleton on the same lattice, matched particle by particle.
 //
-// The seepage model is built as for a seepage run (model_setup.hpp): water-filled flaws keep
+// The seepage model is built as for a seepage run (seepage_setup.hpp): water-filled flaws keep
 // their particles as fixed-pressure reservoirs, mirror ghosts at the walls carry the
 // hydraulic edge conditions. The skeleton (solid_setup.hpp) has the platen layers and no
 // particles in any flaw. A rock particle of one is the particle of the other in the same
@@ -22,10 +22,10 @@
 // proportion to their lengths, so the water the skeleton squeezes out is conserved exactly.
 // With Eqs 20-22 (`hydraulics.stress_permeability`) the permeability follows the skeleton's
 // mean effective stress and is refreshed before each call's seepage steps.
-#include "ehm/setup/model_setup.hpp"
+#include "ehm/setup/seepage_setup.hpp"
 #include "ehm/setup/solid_setup.hpp"
 #include "ehm/sim/frame_writer.hpp"
-#include "ehm/sim/seepage_run.hpp"
+#include "ehm/sim/seepage_stepper.hpp"
 #include "ehm/time/stage.hpp"
 
 #include <memory>
@@ -51,7 +51,7 @@ public:
     [[nodiscard]] Vec<Dim> darcy(Index solid_index);
     [[nodiscard]] Vec<Dim> seepage_force(Index solid_index) const;
     [[nodiscard]] double permeability(Index solid_index) const;
-    [[nodiscard]] double biot() const { return biot_; }
+    [[nodiscard]] double biot_coefficient() const { return biot_; }
 
     [[nodiscard]] double pressure_peak() const { return pressure_peak_; }
     [[nodiscard]] double seepage_force_peak() const { return force_peak_; }
@@ -59,8 +59,8 @@ public:
     [[nodiscard]] double seepage_force_max() const { return force_max_; }
     [[nodiscard]] const Vec<Dim> &seepage_force_max_at() const { return force_max_at_; }
     [[nodiscard]] Index near_flaw_particles() const { return Index(near_water_.size()); }
-    [[nodiscard]] const SeepageRun<Dim> &run() const { return *run_; }
-    [[nodiscard]] const Model<Dim> &model() const { return *model_; }
+    [[nodiscard]] const SeepageStepper<Dim> &run() const { return *run_; }
+    [[nodiscard]] const SeepageSample<Dim> &model() const { return *model_; }
     [[nodiscard]] double seepage_dt() const { return dt_; }
     [[nodiscard]] double smallest_seepage_dt() const { return dt_smallest_; }
     // Wall time spent in advance_to and push_skeleton.
@@ -86,6 +86,8 @@ public:
     void add_maps(FrameWriter<Dim> &writer) const;
 
 private:
+    void match_particles();
+    void choose_seepage_step(double mechanical_dt);
     void refresh_permeability();
     [[nodiscard]] double largest_rate() const;
     // The Biot source of the next seepage steps, which span `span` seconds (head per second).
@@ -93,8 +95,8 @@ private:
 
     const Scenario &sc_;
     SolidSetup<Dim> &solid_;
-    std::unique_ptr<Model<Dim>> model_;
-    std::unique_ptr<SeepageRun<Dim>> run_;
+    std::unique_ptr<SeepageSample<Dim>> model_;
+    std::unique_ptr<SeepageStepper<Dim>> run_;
     std::vector<Index> solid_of_;         // per seepage owned particle; -1 for flaw water
     std::vector<Index> seepage_of_;       // per skeleton particle; -1 for platens
     std::vector<std::uint8_t> water_;     // per seepage particle (ghosts too): flaw water

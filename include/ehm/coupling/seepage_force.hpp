@@ -44,6 +44,13 @@ void seepage_force(const Particles<Dim> &particles, const LinkList<Dim> &links,
                    std::span<const double> head, std::span<const Vec<Dim>> skeleton_velocity,
                    std::span<Vec<Dim>> force);
 
+// The owned particles next to flaw water, where the summary reads the peak seepage force:
+// those not `excluded` with a link of at most `distance` to an owned `water` particle.
+template <int Dim>
+std::vector<Index> near_water(const Particles<Dim> &particles, const LinkList<Dim> &links,
+                              std::span<const std::uint8_t> water,
+                              std::span<const std::uint8_t> excluded, double distance);
+
 // Eq 20, tension positive: kappa_0 exp(a (tr sigma / 3 + alpha p) / H').
 inline double stress_permeability(double kappa0, double a, double modulus, double mean_stress,
                                   double biot, double pressure) {

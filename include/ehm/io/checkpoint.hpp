@@ -61,7 +61,7 @@ public:
     explicit CheckpointReader(const std::filesystem::path &path);
 
     [[nodiscard]] bool has(const std::string &name) const { return sections_.count(name) != 0; }
-    template <class T> std::vector<T> get(const std::string &name) const {
+    template <class T> [[nodiscard]] std::vector<T> get(const std::string &name) const {
         static_assert(std::is_trivially_copyable_v<T>);
         const auto &s = section(name, sizeof(T));
         std::vector<T> out(s.count);
@@ -69,7 +69,7 @@ public:
             std::memcpy(out.data(), s.bytes.data(), s.count * sizeof(T));
         return out;
     }
-    template <class T> T value(const std::string &name) const {
+    template <class T> [[nodiscard]] T value(const std::string &name) const {
         const auto v = get<T>(name);
         if (v.size() != 1)
             fail(name, "is not a single value");
@@ -106,7 +106,7 @@ private:
         std::size_t size = 0, count = 0;
         std::string bytes;
     };
-    const Section &section(const std::string &name, std::size_t size) const;
+    [[nodiscard]] const Section &section(const std::string &name, std::size_t size) const;
     [[noreturn]] void fail(const std::string &name, const std::string &what) const;
     std::filesystem::path path_;
     std::map<std::string, Section> sections_;

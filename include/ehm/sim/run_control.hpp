@@ -84,6 +84,11 @@ private:
 // machine's available memory. `bytes` is the estimate.
 void check_memory(const Scenario &sc, double bytes);
 
+// The bytes of a run with these counts of particles (ghosts included) and directed links: the
+// per-particle and per-link arrays of the models the scenario uses. The one memory model of
+// the program: the check before allocation and `ehmsph check` both use it.
+double memory_bytes(const Scenario &sc, double particles, double links);
+
 // Memory estimate before anything is allocated, from the lattice size: particles, links
 // within the horizon, and the per-particle and per-link arrays of the models the scenario uses.
 double memory_estimate(const Scenario &sc);

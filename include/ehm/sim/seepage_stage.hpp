@@ -1,10 +1,10 @@
 #pragma once
-// The seepage-only run's stage: the seepage stepper (SeepageRun) of the sample, its frame
+// The seepage-only run's stage: the seepage stepper (SeepageStepper) of the sample, its frame
 // fields (pressure, head, damage, permeability, Darcy velocity, Eq 16 seepage force,
 // reservoirs), its maps, its history columns, its guard and its summary.
-#include "ehm/setup/model_setup.hpp"
+#include "ehm/setup/seepage_setup.hpp"
 #include "ehm/sim/frame_writer.hpp"
-#include "ehm/sim/seepage_run.hpp"
+#include "ehm/sim/seepage_stepper.hpp"
 #include "ehm/time/stage.hpp"
 
 namespace ehm {
@@ -14,7 +14,7 @@ const char *integration_name(Integration i);
 
 template <int Dim> class SeepageStage final : public Stage {
 public:
-    SeepageStage(const Scenario &sc, Model<Dim> &model, SeepageRun<Dim> &run);
+    SeepageStage(const Scenario &sc, SeepageSample<Dim> &model, SeepageStepper<Dim> &run);
 
     [[nodiscard]] double stable_step() const override { return run_.stable_dt(); }
     void register_fields(Registry &registry) override;
@@ -31,12 +31,12 @@ private:
     void seepage_force(std::vector<double> &values);
 
     const Scenario &sc_;
-    Model<Dim> &model_;
-    SeepageRun<Dim> &run_;
+    SeepageSample<Dim> &model_;
+    SeepageStepper<Dim> &run_;
     double head_scale_ = 1.0;       // the guard's scale: the largest given head, at least 1 m
     std::vector<Index> near_water_; // rock particles within two spacings of flaw water
-    double osmotic_peak_ = 0.0, osmotic_max_ = 0.0;
-    Vec<Dim> osmotic_max_at_ = Vec<Dim>::Zero();
+    double seepage_force_peak_ = 0.0, seepage_force_max_ = 0.0;
+    Vec<Dim> seepage_force_max_at_ = Vec<Dim>::Zero();
     double mean_pressure_ = 0.0, max_pressure_ = 0.0, max_darcy_ = 0.0; // of the history row
 };
 

@@ -1,4 +1,4 @@
-#include "ehm/sim/seepage_run.hpp"
+#include "ehm/sim/seepage_stepper.hpp"
 
 #include "ehm/time/ramp.hpp"
 
@@ -9,7 +9,7 @@
 namespace ehm {
 
 template <int Dim>
-SeepageRun<Dim>::SeepageRun(const Scenario &sc, Model<Dim> &model)
+SeepageStepper<Dim>::SeepageStepper(const Scenario &sc, SeepageSample<Dim> &model)
     : sc_(sc), model_(model), head_(model.initial_head), rate_(model.particles.owned, 0.0),
       darcy_(model.particles.size(), Vec<Dim>::Zero()) {
     const auto integration = sc.seepage.integration;
@@ -37,7 +37,7 @@ SeepageRun<Dim>::SeepageRun(const Scenario &sc, Model<Dim> &model)
     }
 }
 
-template <int Dim> double SeepageRun<Dim>::step(double limit) {
+template <int Dim> double SeepageStepper<Dim>::step(double limit) {
     double dt = std::min(dt_, limit - time_);
     // Do not leave a sliver of a step before the limit.
     if (limit - time_ - dt < 1e-6 * dt_)
@@ -74,20 +74,20 @@ template <int Dim> double SeepageRun<Dim>::step(double limit) {
     return dt;
 }
 
-template <int Dim> void SeepageRun<Dim>::solve_steady() {
+template <int Dim> void SeepageStepper<Dim>::solve_steady() {
     const auto report = implicit_->steady(head_);
     linear_iterations_ += report.iterations;
     darcy_fresh_ = false;
 }
 
-template <int Dim> std::span<const Vec<Dim>> SeepageRun<Dim>::darcy() {
+template <int Dim> std::span<const Vec<Dim>> SeepageStepper<Dim>::darcy() {
     if (!darcy_fresh_)
         model_.seepage->darcy_velocity(head_, darcy_);
     darcy_fresh_ = true;
     return darcy_;
 }
 
-template <int Dim> void SeepageRun<Dim>::register_fields(FieldStore &store) {
+template <int Dim> void SeepageStepper<Dim>::register_fields(FieldStore &store) {
     store.keep("head", head_);
     store.keep_value("dt", dt_);
     store.keep_value("time", time_);
@@ -109,7 +109,7 @@ template <int Dim> void SeepageRun<Dim>::register_fields(FieldStore &store) {
         });
 }
 
-template <int Dim> double SeepageRun<Dim>::stored_water() const {
+template <int Dim> double SeepageStepper<Dim>::stored_water() const {
     const auto &p = model_.particles;
     const auto &s = model_.seepage->storage();
     double total = 0.0; // serial: the same sum for any thread count
@@ -118,7 +118,7 @@ template <int Dim> double SeepageRun<Dim>::stored_water() const {
     return total;
 }
 
-template class SeepageRun<2>;
-template class SeepageRun<3>;
+template class SeepageStepper<2>;
+template class SeepageStepper<3>;
 
 } // namespace ehm

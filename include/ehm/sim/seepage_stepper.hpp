@@ -5,17 +5,17 @@
 #include "ehm/core/field_store.hpp"
 #include "ehm/seepage/implicit_solver.hpp"
 #include "ehm/seepage/stable_step.hpp"
-#include "ehm/setup/model_setup.hpp"
+#include "ehm/setup/seepage_setup.hpp"
 
 #include <memory>
 #include <optional>
 
 namespace ehm {
 
-template <int Dim> class SeepageRun {
+template <int Dim> class SeepageStepper {
 public:
     // Validates the step against the stability limit (InputError at seepage.dt if above).
-    SeepageRun(const Scenario &sc, Model<Dim> &model);
+    SeepageStepper(const Scenario &sc, SeepageSample<Dim> &model);
 
     // Advances by one step, not past `limit`. Returns the step taken.
     double step(double limit);
@@ -54,7 +54,7 @@ public:
 
 private:
     const Scenario &sc_;
-    Model<Dim> &model_;
+    SeepageSample<Dim> &model_;
     StableStep stable_;
     double dt_ = 0.0;
     double time_ = 0.0;

@@ -12,7 +12,7 @@
 
 namespace ehm {
 
-template <int Dim> struct Model {
+template <int Dim> struct SeepageSample {
     Lattice<Dim> lattice;
     std::vector<Slot<Dim>> slots;
     Particles<Dim> particles;
@@ -35,9 +35,6 @@ template <int Dim> struct Model {
 // Throws InputError for geometry that the scenario reader cannot check alone (a boundary box
 // or a flaw that selects no particle, an edge listed twice).
 // Returned by pointer: the seepage model refers to the particles and links in place.
-template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario &sc);
-
-// Bytes per particle and total, from the counts (for `ehmsph check`).
-template <int Dim> std::size_t model_bytes(const Model<Dim> &m, bool implicit);
+template <int Dim> std::unique_ptr<SeepageSample<Dim>> build_seepage_sample(const Scenario &sc);
 
 } // namespace ehm

@@ -1,4 +1,4 @@
-#include "ehm/setup/model_setup.hpp"
+#include "ehm/setup/seepage_setup.hpp"
 
 #include "ehm/boundary/ghosts.hpp"
 
@@ -6,9 +6,11 @@
 
 namespace ehm {
 
-template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario &sc) {
-    auto owner = std::make_unique<Model<Dim>>();
-    Model<Dim> &m = *owner;
+namespace {
+
+// The lattice of domain.box (trimmed to whole cells, with a warning), the flaws' slots and
+// the particles outside them.
+template <int Dim> void fill_sample(const Scenario &sc, SeepageSample<Dim> &m) {
     Box<Dim> box;
     for (int d = 0; d < Dim; ++d)
         box.lo[d] = sc.box_lo[d], box.hi[d] = sc.box_hi[d];
@@ -29,8 +31,10 @@ template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario &sc) {
     if (m.particles.owned == 0)
         throw InputError(sc.flaws.empty() ? SourcePlace{sc.source, 1, 1} : sc.flaws.front().place,
                          "the flaws leave no particle in the sample (empty domain)");
+}
 
-    // Walls: fixed-pressure edges get antisymmetric ghosts, the rest symmetric (no flow).
+// Walls: fixed-pressure edges get antisymmetric ghosts, the rest symmetric (no flow).
+template <int Dim> WallConditions<Dim> hydraulic_walls(const Scenario &sc) {
     WallConditions<Dim> walls;
     for (std::size_t k = 0; k < sc.hydraulics.boundaries.size(); ++k) {
         const auto &b = sc.hydraulics.boundaries[k];
@@ -45,25 +49,11 @@ template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario &sc) {
                     edge_name(b.edge)));
         slot = b.pressure / water_unit_weight;
     }
-    const double radius = sc.horizon * sc.spacing;
-    add_mirror_ghosts(m.particles, m.lattice.box, walls, radius);
+    return walls;
+}
 
-    m.links = build_links(m.particles, radius, m.slots, m.lattice.box);
-    m.singular_corrections = correct_gradients(m.particles, m.links);
-    m.damage.assign(m.particles.owned, 0.0);
-    link_damage(m.particles, m.links, std::span<double>(m.damage));
-
-    m.seepage = std::make_unique<SeepageModel<Dim>>(m.particles, m.links, sc.seepage.scheme);
-    const PermeabilityLaw law{sc.hydraulics.permeability, damaged_permeability(sc.hydraulics),
-                              sc.hydraulics.c1, sc.hydraulics.c2};
-    std::vector<double> kappa(m.particles.owned);
-    for (Index i = 0; i < m.particles.owned; ++i)
-        kappa[i] = law(m.damage[i]);
-    m.seepage->set_permeability(kappa);
-    m.seepage->set_storage(std::vector<double>(m.particles.owned, sc.hydraulics.specific_storage));
-
-    m.initial_head.assign(m.particles.size(), sc.hydraulics.initial_pressure / water_unit_weight);
-    // Reservoirs: boundary boxes first, then water-filled slots (a slot wins where they overlap).
+// Fixed-pressure boxes of hydraulics.boundaries: reservoirs at their pressure.
+template <int Dim> void hold_boundary_boxes(const Scenario &sc, SeepageSample<Dim> &m) {
     for (std::size_t b = 0; b < sc.hydraulics.boundaries.size(); ++b) {
         const auto &pb = sc.hydraulics.boundaries[b];
         if (pb.is_edge)
@@ -85,6 +75,10 @@ template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario &sc) {
                                       "(particles sit at lo + (i + 1/2) x spacing)",
                                       b));
     }
+}
+
+// Water-filled slots: reservoirs at the flaw's head, or rising from 0 along its ramp.
+template <int Dim> void hold_flaw_water(const Scenario &sc, SeepageSample<Dim> &m) {
     for (std::size_t f = 0; f < m.slots.size(); ++f) {
         const auto &s = m.slots[f];
         if (!s.has_water)
@@ -107,29 +101,41 @@ template <int Dim> std::unique_ptr<Model<Dim>> build_model(const Scenario &sc) {
                                          "make it at least one spacing wide",
                                          f));
     }
+}
+
+} // namespace
+
+template <int Dim> std::unique_ptr<SeepageSample<Dim>> build_seepage_sample(const Scenario &sc) {
+    auto owner = std::make_unique<SeepageSample<Dim>>();
+    SeepageSample<Dim> &m = *owner;
+    fill_sample(sc, m);
+    const double radius = sc.horizon * sc.spacing;
+    add_mirror_ghosts(m.particles, m.lattice.box, hydraulic_walls<Dim>(sc), radius);
+
+    m.links = build_links(m.particles, radius, m.slots, m.lattice.box);
+    m.singular_corrections = correct_gradients(m.particles, m.links);
+    m.damage.assign(m.particles.owned, 0.0);
+    link_damage(m.particles, m.links, std::span<double>(m.damage));
+
+    m.seepage = std::make_unique<SeepageModel<Dim>>(m.particles, m.links, sc.seepage.scheme);
+    const PermeabilityLaw law{sc.hydraulics.permeability, damaged_permeability(sc.hydraulics),
+                              sc.hydraulics.c1, sc.hydraulics.c2};
+    std::vector<double> kappa(m.particles.owned);
+    for (Index i = 0; i < m.particles.owned; ++i)
+        kappa[i] = law(m.damage[i]);
+    m.seepage->set_permeability(kappa);
+    m.seepage->set_storage(std::vector<double>(m.particles.owned, sc.hydraulics.specific_storage));
+
+    m.initial_head.assign(m.particles.size(), sc.hydraulics.initial_pressure / water_unit_weight);
+    // Reservoirs: boundary boxes first, then water-filled slots (a slot wins where they overlap).
+    hold_boundary_boxes(sc, m);
+    hold_flaw_water(sc, m);
     for (auto h : m.seepage->fixed())
         m.reservoirs += h;
     return owner;
 }
 
-template <int Dim> std::size_t model_bytes(const Model<Dim> &m, bool implicit) {
-    const auto n = static_cast<std::size_t>(m.particles.size());
-    const auto links = static_cast<std::size_t>(m.links.size());
-    std::size_t per_particle = sizeof(Vec<Dim>) * 2 + sizeof(double) * 6 + sizeof(GhostImage) / 2;
-    std::size_t per_link =
-        sizeof(std::int32_t) + sizeof(LinkIndex) + 2 * sizeof(Vec<Dim>) + 3 * sizeof(double);
-    std::size_t bytes = n * per_particle + links * per_link;
-    if (implicit) {
-        // Two-pass stencil: neighbours of neighbours (about 4x the links); plus the ILU factors.
-        const std::size_t nnz = links * (m.seepage->scheme() == SeepageScheme::Paper ? 4 : 1) + n;
-        bytes += 3 * nnz * (sizeof(double) + sizeof(std::int64_t));
-    }
-    return bytes;
-}
-
-template std::unique_ptr<Model<2>> build_model(const Scenario &);
-template std::unique_ptr<Model<3>> build_model(const Scenario &);
-template std::size_t model_bytes(const Model<2> &, bool);
-template std::size_t model_bytes(const Model<3> &, bool);
+template std::unique_ptr<SeepageSample<2>> build_seepage_sample(const Scenario &);
+template std::unique_ptr<SeepageSample<3>> build_seepage_sample(const Scenario &);
 
 } // namespace ehm
