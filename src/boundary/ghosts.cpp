@@ -71,14 +71,13 @@ template <int Dim> void update_ghost_scalars(const Particles<Dim> &p, std::span<
         s[p.owned + k] = s[p.ghost[k].source];
 }
 
-#define EHM_INSTANTIATE(D)                                                                         \
-    template void add_mirror_ghosts(Particles<D> &, const Box<D> &, const WallConditions<D> &,     \
-                                    double);                                                       \
-    template void update_ghost_heads(const Particles<D> &, std::span<double>);                     \
-    template void update_ghost_vectors(const Particles<D> &, std::span<Vec<D>>);                   \
-    template void update_ghost_scalars(const Particles<D> &, std::span<double>);
-EHM_INSTANTIATE(2)
-EHM_INSTANTIATE(3)
-#undef EHM_INSTANTIATE
+template void add_mirror_ghosts(Particles<2> &, const Box<2> &, const WallConditions<2> &, double);
+template void update_ghost_heads(const Particles<2> &, std::span<double>);
+template void update_ghost_vectors(const Particles<2> &, std::span<Vec<2>>);
+template void update_ghost_scalars(const Particles<2> &, std::span<double>);
+template void add_mirror_ghosts(Particles<3> &, const Box<3> &, const WallConditions<3> &, double);
+template void update_ghost_heads(const Particles<3> &, std::span<double>);
+template void update_ghost_vectors(const Particles<3> &, std::span<Vec<3>>);
+template void update_ghost_scalars(const Particles<3> &, std::span<double>);
 
 } // namespace ehm

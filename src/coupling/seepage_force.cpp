@@ -23,10 +23,9 @@ void kernel_average(const Particles<Dim> &p, const LinkList<Dim> &links, double 
 }
 
 template <int Dim>
-void seepage_force(const Particles<Dim> &p, const LinkList<Dim> &links, double w0,
-                   double porosity, std::span<const double> permeability,
-                   std::span<const double> head, std::span<const Vec<Dim>> skeleton,
-                   std::span<Vec<Dim>> force) {
+void seepage_force(const Particles<Dim> &p, const LinkList<Dim> &links, double w0, double porosity,
+                   std::span<const double> permeability, std::span<const double> head,
+                   std::span<const Vec<Dim>> skeleton, std::span<Vec<Dim>> force) {
     // -grad H at every particle (ghosts: their sources' value, mirrored), from the corrected
     // gradient of the seepage (exact for a linear head, whatever the permeabilities).
     const Index all = p.size();
@@ -85,17 +84,21 @@ std::vector<Index> near_water(const Particles<Dim> &p, const LinkList<Dim> &link
     return near;
 }
 
-#define EHM_INSTANTIATE(D)                                                                         \
-    template void kernel_average(const Particles<D> &, const LinkList<D> &, double,                \
-                                 std::span<const Vec<D>>, std::span<Vec<D>>);                      \
-    template void seepage_force(const Particles<D> &, const LinkList<D> &, double, double,         \
-                                std::span<const double>, std::span<const double>,                  \
-                                std::span<const Vec<D>>, std::span<Vec<D>>);                      \
-    template std::vector<Index> near_water(const Particles<D> &, const LinkList<D> &,              \
-                                           std::span<const std::uint8_t>,                          \
-                                           std::span<const std::uint8_t>, double);
-EHM_INSTANTIATE(2)
-EHM_INSTANTIATE(3)
-#undef EHM_INSTANTIATE
+template void kernel_average(const Particles<2> &, const LinkList<2> &, double,
+                             std::span<const Vec<2>>, std::span<Vec<2>>);
+template void seepage_force(const Particles<2> &, const LinkList<2> &, double, double,
+                            std::span<const double>, std::span<const double>,
+                            std::span<const Vec<2>>, std::span<Vec<2>>);
+template std::vector<Index> near_water(const Particles<2> &, const LinkList<2> &,
+                                       std::span<const std::uint8_t>, std::span<const std::uint8_t>,
+                                       double);
+template void kernel_average(const Particles<3> &, const LinkList<3> &, double,
+                             std::span<const Vec<3>>, std::span<Vec<3>>);
+template void seepage_force(const Particles<3> &, const LinkList<3> &, double, double,
+                            std::span<const double>, std::span<const double>,
+                            std::span<const Vec<3>>, std::span<Vec<3>>);
+template std::vector<Index> near_water(const Particles<3> &, const LinkList<3> &,
+                                       std::span<const std::uint8_t>, std::span<const std::uint8_t>,
+                                       double);
 
 } // namespace ehm

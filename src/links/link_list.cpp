@@ -141,13 +141,13 @@ void link_damage(const Particles<Dim> &p, const LinkList<Dim> &links, std::span<
     }
 }
 
-#define EHM_INSTANTIATE(D)                                                                         \
-    template LinkList<D> build_links(const Particles<D> &, double, const std::vector<Slot<D>> &,   \
-                                     const Box<D> &);                                              \
-    template Index correct_gradients(const Particles<D> &, LinkList<D> &);                         \
-    template void link_damage(const Particles<D> &, const LinkList<D> &, std::span<double>, double);
-EHM_INSTANTIATE(2)
-EHM_INSTANTIATE(3)
-#undef EHM_INSTANTIATE
+template LinkList<2> build_links(const Particles<2> &, double, const std::vector<Slot<2>> &,
+                                 const Box<2> &);
+template Index correct_gradients(const Particles<2> &, LinkList<2> &);
+template void link_damage(const Particles<2> &, const LinkList<2> &, std::span<double>, double);
+template LinkList<3> build_links(const Particles<3> &, double, const std::vector<Slot<3>> &,
+                                 const Box<3> &);
+template Index correct_gradients(const Particles<3> &, LinkList<3> &);
+template void link_damage(const Particles<3> &, const LinkList<3> &, std::span<double>, double);
 
 } // namespace ehm

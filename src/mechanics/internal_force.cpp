@@ -80,16 +80,17 @@ void gather_reverse_gradients(const LinkList<Dim> &links, std::span<const Vec<Di
                 links.reverse[k] >= 0 ? gradient[links.reverse[k]] : Vec<Dim>(Vec<Dim>::Zero());
 }
 
-#define EHM_INSTANTIATE(D)                                                                         \
-    template void internal_force(const Particles<D> &, const LinkList<D> &,                        \
-                                 std::span<const Vec<D>>, std::span<const Vec<D>>,                 \
-                                 std::span<const Mat<D>>, std::span<Vec<D>>);                      \
-    template void gather_reverse_gradients(const LinkList<D> &, std::span<const Vec<D>>,           \
-                                           std::span<Vec<D>>);                                     \
-    template void link_forces(const Particles<D> &, const LinkList<D> &,                           \
-                              const LinkForceInputs<D> &, std::span<Vec<D>>);
-EHM_INSTANTIATE(2)
-EHM_INSTANTIATE(3)
-#undef EHM_INSTANTIATE
+template void internal_force(const Particles<2> &, const LinkList<2> &, std::span<const Vec<2>>,
+                             std::span<const Vec<2>>, std::span<const Mat<2>>, std::span<Vec<2>>);
+template void gather_reverse_gradients(const LinkList<2> &, std::span<const Vec<2>>,
+                                       std::span<Vec<2>>);
+template void link_forces(const Particles<2> &, const LinkList<2> &, const LinkForceInputs<2> &,
+                          std::span<Vec<2>>);
+template void internal_force(const Particles<3> &, const LinkList<3> &, std::span<const Vec<3>>,
+                             std::span<const Vec<3>>, std::span<const Mat<3>>, std::span<Vec<3>>);
+template void gather_reverse_gradients(const LinkList<3> &, std::span<const Vec<3>>,
+                                       std::span<Vec<3>>);
+template void link_forces(const Particles<3> &, const LinkList<3> &, const LinkForceInputs<3> &,
+                          std::span<Vec<3>>);
 
 } // namespace ehm

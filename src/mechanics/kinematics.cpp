@@ -57,16 +57,17 @@ void deformation_gradient(const Particles<Dim> &p, const LinkList<Dim> &links,
     }
 }
 
-#define EHM_INSTANTIATE(D)                                                                         \
-    template bool mechanical_gradient_of(const Particles<D> &, const LinkList<D> &, Index,         \
-                                         std::span<Vec<D>>);                                       \
-    template Index mechanical_gradients(const Particles<D> &, const LinkList<D> &,                 \
-                                        std::span<Vec<D>>);                                        \
-    template void deformation_gradient(const Particles<D> &, const LinkList<D> &,                  \
-                                       std::span<const Vec<D>>, std::span<const Vec<D>>,           \
-                                       std::span<Mat<D>>);
-EHM_INSTANTIATE(2)
-EHM_INSTANTIATE(3)
-#undef EHM_INSTANTIATE
+template bool mechanical_gradient_of(const Particles<2> &, const LinkList<2> &, Index,
+                                     std::span<Vec<2>>);
+template Index mechanical_gradients(const Particles<2> &, const LinkList<2> &, std::span<Vec<2>>);
+template void deformation_gradient(const Particles<2> &, const LinkList<2> &,
+                                   std::span<const Vec<2>>, std::span<const Vec<2>>,
+                                   std::span<Mat<2>>);
+template bool mechanical_gradient_of(const Particles<3> &, const LinkList<3> &, Index,
+                                     std::span<Vec<3>>);
+template Index mechanical_gradients(const Particles<3> &, const LinkList<3> &, std::span<Vec<3>>);
+template void deformation_gradient(const Particles<3> &, const LinkList<3> &,
+                                   std::span<const Vec<3>>, std::span<const Vec<3>>,
+                                   std::span<Mat<3>>);
 
 } // namespace ehm

@@ -15,11 +15,9 @@ void hourglass_weights(const Particles<Dim> &p, const LinkList<Dim> &links, doub
         }
 }
 
-#define EHM_INSTANTIATE(D)                                                                         \
-    template void hourglass_weights(const Particles<D> &, const LinkList<D> &, double, double,     \
-                                    double, std::span<double>);
-EHM_INSTANTIATE(2)
-EHM_INSTANTIATE(3)
-#undef EHM_INSTANTIATE
+template void hourglass_weights(const Particles<2> &, const LinkList<2> &, double, double, double,
+                                std::span<double>);
+template void hourglass_weights(const Particles<3> &, const LinkList<3> &, double, double, double,
+                                std::span<double>);
 
 } // namespace ehm
