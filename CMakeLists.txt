@@ -57,6 +57,7 @@ add_library(ehm
     src/sim/crack_analysis.cpp
     src/coupling/seepage_force.cpp
     src/coupling/pore_pressure_force.cpp
+    src/setup/slot_setup.cpp
     src/setup/seepage_setup.cpp
     src/sim/seepage_stepper.cpp
     src/sim/frame_helpers.cpp

@@ -1,3 +1,4 @@
+#include "ehm/setup/slot_setup.hpp"
 #include "ehm/setup/seepage_setup.hpp"
 
 #include "ehm/boundary/ghosts.hpp"

@@ -1,3 +1,4 @@
+#include "ehm/setup/slot_setup.hpp"
 #include "ehm/setup/solid_setup.hpp"
 
 #include "ehm/fracture/weibull.hpp"

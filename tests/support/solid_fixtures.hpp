@@ -1,6 +1,7 @@
 #pragma once
 // Solid set-ups shared by the tests and the figure tool, so that a figure shows exactly what
 // a test checks.
+#include "ehm/setup/slot_setup.hpp"
 #include "ehm/geom/lattice.hpp"
 #include "ehm/links/kernel.hpp"
 #include "ehm/mechanics/solid_model.hpp"

@@ -1,5 +1,6 @@
 // Kinematics, stress and internal force of the TLSPH skeleton on hand-built lattices
 // (free surfaces everywhere, no ghosts), against exact continuum values.
+#include "ehm/setup/slot_setup.hpp"
 #include "ehm/geom/lattice.hpp"
 #include "ehm/mechanics/elastic_law.hpp"
 #include "ehm/mechanics/internal_force.hpp"

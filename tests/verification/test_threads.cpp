@@ -1,5 +1,6 @@
 // Results do not depend on the thread count: every loop is in gather form and every
 // reduction that reaches a result is serial.
+#include "ehm/setup/slot_setup.hpp"
 #include "ehm/setup/seepage_setup.hpp"
 #include "ehm/sim/seepage_stepper.hpp"
 #include "scenario_text.hpp"

@@ -2,6 +2,7 @@
 // A validated scenario in SI units. Independent of the dimension: points carry three
 // coordinates, of which the first `dimension` are used.
 #include "ehm/core/error.hpp"
+#include "ehm/seepage/seepage_scheme.hpp"
 
 #include <array>
 #include <cstdint>
@@ -53,7 +54,6 @@ struct LineSpec {
     int points{}; // default: the schema's (read_scenario)
 };
 
-enum class SeepageScheme { Paper, Brookshaw };
 enum class Integration { Explicit, Implicit, Steady };
 
 // A member whose key has a default in the schema (schema_keys.cpp) has none here ({}):

@@ -2,7 +2,6 @@
 // A flaw is a slot: an oriented box of length x width (x depth in 3D). Width 0 gives a cut
 // line (a cut plane in 3D) that has no interior and only cuts the links crossing it. A
 // circular hole is a flaw too: a disc (a cylinder along y in 3D) of radius half[0].
-#include "ehm/config/scenario.hpp"
 #include "ehm/core/types.hpp"
 
 namespace ehm {
@@ -23,7 +22,5 @@ template <int Dim> struct Slot {
     // The slot mirrored across the plane x_axis = wall.
     [[nodiscard]] Slot mirrored(int axis, double wall) const;
 };
-
-template <int Dim> Slot<Dim> make_slot(const FlawSpec &f, const Box<Dim> &sample);
 
 } // namespace ehm

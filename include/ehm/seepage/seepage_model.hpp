@@ -15,7 +15,7 @@
 //    the pair terms antisymmetric, so stored water is conserved.
 // Fixed-head particles (reservoirs) have dH/dt = 0. The seepage sums run over every link,
 // broken or not (guide): f_ij enters only through the damage, and so the permeability.
-#include "ehm/config/scenario.hpp"
+#include "ehm/seepage/seepage_scheme.hpp"
 #include "ehm/geom/particles.hpp"
 #include "ehm/links/link_list.hpp"
 
