@@ -1,8 +1,9 @@
 #pragma once
 // A stage: one piece of physics (or of the run's bookkeeping) as the stepper sees it. The
 // stepper knows no physics; it calls every stage's phases in the order of the paper's Fig 13
-// (Stepper::advance, stepper.cpp) and asks them for their stable step, their guard, their kept state and frame
-// fields, and their part of the summary. Every hook does nothing unless a stage overrides it.
+// (Stepper::advance, stepper.cpp) and asks them for their stable step, their guard, their
+// kept state and frame fields, and their part of the summary. Every hook does nothing unless
+// a stage overrides it.
 #include "ehm/core/field_store.hpp"
 #include "ehm/core/types.hpp"
 #include "ehm/time/history_log.hpp"
