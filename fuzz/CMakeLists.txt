@@ -18,6 +18,9 @@ add_library(ehm_config_fuzz STATIC
     ${PROJECT_SOURCE_DIR}/src/config/schema_keys.cpp
     ${PROJECT_SOURCE_DIR}/src/config/document.cpp
     ${PROJECT_SOURCE_DIR}/src/config/scenario.cpp
+    ${PROJECT_SOURCE_DIR}/src/config/scenario_flow.cpp
+    ${PROJECT_SOURCE_DIR}/src/config/scenario_solid.cpp
+    ${PROJECT_SOURCE_DIR}/src/config/scenario_output.cpp
 )
 target_include_directories(ehm_config_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(ehm_config_fuzz PUBLIC TOML_HEADER_ONLY=1)
