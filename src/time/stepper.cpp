@@ -12,7 +12,8 @@
 namespace ehm {
 
 Stepper::Stepper(StepperOptions options, Schedule &schedule, FieldStore &store)
-    : options_(std::move(options)), schedule_(schedule), store_(store) {}
+    : options_(std::move(options)), schedule_(schedule), store_(store),
+      checkpoints_(options_.out, options_.checkpoint_every, options_.checkpoint_keep) {}
 
 double Stepper::seconds_since(std::chrono::steady_clock::time_point t) const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -115,11 +116,10 @@ void Stepper::save_checkpoint(const std::string &name) {
     w.add_value<long>("step", step_);
     w.add_value<double>("clock_time", time_);
     store_.save(w);
-    const CheckpointFiles files(options_.out, options_.checkpoint_every, options_.checkpoint_keep);
     if (name.empty())
-        files.write(w, step_);
+        checkpoints_.write(w, step_);
     else
-        files.write_named(w, name);
+        checkpoints_.write_named(w, name);
 }
 
 nlohmann::json Stepper::summary(const std::string &status) const {
@@ -194,8 +194,7 @@ nlohmann::json Stepper::run(const std::optional<io::CheckpointReader> &resume_fr
         const auto due = schedule_.after_step(step_, time_);
         output(due);
         const bool checkpointing = options_.checkpoint_every > 0;
-        const bool checkpoint_due = (checkpointing && step_ % options_.checkpoint_every == 0) ||
-                                    (checkpointing && due.last);
+        const bool checkpoint_due = checkpoints_.due(step_) || (checkpointing && due.last);
         if (checkpoint_due) { // only of a state that passed the guard
             guard();
             save_checkpoint("");

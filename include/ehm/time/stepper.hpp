@@ -7,6 +7,7 @@
 // summary.json from its own counters and the stages' parts (docs/developer.md).
 #include "ehm/core/field_store.hpp"
 #include "ehm/io/checkpoint.hpp"
+#include "ehm/sim/run_control.hpp"
 #include "ehm/time/history_log.hpp"
 #include "ehm/time/schedule.hpp"
 #include "ehm/time/stage.hpp"
@@ -55,6 +56,7 @@ private:
     StepperOptions options_;
     Schedule &schedule_;
     FieldStore &store_;
+    CheckpointFiles checkpoints_;
     HistoryLog history_;
     std::vector<Stage *> stages_;
     long step_ = 0;      // steps done
