@@ -52,6 +52,7 @@ add_library(ehm
     src/mechanics/internal_force.cpp
     src/mechanics/stabilisation.cpp
     src/mechanics/solid_model.cpp
+    src/mechanics/link_contact.cpp
     src/fracture/weibull.cpp
     src/fracture/link_fracture.cpp
     src/sim/crack_analysis.cpp

@@ -11,6 +11,7 @@ add_executable(ehm_unit_tests
     unit/test_solid_dynamics.cpp
     unit/test_fracture.cpp
     unit/test_coupling.cpp
+    unit/test_contact.cpp
 )
 target_link_libraries(ehm_unit_tests PRIVATE ehm GTest::gtest_main PNG::PNG)
 target_include_directories(ehm_unit_tests PRIVATE support)
@@ -26,6 +27,7 @@ add_executable(ehm_verification_tests
     verification/test_restart.cpp
     verification/test_coupled_run.cpp
     verification/test_consolidation.cpp
+    verification/test_contact_run.cpp
 )
 target_link_libraries(ehm_verification_tests PRIVATE ehm GTest::gtest_main)
 target_include_directories(ehm_verification_tests PRIVATE support)

@@ -203,6 +203,7 @@ void read_coupling(Scenario &sc, const toml::table &doc) {
     const auto &c = sub(doc, "coupling"); // empty unless coupled (refused above)
     sc.coupling.osmotic_force = flag_of(c, "coupling.osmotic_force");
     sc.coupling.biot_source = flag_of(c, "coupling.biot_source");
+    sc.coupling.flaw_traction = text_of(c, "coupling.flaw_water") == "traction";
     if (!sc.coupled())
         return;
     // J - 1 of the in-plane F misses the out-of-plane strain of plane stress.

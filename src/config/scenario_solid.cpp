@@ -40,6 +40,28 @@ void read_material(Scenario &sc, const toml::table &mat) {
     read_weibull(sc, mat);
 }
 
+// damage.broken_links and damage.contact (link_contact.hpp).
+void read_contact(Scenario &sc, const toml::table &dmg) {
+    sc.damage.contact = text_of(dmg, "damage.broken_links") == "contact";
+    const auto &ct = sub(dmg, "contact");
+    if (const auto *phi = ct.get("friction_angle")) {
+        sc.damage.contact_friction = si(*phi);
+        if (*sc.damage.contact_friction >= 1.5707963)
+            throw InputError(place_of(*phi),
+                             "key 'damage.contact.friction_angle': must be below 90 deg");
+    }
+    const auto &stiffness = value_of(ct, "damage.contact.stiffness");
+    if (!(stiffness.is_string() && stiffness.as_string()->get() == "auto"))
+        sc.damage.contact_modulus = si(stiffness);
+    sc.damage.contact_shear_ratio = number_of(ct, "damage.contact.shear_ratio");
+    if (sc.damage.contact_shear_ratio > 1.0)
+        throw InputError(place_of(given_or(ct, "shear_ratio")),
+                         "key 'damage.contact.shear_ratio': must be at most 1 (k_t <= k_n)");
+    if (!sc.damage.contact && dmg.get("contact"))
+        throw InputError(place_of(*dmg.get("contact")),
+                         "table 'damage.contact': needs damage.broken_links = \"contact\"");
+}
+
 // The crack analysis and the failure criteria read these with or without a [damage] table.
 void read_damage(Scenario &sc, const toml::table &doc) {
     const auto &dmg = sub(doc, "damage");
@@ -51,6 +73,7 @@ void read_damage(Scenario &sc, const toml::table &doc) {
     }
     sc.damage.tip_radius = number_of(dmg, "damage.tip_radius");
     sc.damage.initiation_links = integer_of(dmg, "damage.initiation_links");
+    read_contact(sc, dmg);
     if (const auto *d = doc.get("damage")) {
         const auto &dt = *d->as_table();
         sc.damage.enabled = true;

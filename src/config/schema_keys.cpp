@@ -103,6 +103,20 @@ constexpr KeySpec keys[] = {
     {"damage.criteria", K::StringList, "", "[\"tension\", \"shear\"]",
      "Which criteria break links: maximum principal stress (tension), Mohr-Coulomb (shear).", false,
      R::Any, "tension|shear"},
+    {"damage.broken_links", K::String, "", "\"contact\"",
+     "What a broken rock-rock link (or one cut by a closed, zero-width flaw) does: contact = "
+     "compression-only normal force and Coulomb friction while the pair is closed (PFC/GPD, "
+     "docs/model.md); free = nothing (Eq 27 as written).",
+     false, R::Any, "contact|free"},
+    {"damage.contact", K::Table, "", "", "The contact of broken links (broken_links = contact)."},
+    {"damage.contact.friction_angle", K::Quantity, "rad", "",
+     "Residual friction angle phi_r of the contacts; default material.friction_angle.", false,
+     R::NonNegative},
+    {"damage.contact.stiffness", K::QuantityAuto, "Pa", "\"auto\"",
+     "P-wave modulus that a fully broken, closed lattice carries; auto = the intact rock's.",
+     false, R::Positive},
+    {"damage.contact.shear_ratio", K::Number, "", "0.5",
+     "Tangential over normal stiffness of a contact (0 < beta <= 1).", false, R::Positive},
     {"damage.tip_radius", K::Number, "", "4.0",
      "Crack analysis: radius, in spacings, of the zone around each flaw tip where initiation is "
      "detected.",
@@ -197,6 +211,11 @@ constexpr KeySpec keys[] = {
      "Full Biot storage: the skeleton's volumetric strain rate enters the seepage as the "
      "source -alpha d(tr e)/dt / S (beyond the paper; consolidation, docs/model.md). The "
      "seepage then steps at least once per mechanical step; plane strain or 3D only."},
+    {"coupling.flaw_water", K::String, "", "\"traction\"",
+     "How the water in a flaw loads the rock: traction = its pressure on the flaw faces (the "
+     "complete Biot condition); pore_pressure = only through the pore pressure that has seeped "
+     "into the rock (paper Eqs 13, 14, 16, 27; no face load, docs/model.md).",
+     false, R::Any, "traction|pore_pressure"},
     {"coupling.seepage_dt", K::Quantity, "s", "",
      "Seepage step of a coupled run. Explicit: default 0.9 x the stable step, shortened as "
      "cracks raise the permeability; implicit: required (any step is stable). Longer or "

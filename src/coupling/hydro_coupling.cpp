@@ -234,9 +234,26 @@ template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
     std::vector<double> p(head.size());
     for (std::size_t k = 0; k < head.size(); ++k)
         p[k] = water_unit_weight * head[k];
-    std::vector<Vec<Dim>> pore(seepage_particles.owned);
-    pore_pressure_force(seepage_particles, model_->links, biot_, std::span<const double>(p),
-                        std::span<const std::uint8_t>(water_), std::span<Vec<Dim>>(pore));
+    // coupling.flaw_water: "traction" puts the pore pressure and the flaw water's face load
+    // into the particle load; "pore_pressure" puts the rock's pore pressure into the stress the
+    // skeleton's links carry (Eqs 13, 14, 27), and the flaw water acts through nothing else.
+    const bool traction = sc_.coupling.flaw_traction;
+    std::vector<Vec<Dim>> pore(seepage_particles.owned, Vec<Dim>::Zero());
+    if (traction)
+        pore_pressure_force(seepage_particles, model_->links, biot_, std::span<const double>(p),
+                            std::span<const std::uint8_t>(water_), std::span<Vec<Dim>>(pore));
+    else {
+        pore_of_solid_.assign(load_.size(), 0.0);
+        for (std::size_t j = 0; j < load_.size(); ++j)
+            if (seepage_of_[j] >= 0)
+                pore_of_solid_[j] = p[seepage_of_[j]];
+        solid_pore_force_.resize(load_.size());
+        const auto &solid = *solid_.solid;
+        pore_pressure_link_force(solid_.particles, solid_.links, solid.gradients(),
+                                 solid.reverse_gradients(), biot_,
+                                 std::span<const double>(pore_of_solid_),
+                                 std::span<Vec<Dim>>(solid_pore_force_));
+    }
     const double w0 = CubicSpline<Dim>(sc_.horizon * sc_.spacing).value(0.0);
     ehm::seepage_force(seepage_particles, model_->links, w0, sc_.hydraulics.porosity,
                        std::span<const double>(model_->seepage->permeability()),
@@ -249,7 +266,8 @@ template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
         // water, which moves with the water.
         load_[j] = i < 0 || solid_.solid->detached(Index(j))
                        ? Vec<Dim>::Zero()
-                       : Vec<Dim>(pore[i] + (osmotic ? seepage_force_[i] : Vec<Dim>::Zero()));
+                       : Vec<Dim>((traction ? pore[i] : solid_pore_force_[j]) +
+                                  (osmotic ? seepage_force_[i] : Vec<Dim>::Zero()));
     }
     solid_.solid->set_particle_load(load_);
     for (Index i = 0; i < seepage_particles.owned; ++i)

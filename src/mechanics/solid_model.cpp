@@ -63,7 +63,7 @@ void SolidModel<Dim>::prescribe(Index i, std::uint8_t mask, const Vec<Dim> &valu
             v_[i][d] = value[d];
 }
 
-template <int Dim> void SolidModel<Dim>::evaluate_forces() {
+template <int Dim> void SolidModel<Dim>::evaluate_forces(double dt) {
     const Index n = particles_.owned;
     deformation_gradient(particles_, links_, std::span<const Vec<Dim>>(grad_),
                          std::span<const Vec<Dim>>(x_), std::span<Mat<Dim>>(f_));
@@ -99,6 +99,8 @@ template <int Dim> void SolidModel<Dim>::evaluate_forces() {
         in.position = x_;
     }
     link_forces(particles_, links_, in, std::span<Vec<Dim>>(force_));
+    if (contact_)
+        contact_->add_forces(x_, v_, dt, std::span<Vec<Dim>>(force_));
 }
 
 template <int Dim> void SolidModel<Dim>::apply_prescribed() {
@@ -133,7 +135,7 @@ template <int Dim> void SolidModel<Dim>::kick_drift(double dt) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
         x_[i] += dt * v_[i];
-    evaluate_forces();
+    evaluate_forces(dt);
 }
 
 template <int Dim> void SolidModel<Dim>::step(double dt) {
@@ -184,7 +186,8 @@ template <int Dim> double SolidModel<Dim>::stable_step(int iterations) const {
     const auto &av = params_.viscosity;
     const double z = params_.damping / (2.0 * omega) +
                      av.alpha * av.sound_speed * av.smoothing * omega / (4.0 * cp2);
-    return 2.0 / omega * (std::sqrt(1.0 + z * z) - z);
+    const double dt = 2.0 / omega * (std::sqrt(1.0 + z * z) - z);
+    return contact_ ? std::min(dt, contact_->stable_step(params_.density)) : dt;
 }
 
 template <int Dim> double SolidModel<Dim>::kinetic_energy() const {

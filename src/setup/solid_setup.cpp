@@ -43,6 +43,47 @@ std::unique_ptr<LinkFracture<Dim>> make_fracture(const Scenario &sc, SolidSetup<
                                              sc.damage.shear));
 }
 
+// The contact of broken links: every rock particle is eligible; the links cut only by closed
+// (zero-width) flaws are contacts from the start. Made when fracture can break links or a
+// closed flaw cuts some.
+template <int Dim> void make_contact(const Scenario &sc, SolidSetup<Dim> &s) {
+    if (!sc.damage.contact)
+        return;
+    const Index n = s.particles.owned;
+    std::vector<std::uint8_t> eligible(n, 0);
+    for (Index i = 0; i < n; ++i)
+        eligible[i] = s.kind[i] == SolidKind::Rock;
+    std::vector<std::pair<LinkIndex, Vec<Dim>>> closed_cuts; // with the flaw's normal
+    for (Index i = 0; i < n; ++i)
+        for (LinkIndex k = s.links.offset[i]; k < s.links.offset[i + 1]; ++k) {
+            const Index j = s.links.partner[k];
+            if (j >= n || s.links.factor[k] != 0.0)
+                continue;
+            const Slot<Dim> *cut = nullptr;
+            bool open = false;
+            for (const auto &slot : s.slots)
+                if (slot.crosses(s.particles.position[i], s.particles.position[j])) {
+                    cut = &slot;
+                    open = open || slot.circle || slot.half[1] > 0.0;
+                }
+            if (cut && !open)
+                closed_cuts.emplace_back(k, cut->axes.col(1));
+        }
+    if (!sc.damage.enabled && closed_cuts.empty())
+        return;
+    const auto &law = s.solid->parameters().law;
+    ContactParameters params;
+    params.shear_ratio = sc.damage.contact_shear_ratio;
+    params.friction = std::tan(sc.damage.contact_friction.value_or(sc.material.friction_angle));
+    params.kappa = contact_kappa<Dim>(s.particles, s.links, eligible,
+                                      sc.damage.contact_modulus.value_or(law.p_wave_modulus()),
+                                      SolidSetup<Dim>::up());
+    s.contact = std::make_unique<LinkContact<Dim>>(s.particles, s.links, std::move(eligible), params);
+    for (const auto &[k, normal] : closed_cuts)
+        s.contact->enable(k, normal);
+    s.solid->set_contact(s.contact.get());
+}
+
 // The sample's lattice extended by the platen layers, and the flaws' slots (dry: the skeleton
 // has no particles in a flaw; its water lives in the seepage model, hydro_coupling.hpp).
 template <int Dim> void make_lattice_and_slots(const Scenario &sc, SolidSetup<Dim> &s) {
@@ -194,6 +235,7 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
     set_loading(sc, s);
     if (sc.damage.enabled)
         s.fracture = make_fracture(sc, s);
+    make_contact(sc, s);
     return owner;
 }
 

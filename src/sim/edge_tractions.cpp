@@ -40,7 +40,12 @@ EdgeTractions<Dim>::EdgeTractions(const Scenario &sc, const SolidSetup<Dim> &sol
     links_changed(*solid.solid); // a flaw can leave a loaded particle detached from the start
 }
 
+// Without contact a detached particle has nothing left to pass the load on, and would fly
+// off; with contact it still presses on its neighbours, so the load stays (a confined sample
+// stays confined after it fails).
 template <int Dim> void EdgeTractions<Dim>::links_changed(const SolidModel<Dim> &solid) {
+    if (solid.contact())
+        return;
     for (const auto &row : loaded_)
         for (Index i : row)
             if (!detached_[i] && solid.detached(i))

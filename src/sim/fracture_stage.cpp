@@ -56,6 +56,12 @@ template <int Dim> void FractureStage<Dim>::fracture(StepWindow &w, LinkBreaks &
     midpoints_.clear();
     std::string rows;
     for (const auto &e : events_) {
+        if (setup_.contact) { // a contact across the failure plane from the next evaluation
+            const Mat<Dim> link_stress = 0.5 * (solid.cauchy()[e.i] + solid.cauchy()[e.j]);
+            setup_.contact->enable(e.link, failure_plane_normal<Dim>(
+                                               link_stress, e.mode,
+                                               fracture_.criteria().sin_phi, setup_.links.r0[e.link]));
+        }
         breaks.touched.push_back(e.i);
         breaks.touched.push_back(e.j);
         midpoints_.push_back(0.5 * (solid.position()[e.i] + solid.position()[e.j]));

@@ -133,6 +133,16 @@ template <int Dim> void SolidStage<Dim>::register_fields(Registry &registry) {
     f.keep("link_factor", setup_.links.factor);
     register_frame_fields(f);
     auto &h = registry.history;
+    if (auto *contact = setup_.contact.get()) {
+        f.keep("contact_active", contact->active());
+        f.keep<Dim, 1>("contact_shear", contact->shear());
+        f.keep<Dim, 1>("contact_normal", contact->normal());
+        f.keep_value("contact_dissipated", contact->dissipated_for_restore());
+        h.add_column("contact_energy_J", [contact] { return contact->stored_energy(); });
+        h.add_column("contact_dissipated_J", [contact] { return contact->dissipated(); });
+        h.add_column("closed_contacts", [contact] { return double(contact->closed()); });
+        h.add_column("sliding_contacts", [contact] { return double(contact->sliding()); });
+    }
     h.add_column("strain", [this] { return strain_; });
     h.add_column("stress_Pa", [this] { return stress_; });
     h.add_column("kinetic_energy_J", [this] { return solid_.kinetic_energy(); });
@@ -224,6 +234,14 @@ template <int Dim> void SolidStage<Dim>::summary(nlohmann::json &j) const {
     j["peak_strain"] = curve.peak_strain;
     j["elastic_modulus_Pa"] = curve.modulus;
     j["external_work_J"] = external_work_;
+    if (const auto *contact = setup_.contact.get())
+        j["contact"] = {{"stiffness_kappa", contact->parameters().kappa},
+                        {"shear_ratio", contact->parameters().shear_ratio},
+                        {"friction", contact->parameters().friction},
+                        {"stable_dt_s", contact->stable_step(sc_.material.density)},
+                        {"closed", contact->closed()},
+                        {"sliding", contact->sliding()},
+                        {"dissipated_J", contact->dissipated()}};
 }
 
 // The full 3 x 3 effective stress: in 2D plane strain sigma_zz = lambda tr(e), plane stress 0.

@@ -1,6 +1,9 @@
 // Coupling pieces against independent expectations: the seepage force of steady flow through a
 // block is -n^2 grad p (guide, Eq 16 with Darcy's law), and Eq 20's sign.
 #include "ehm/coupling/pore_pressure_force.hpp"
+#include "ehm/geom/lattice.hpp"
+#include "ehm/mechanics/solid_model.hpp"
+#include "solid_fixtures.hpp"
 #include "ehm/coupling/seepage_force.hpp"
 #include "ehm/links/kernel.hpp"
 #include "ehm/seepage/implicit_solver.hpp"
@@ -197,4 +200,34 @@ TEST(PorePressureForce, FlawWaterPushesItsFaceWithItsFullPressure) {
     // alpha = 0.6: the face keeps (1 - alpha) p, the effective-stress face condition.
     const auto partial = b.force(0.6, [&](const Vec<2> &, bool) { return pw; });
     EXPECT_NEAR(b.face_push(partial).x(), 0.4 * pw, 1e-9 * pw);
+}
+
+// coupling.flaw_water = "pore_pressure": a free block (no platens, no walls) whose pore
+// pressure is p everywhere carries no total stress, so its skeleton relaxes to
+// sigma' = alpha p I: the surface term of the link form is the free faces' condition.
+TEST(PorePressureLinkForce, FreeBlockAtUniformPressureRelaxesToSigmaPrimeAlphaP) {
+    Box<2> box;
+    box.lo = Vec<2>(0, 0);
+    box.hi = Vec<2>(16, 12);
+    const auto particles = fill_lattice(make_lattice(box, 1.0), {});
+    const auto links = build_links(particles, 3.015, {}, box);
+    auto params = ehm::testing::unit_rock(0.25, Plane::Strain, 0.1);
+    params.damping = 0.2;
+    SolidModel<2> solid(particles, links, params);
+    const double alpha = 0.8, p = 1e-4; // E = 1
+    const std::vector<double> pressure(particles.owned, p);
+    std::vector<Vec<2>> load(particles.owned);
+    pore_pressure_link_force<2>(particles, links, solid.gradients(), solid.reverse_gradients(),
+                                alpha, pressure, load);
+    solid.set_particle_load(load);
+    solid.evaluate_forces();
+    const double dt = 0.5 * solid.stable_step();
+    for (int s = 0; s < static_cast<int>(200.0 / dt); ++s)
+        solid.step(dt);
+    double worst = 0.0;
+    for (Index i = 0; i < particles.owned; ++i) {
+        const Mat<2> total = solid.cauchy()[i] - alpha * p * Mat<2>::Identity();
+        worst = std::max(worst, total.cwiseAbs().maxCoeff());
+    }
+    EXPECT_LT(worst, 1e-3 * alpha * p) << "largest total stress component, every particle";
 }

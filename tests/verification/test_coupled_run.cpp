@@ -69,6 +69,26 @@ Relaxed relax(const Scenario &sc) {
 
 } // namespace
 
+// coupling.flaw_water = "pore_pressure" (the paper's reading): water in a hole of dry,
+// impermeable rock has no pore pressure to act through, so the plate does not move at all.
+TEST(CoupledRun, WaterFilledHoleInImpermeableRockDoesNotMoveInThePorePressureReading) {
+    const auto sc = scenario_from(
+        pressurised_hole(8.0, 40.0, 2e-4, "[coupling]\nflaw_water = \"pore_pressure\"\n"));
+    const auto r = relax(sc);
+    const auto &parts = r.setup->particles;
+    double largest = 0.0;
+    for (Index i = 0; i < parts.owned; ++i)
+        largest = std::max(largest, (r.setup->solid->position()[i] - parts.position[i]).norm());
+    // The same plate with the face load opens (the Lame test below checks by how much).
+    const auto t = relax(scenario_from(pressurised_hole(8.0, 40.0, 2e-4)));
+    double opened = 0.0;
+    for (Index i = 0; i < parts.owned; ++i)
+        opened = std::max(opened, (t.setup->solid->position()[i] - parts.position[i]).norm());
+    std::printf("largest displacement: %.3g m (the face load: %.3g m)\n", largest, opened);
+    EXPECT_GT(opened, 1e-7);
+    EXPECT_LT(largest, 1e-9 * opened); // round-off of F = I in the reference state
+}
+
 // Lame: a hole of radius a under internal pressure p in a plate (outer radius b, free): in
 // plane strain sigma_theta = A + B / r^2, sigma_r = A - B / r^2, u_r = (1 + nu)/E ((1 - 2 nu) A r
 // + B / r), A = p a^2 / (b^2 - a^2), B = A b^2; at the edge sigma_theta = p (b^2 + a^2)/(b^2 -

@@ -84,9 +84,14 @@ TEST(FractureRun, BarInTensionBreaksAtTheTensileStrengthAcrossTheBar) {
     EXPECT_EQ(summary["fracture"]["shear_breaks"], 0);
 }
 
+// Eq 27 as written (damage.broken_links = "free"): the homogeneous block breaks everywhere at
+// once and, with nothing left between the broken pairs, carries nothing after the peak. With
+// contact the broken lattice stays a closed, aligned stack that carries compression (see
+// test_contact_run.cpp for what contact must do).
 TEST(FractureRun, BlockInCompressionFailsInShearAtTheMohrCoulombStrength) {
-    const auto sc = ehm::testing::scenario_from(block("shear-block", "[\"shear\"]", -0.05) +
-                                                "[time]\nend_time = \"2e-3 s\"\n");
+    const auto sc = ehm::testing::scenario_from(
+        block("shear-block", "[\"shear\"]\nbroken_links = \"free\"", -0.05) +
+        "[time]\nend_time = \"2e-3 s\"\n");
     nlohmann::json summary;
     const auto out = run_quietly(sc, &summary);
     const double ucs = 2 * 10e6 * std::cos(M_PI / 6) / (1 - std::sin(M_PI / 6)); // 34.64 MPa

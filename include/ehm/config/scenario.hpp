@@ -94,6 +94,9 @@ struct Scenario {
     struct Coupling {
         bool osmotic_force{}; // Eq 16 on the skeleton
         bool biot_source{};   // -alpha d(tr e)/dt / S in the seepage (full Biot)
+        // Flaw water: true = a traction on the flaw faces (the complete Biot condition);
+        // false = "pore_pressure", only through the rock's pore pressure (paper Eqs 13-16, 27).
+        bool flaw_traction{};
     } coupling;
 
     struct Material {
@@ -110,6 +113,10 @@ struct Scenario {
         bool tension{}, shear{};
         double tip_radius{}; // spacings
         long initiation_links{};
+        bool contact{};                         // broken_links = "contact"
+        std::optional<double> contact_friction; // rad; unset = material.friction_angle
+        std::optional<double> contact_modulus;  // Pa; unset = "auto" (the P-wave modulus)
+        double contact_shear_ratio{};           // k_t / k_n
     } damage;
 
     struct Mechanics {

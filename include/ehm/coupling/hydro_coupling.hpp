@@ -11,11 +11,15 @@
 //      flaw-cut damage of the seepage links and the skeleton's broken-link damage), the
 //      seepage takes its own steps while they fit before the mechanical time: several per
 //      mechanical step, or one every few of them (subcycling either way);
-//   2. the pore water's push on the skeleton for the new heads: -alpha div(p I) and the flaw
-//      water's pressure on the flaw faces (pore_pressure_force.hpp, Eq 13 in effective-stress
-//      form) plus, when asked, the seepage force of Eq 16 (seepage_force.hpp), set as the
-//      skeleton's particle load; the skeleton then steps, and its stress is the effective
-//      stress of Eq 26.
+//   2. the pore water's push on the skeleton for the new heads. coupling.flaw_water =
+//      "traction": -alpha div(p I) and the flaw water's pressure on the flaw faces
+//      (pore_pressure_force.hpp, Eq 13 in effective-stress form) in the particle load;
+//      "pore_pressure" (the paper's reading): the rock particles' p in the stress that the
+//      skeleton's links carry (Eqs 13, 14, 27; pore_pressure_link_force), nothing from the
+//      flaw water.
+//      Either way, when asked, the seepage force of Eq 16 (seepage_force.hpp) is added to the
+//      particle load; the skeleton then steps, and its stress is the effective stress of
+//      Eq 26.
 // Beyond the paper, `coupling.biot_source` adds the skeleton's volume change to the storage
 // equation, S dH/dt = div(kappa grad H) - alpha d(tr e)/dt, with tr e = J - 1 of each rock
 // particle: the seepage steps of a call share the change of J since the last call in
@@ -104,6 +108,8 @@ private:
     std::vector<double> damage_;          // seepage owned: the damage the permeability uses
     std::vector<Vec<Dim>> seepage_force_; // per seepage owned particle (Eq 16), N/m^3
     std::vector<Vec<Dim>> load_;          // per skeleton particle, N/m^3
+    std::vector<double> pore_of_solid_;   // per skeleton particle, Pa (flaw_water pore_pressure)
+    std::vector<Vec<Dim>> solid_pore_force_; // per skeleton particle, N/m^3 (the same)
     std::vector<Index> near_water_;       // rock particles within 2 spacings of flaw water
     std::vector<double> volume_seen_;     // per seepage owned particle: J at the last source
     std::vector<double> source_;          // per seepage owned particle: dH/dt of the source

@@ -45,4 +45,22 @@ void pore_pressure_force(const Particles<Dim> &particles, const LinkList<Dim> &l
                          std::span<const double> pressure, std::span<const std::uint8_t> water,
                          std::span<Vec<Dim>> force);
 
+// coupling.flaw_water = "pore_pressure", the paper's reading (Eqs 13, 14, 16 and 27 hold no
+// face load): the pore pressure of the rock enters the total stress sigma' - alpha p I that the
+// skeleton's intact links carry (Eq 27), and the flaw water acts through nothing else. In the
+// pair form of the internal force, at small strain (J F^-T = I), over the mechanical links:
+//     f_i = - sum_j f_ij V_j alpha (p_i g_ij - p_j g_ji),
+// g_ij the skeleton's corrected gradients (kinematics.hpp), so a broken link carries no
+// pressure either. Inside the rock it is -alpha grad p; at a free face, a flaw face or a
+// crack face its surface term pulls the face outwards until sigma' = alpha p I: the faces are
+// free of total traction (a free block at uniform p carries no total stress), and a
+// water-filled flaw in dry, impermeable rock exerts nothing. Kept as a particle load (not in
+// the stress) so that its work enters the energy balance like the other loads.
+// pressure: per skeleton particle (Pa; platens 0). force: per skeleton particle (N/m^3).
+template <int Dim>
+void pore_pressure_link_force(const Particles<Dim> &particles, const LinkList<Dim> &links,
+                              std::span<const Vec<Dim>> gradient,
+                              std::span<const Vec<Dim>> reverse_gradient, double biot,
+                              std::span<const double> pressure, std::span<Vec<Dim>> force);
+
 } // namespace ehm

@@ -77,4 +77,22 @@ template <int Dim> std::pair<double, double> principal_extremes(const Mat<Dim> &
     }
 }
 
+// The normal of the crack plane that a failing link opens, for the contact across it
+// (mechanics/link_contact.hpp): in tension the direction of s_max; in shear the normal of the
+// Mohr-Coulomb plane, at 45 + phi/2 deg from the most compressive direction e_min towards
+// e_max (the plane lies at 45 - phi/2 deg from the load), of the two conjugate planes the one
+// the link crosses more squarely (larger |m . link|).
+template <int Dim>
+Vec<Dim> failure_plane_normal(const Mat<Dim> &s, FailureMode mode, double sin_phi,
+                              const Vec<Dim> &link) {
+    const Mat<Dim> sym = 0.5 * (s + s.transpose());
+    const Eigen::SelfAdjointEigenSolver<Mat<Dim>> eig(sym); // ascending
+    const Vec<Dim> e_max = eig.eigenvectors().col(Dim - 1), e_min = eig.eigenvectors().col(0);
+    if (mode != FailureMode::Shear)
+        return e_max;
+    const double c = std::sqrt(0.5 * (1.0 - sin_phi)), sn = std::sqrt(0.5 * (1.0 + sin_phi));
+    const Vec<Dim> a = c * e_min + sn * e_max, b = c * e_min - sn * e_max;
+    return std::abs(a.dot(link)) >= std::abs(b.dot(link)) ? a : b;
+}
+
 } // namespace ehm

@@ -4,6 +4,7 @@
 // velocity-Verlet steps with prescribed velocity components (platens, fixed particles) and
 // optional mass-proportional damping.
 #include "ehm/mechanics/elastic_law.hpp"
+#include "ehm/mechanics/link_contact.hpp"
 #include "ehm/mechanics/stabilisation.hpp"
 
 #include <span>
@@ -58,6 +59,10 @@ public:
         edge_load_.assign(load.begin(), load.end());
     }
 
+    // The contact of broken links (link_contact.hpp), evaluated with the forces; null: none.
+    void set_contact(LinkContact<Dim> *contact) { contact_ = contact; }
+    [[nodiscard]] const LinkContact<Dim> *contact() const { return contact_; }
+
     // After links of these particles broke (their f_ij changed): recomputes their corrected
     // gradients, the reverse gradients their partners read, and their hourglass weights.
     // Returns how many of them are now detached (see kinematics.hpp).
@@ -67,8 +72,9 @@ public:
     // factors (a resumed run agrees), not from F, known only after the next evaluation.
     [[nodiscard]] bool detached(Index i) const;
 
-    // F, P and force per unit volume for the current state.
-    void evaluate_forces();
+    // F, P and force per unit volume for the current state; the contacts' shear springs
+    // advance by the motion dt v of the drift before it (0: none, as at the start).
+    void evaluate_forces(double dt = 0.0);
     // One velocity-Verlet step (kick, drift, forces, kick).
     void step(double dt);
     // The same in two parts, for a load that must be read at the new positions before the
@@ -77,7 +83,8 @@ public:
     void kick(double dt);
     // Largest stable step: omega_max from power iteration on the linearised stiffness (small
     // displacements about the reference state, hourglass term included), reduced for the
-    // damping and the artificial viscosity (see the .cpp).
+    // damping and the artificial viscosity (see the .cpp); with contact, no longer than the
+    // step of a closed contact lattice.
     [[nodiscard]] double stable_step(int iterations = 100) const;
 
     [[nodiscard]] std::span<Vec<Dim>> position() { return x_; }
@@ -116,6 +123,7 @@ private:
     std::vector<std::uint8_t> held_;
     std::vector<Vec<Dim>> held_value_;
     double held_scale_ = 1.0;
+    LinkContact<Dim> *contact_ = nullptr;
 };
 
 } // namespace ehm

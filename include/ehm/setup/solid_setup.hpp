@@ -2,7 +2,8 @@
 // From a scenario to the solid model: the lattice of the sample, platen layers one horizon
 // thick beyond its top and bottom (along y in 2D, z in 3D), dry flaws, links, the TLSPH
 // solid with the platens' prescribed velocities and, with a [damage] table, the link fracture
-// with each rock particle's strengths (Weibull-distributed when asked, Eq 28).
+// with each rock particle's strengths (Weibull-distributed when asked, Eq 28), and the contact
+// of broken links.
 #include "ehm/config/scenario.hpp"
 #include "ehm/fracture/link_fracture.hpp"
 #include "ehm/geom/lattice.hpp"
@@ -27,6 +28,9 @@ template <int Dim> struct SolidSetup {
     std::vector<double> damage;
     std::unique_ptr<SolidModel<Dim>> solid;
     std::unique_ptr<LinkFracture<Dim>> fracture; // null: elastic, unbreakable
+    // Contact of broken links and of links cut by closed flaws (damage.broken_links =
+    // "contact", with [damage] or a closed flaw); null: none.
+    std::unique_ptr<LinkContact<Dim>> contact;
     double damage_length = 0.0;                  // links longer than this are not counted in D
     LinkIndex cut_links = 0;                     // cut by flaws
     int platen_layers = 0;                       // rows of each platen

@@ -1,0 +1,99 @@
+#pragma once
+// Frictional contact of broken links (beyond Eq 27: damage.broken_links = "contact",
+// docs/model.md "Contact of broken links"). Eq 27 takes a broken link out of every sum, so a
+// closed crack carries nothing, not even compression. As in PFC's parallel bond (a frictional
+// interface remains when the bond breaks) and in GPD (the paper's reference 4: broken virtual
+// bonds bear compression and friction), a broken rock-rock link, or one cut by a closed
+// (zero-width) flaw, becomes a contact between its two particles across the crack's plane.
+// As PFC's smooth joint, the contact acts along the plane's normal m (the flaw's, or the
+// failure plane of the break: fracture/failure_criteria.hpp), not along the line of the
+// particle centres: on a lattice, pairs inclined to a crack would otherwise press harder as
+// the faces slide (the faces' steps interlock), and no crack could slide. With the relative
+// displacement u = (x_j - x_i) - (X_j - X_i) and a pair stiffness k_ij = kappa V_i V_j / L:
+//   normal:     compression only, while the faces overlap: d = -u.m > 0, F_n = k_ij d along m;
+//   tangential: a stored spring s in the plane (Cundall-Strack): each step's tangential
+//               relative motion is added to s, and F_t = beta k_ij s is capped at tan(phi_r)
+//               F_n (sliding: s shrinks to the cap, and the friction's work on the slip,
+//               tan(phi_r) F_n (|s| - |s_cap|), is the dissipated energy). s is reset when
+//               the faces open. A velocity-sign
+//               friction law would chatter.
+// The link list holds every pair ever linked, so no contact search is needed: a pair whose
+// faces slid past each other by more than the pair's distance no longer touches, and new
+// pairs are not found (a documented limit). m is fixed in the reference frame
+// (total-Lagrangian, small rotations).
+//
+// Gather form: each particle sums over its own links, and both directions of a pair hold
+// negated normals and springs (IEEE negation is exact), so the forces are equal and opposite,
+// the result does not depend on the thread count, and momentum is conserved. Point particles
+// carry no rotation: a closed pair that turns rigidly stores tangential spring force (a known
+// limit of point-particle contact, small in compression tests).
+#include "ehm/geom/particles.hpp"
+#include "ehm/links/link_list.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace ehm {
+
+struct ContactParameters {
+    double kappa = 0.0;       // pair stiffness constant, k_ij = kappa V_i V_j / L (Pa / m^Dim)
+    double shear_ratio = 0.5; // beta = k_t / k_n
+    double friction = 0.0;    // tan(phi_r)
+};
+
+// The kappa for which a closed lattice of contacts normal to `axis` (every link of an interior
+// particle a contact) carries uniaxial strain eps along `axis` with the P-wave modulus M:
+// the pair virial of the homogeneous strain, sigma = eps kappa / 2 sum_j V_j L_ij n_a^2 = M eps,
+// with the sum of the fullest neighbourhood among the particles with `eligible` set (on a
+// square or cubic lattice the sum is the same for every axis).
+template <int Dim>
+double contact_kappa(const Particles<Dim> &particles, const LinkList<Dim> &links,
+                     std::span<const std::uint8_t> eligible, double modulus, int axis);
+
+template <int Dim> class LinkContact {
+public:
+    // eligible: per owned particle, 1 where its broken links become contacts (rock).
+    LinkContact(const Particles<Dim> &particles, const LinkList<Dim> &links,
+                std::vector<std::uint8_t> eligible, ContactParameters params);
+
+    // Link k (and its reverse) is a contact across the plane of normal `normal` from now on,
+    // if both particles are eligible (either sign: it is oriented along the link).
+    void enable(LinkIndex k, const Vec<Dim> &normal);
+    [[nodiscard]] bool enabled(LinkIndex k) const { return active_[k] != 0; }
+
+    // Adds the contact force per unit volume at positions x to `force`, after advancing the
+    // shear springs by the relative motion dt v since the last call (dt = 0: no advance).
+    void add_forces(std::span<const Vec<Dim>> x, std::span<const Vec<Dim>> v, double dt,
+                    std::span<Vec<Dim>> force);
+
+    // Energy stored in the closed contacts at the last add_forces, and dissipated by sliding.
+    [[nodiscard]] double stored_energy() const { return stored_; }
+    [[nodiscard]] double dissipated() const { return dissipated_; }
+    // Contacts closed at the last add_forces (pairs) and of those, sliding.
+    [[nodiscard]] LinkIndex closed() const { return closed_; }
+    [[nodiscard]] LinkIndex sliding() const { return sliding_; }
+    // Largest stable explicit step if every eligible link were a closed contact (Gershgorin:
+    // omega^2 <= max_i 2 sum_j k_ij / (rho V_i); the tangential spring is no stiffer, beta <= 1).
+    [[nodiscard]] double stable_step(double density) const;
+    [[nodiscard]] const ContactParameters &parameters() const { return params_; }
+
+    // Kept in checkpoints.
+    [[nodiscard]] std::vector<std::uint8_t> &active() { return active_; }
+    [[nodiscard]] std::vector<Vec<Dim>> &shear() { return shear_; }
+    [[nodiscard]] std::vector<Vec<Dim>> &normal() { return normal_; }
+    [[nodiscard]] double &dissipated_for_restore() { return dissipated_; }
+
+private:
+    const Particles<Dim> &particles_;
+    const LinkList<Dim> &links_;
+    std::vector<std::uint8_t> eligible_; // per owned particle
+    ContactParameters params_;
+    std::vector<std::uint8_t> active_; // per link
+    std::vector<Vec<Dim>> shear_;      // per link: s of j relative to i, in the plane
+    std::vector<Vec<Dim>> normal_;     // per link: m, oriented from i to j
+    double stored_ = 0.0, dissipated_ = 0.0;
+    LinkIndex closed_ = 0, sliding_ = 0;
+};
+
+} // namespace ehm
