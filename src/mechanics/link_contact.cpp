@@ -31,9 +31,10 @@ LinkContact<Dim>::LinkContact(const Particles<Dim> &p, const LinkList<Dim> &link
                               std::vector<std::uint8_t> eligible, ContactParameters params)
     : particles_(p), links_(links), eligible_(std::move(eligible)), params_(params),
       active_(links.size(), 0), shear_(links.size(), Vec<Dim>::Zero()),
-      normal_(links.size(), Vec<Dim>::Zero()) {}
+      normal_(links.size(), Vec<Dim>::Zero()), touch_(links.size(), 0.0) {}
 
-template <int Dim> void LinkContact<Dim>::enable(LinkIndex k, const Vec<Dim> &normal) {
+template <int Dim>
+void LinkContact<Dim>::enable(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x) {
     const Index j = links_.partner[k];
     const LinkIndex back = links_.reverse[k];
     if (back < 0 || j >= particles_.owned || !eligible_[j] || !eligible_[links_.partner[back]])
@@ -42,6 +43,9 @@ template <int Dim> void LinkContact<Dim>::enable(LinkIndex k, const Vec<Dim> &no
     const Vec<Dim> m = normal.normalized();
     normal_[k] = links_.r0[k].dot(m) >= 0.0 ? m : Vec<Dim>(-m);
     normal_[back] = -normal_[k];
+    const Index i = links_.partner[back];
+    touch_[k] = touch_[back] =
+        x.empty() ? 0.0 : ((x[j] - x[i]) - links_.r0[k]).dot(normal_[k]); // the same both ways
 }
 
 template <int Dim>
@@ -61,10 +65,10 @@ void LinkContact<Dim>::add_forces(std::span<const Vec<Dim>> x, std::span<const V
             const Index j = L.partner[k];
             const Vec<Dim> &m = normal_[k];
             const Vec<Dim> u = (x[j] - x[i]) - L.r0[k]; // relative displacement of j
-            const double overlap = -u.dot(m);
+            const double overlap = touch_[k] - u.dot(m);
             Vec<Dim> &s = shear_[k];
             // Open, or slid past each other by more than their distance: no force, no spring.
-            if (overlap <= 0.0 || (u + overlap * m).squaredNorm() > L.r0[k].squaredNorm()) {
+            if (overlap <= 0.0 || (u - u.dot(m) * m).squaredNorm() > L.r0[k].squaredNorm()) {
                 s.setZero();
                 continue;
             }

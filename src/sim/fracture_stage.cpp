@@ -60,7 +60,8 @@ template <int Dim> void FractureStage<Dim>::fracture(StepWindow &w, LinkBreaks &
             const Mat<Dim> link_stress = 0.5 * (solid.cauchy()[e.i] + solid.cauchy()[e.j]);
             setup_.contact->enable(e.link, failure_plane_normal<Dim>(
                                                link_stress, e.mode,
-                                               fracture_.criteria().sin_phi, setup_.links.r0[e.link]));
+                                               fracture_.criteria().sin_phi, setup_.links.r0[e.link]),
+                                    solid.position());
         }
         breaks.touched.push_back(e.i);
         breaks.touched.push_back(e.j);

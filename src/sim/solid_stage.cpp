@@ -55,11 +55,14 @@ std::pair<double, double> mechanical_step(const Scenario &sc, const SolidModel<D
 
 CurveSummary summarise_curve(const std::vector<double> &strain, const std::vector<double> &stress) {
     CurveSummary c;
+    std::size_t peak = 0;
     for (std::size_t k = 0; k < stress.size(); ++k)
         if (stress[k] > c.peak_stress)
-            c.peak_stress = stress[k], c.peak_strain = strain[k];
+            c.peak_stress = stress[k], c.peak_strain = strain[k], peak = k;
+    // The loading branch only (up to the peak), above the start's transients and any offset
+    // (a wet sample's push before the platens move, the impact wave of a sudden start).
     auto in_band = [&](std::size_t k) {
-        return stress[k] >= 0.1 * c.peak_stress && stress[k] <= 0.5 * c.peak_stress;
+        return k <= peak && stress[k] >= 0.2 * c.peak_stress && stress[k] <= 0.5 * c.peak_stress;
     };
     double n = 0, mx = 0, my = 0;
     for (std::size_t k = 0; k < stress.size(); ++k)
@@ -137,6 +140,7 @@ template <int Dim> void SolidStage<Dim>::register_fields(Registry &registry) {
         f.keep("contact_active", contact->active());
         f.keep<Dim, 1>("contact_shear", contact->shear());
         f.keep<Dim, 1>("contact_normal", contact->normal());
+        f.keep("contact_touch", contact->touch());
         f.keep_value("contact_dissipated", contact->dissipated_for_restore());
         h.add_column("contact_energy_J", [contact] { return contact->stored_energy(); });
         h.add_column("contact_dissipated_J", [contact] { return contact->dissipated(); });

@@ -10,7 +10,9 @@
 // particle centres: on a lattice, pairs inclined to a crack would otherwise press harder as
 // the faces slide (the faces' steps interlock), and no crack could slide. With the relative
 // displacement u = (x_j - x_i) - (X_j - X_i) and a pair stiffness k_ij = kappa V_i V_j / L:
-//   normal:     compression only, while the faces overlap: d = -u.m > 0, F_n = k_ij d along m;
+//   normal:     compression only, while the faces overlap: d = u0.m - u.m > 0, F_n = k_ij d
+//               along m, u0 the relative displacement at the break (0 for a closed flaw), so
+//               that a contact starts without a jump of force;
 //   tangential: a stored spring s in the plane (Cundall-Strack): each step's tangential
 //               relative motion is added to s, and F_t = beta k_ij s is capped at tan(phi_r)
 //               F_n (sliding: s shrinks to the cap, and the friction's work on the slip,
@@ -58,8 +60,10 @@ public:
                 std::vector<std::uint8_t> eligible, ContactParameters params);
 
     // Link k (and its reverse) is a contact across the plane of normal `normal` from now on,
-    // if both particles are eligible (either sign: it is oriented along the link).
-    void enable(LinkIndex k, const Vec<Dim> &normal);
+    // if both particles are eligible (either sign: it is oriented along the link). The faces
+    // touch where the pair stands at positions x (a break: the contact starts without a jump
+    // of force); empty x: at the reference distance (a closed flaw).
+    void enable(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x = {});
     [[nodiscard]] bool enabled(LinkIndex k) const { return active_[k] != 0; }
 
     // Adds the contact force per unit volume at positions x to `force`, after advancing the
@@ -82,6 +86,7 @@ public:
     [[nodiscard]] std::vector<std::uint8_t> &active() { return active_; }
     [[nodiscard]] std::vector<Vec<Dim>> &shear() { return shear_; }
     [[nodiscard]] std::vector<Vec<Dim>> &normal() { return normal_; }
+    [[nodiscard]] std::vector<double> &touch() { return touch_; }
     [[nodiscard]] double &dissipated_for_restore() { return dissipated_; }
 
 private:
@@ -92,6 +97,7 @@ private:
     std::vector<std::uint8_t> active_; // per link
     std::vector<Vec<Dim>> shear_;      // per link: s of j relative to i, in the plane
     std::vector<Vec<Dim>> normal_;     // per link: m, oriented from i to j
+    std::vector<double> touch_;        // per link: u.m where the faces touch
     double stored_ = 0.0, dissipated_ = 0.0;
     LinkIndex closed_ = 0, sliding_ = 0;
 };

@@ -13,7 +13,8 @@
 namespace ehm {
 
 // Nominal stress-strain curve analysis (docs/model.md): the peak, and the elastic modulus as
-// the least-squares slope of the points whose stress lies between 10 % and 50 % of the peak.
+// the least-squares slope of the loading branch's points (up to the peak) whose stress lies
+// between 20 % and 50 % of the peak.
 struct CurveSummary {
     double peak_stress = 0.0, peak_strain = 0.0, modulus = 0.0;
 };
