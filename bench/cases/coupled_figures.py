@@ -41,39 +41,56 @@ def seepage_table(work):
     return "\n".join(lines)
 
 
-def single_flaw_table(work, figure):
-    lines = ["| flaw pressure | peak (MPa) | vs 0.5 MPa | peak strain (%) | vs 0.5 MPa | first "
-             "initiation: step, stress (MPa), angle (deg) | other tip | wall (s) |",
-             "|---|---|---|---|---|---|---|---|"]
-    base = summary(work, "single-flaw-p-0.5")
-    plt.figure(figsize=(6, 4))
+PAPER_4_2 = {"0.5": ("", "", 2800), "1.0": ("-5.52 %", "-6.18 %", 2600),
+             "2.0": ("-9.36 %", "-7.90 %", 2200)}
+
+
+def single_flaw_table(work, figure, prefix="single-flaw"):
+    """The 4.2 table of the runs PREFIX-p-0.5/1.0/2.0 beside the paper's numbers; with FIGURE,
+    their stress-strain curves."""
+    lines = ["| flaw pressure | peak (MPa) | vs 0.5 MPa (paper) | peak strain (%) | vs 0.5 MPa "
+             "(paper) | first initiation: step (paper), stress (MPa), angle (deg), mode | "
+             "other tip | shear initiation (first tip) | wall (s) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    base = summary(work, f"{prefix}-p-0.5")
+    if figure:
+        plt.figure(figsize=(6, 4))
     for p in ("0.5", "1.0", "2.0"):
-        name = f"single-flaw-p-{p}"
+        name = f"{prefix}-p-{p}"
         s = summary(work, name)
         tips = sorted((t for t in s["fracture"]["tips"] if t["initiation"]),
                       key=lambda t: t["initiation"]["step"])
-        def tip(t):
+        paper_dp, paper_de, paper_step = PAPER_4_2[p]
+
+        def tip(t, paper=None):
             i = t["initiation"]
-            return (f"{i['step']}, {1e-6 * i['nominal_stress_Pa']:.2f}, "
-                    f"{t['initiation_angle_deg']:.0f}" if t.get("initiation_angle_deg") is not None
-                    else f"{i['step']}, {1e-6 * i['nominal_stress_Pa']:.2f}, -")
-        first = tip(tips[0]) if tips else "-"
+            step = f"{i['step']} ({paper})" if paper else f"{i['step']}"
+            angle = (f"{t['initiation_angle_deg']:.0f}"
+                     if t.get("initiation_angle_deg") is not None else "-")
+            return (f"{step}, {1e-6 * i['nominal_stress_Pa']:.2f}, {angle}, "
+                    f"{i.get('mode', '-')}")
+        first = tip(tips[0], paper_step) if tips else "-"
         other = tip(tips[1]) if len(tips) > 1 else "-"
+        shear = (tips[0].get("shear_initiation") or {}).get("step", "-") if tips else "-"
         dp = 100 * (s["peak_stress_Pa"] / base["peak_stress_Pa"] - 1)
         de = 100 * (s["peak_strain"] / base["peak_strain"] - 1)
-        lines.append(f"| {p} MPa | {1e-6 * s['peak_stress_Pa']:.2f} | {dp:+.2f} % | "
-                     f"{100 * s['peak_strain']:.4f} | {de:+.2f} % | {first} | {other} | "
-                     f"{wall(work, name):.1f} |")
-        with open(f"{work}/{name}/history.csv") as f:
-            rows = list(csv.DictReader(f))
-        plt.plot([100 * float(r["strain"]) for r in rows],
-                 [1e-6 * float(r["stress_Pa"]) for r in rows], label=f"p = {p} MPa")
-    plt.xlabel("nominal strain (%)")
-    plt.ylabel("nominal stress (MPa)")
-    plt.title("single flaw, uniaxial compression and flaw water (paper Fig 18)")
-    plt.legend()
-    plt.tight_layout()
-    plt.savefig(figure, dpi=110)
+        lines.append(f"| {p} MPa | {1e-6 * s['peak_stress_Pa']:.2f} | {dp:+.2f} % "
+                     f"{'(' + paper_dp + ')' if paper_dp else ''} | "
+                     f"{100 * s['peak_strain']:.4f} | {de:+.2f} % "
+                     f"{'(' + paper_de + ')' if paper_de else ''} | {first} | {other} | "
+                     f"{shear} | {wall(work, name):.1f} |")
+        if figure:
+            with open(f"{work}/{name}/history.csv") as f:
+                rows = list(csv.DictReader(f))
+            plt.plot([100 * float(r["strain"]) for r in rows],
+                     [1e-6 * float(r["stress_Pa"]) for r in rows], label=f"p = {p} MPa")
+    if figure:
+        plt.xlabel("nominal strain (%)")
+        plt.ylabel("nominal stress (MPa)")
+        plt.title("single flaw, uniaxial compression and flaw water (paper Fig 18)")
+        plt.legend()
+        plt.tight_layout()
+        plt.savefig(figure, dpi=110)
     return "\n".join(lines)
 
 
@@ -152,6 +169,10 @@ def main():
     print(tables["coupled-4.1"])
     print("\n4.2 single flaw under compression\n")
     print(tables["coupled-4.2"])
+    if os.path.exists(f"{work}/single-flaw-traction-p-0.5/summary.json"):
+        tables["coupled-4.2-traction"] = single_flaw_table(work, None, "single-flaw-traction")
+        print("\n4.2 with coupling.flaw_water = traction\n")
+        print(tables["coupled-4.2-traction"])
     if os.path.exists(f"{work}/two-flaws-p-0/summary.json"):
         figure2 = figure.replace("single_flaw_wet_curves", "two_flaws_wet_curves")
         tables["coupled-4.3"] = two_flaws_table(work, figure2)

@@ -28,6 +28,13 @@ done
 for p in 0.5 1.0 2.0; do
     run "single-flaw-p-$p" examples/single_flaw.toml "flaws.0.water_pressure=$p MPa"
 done
+for p in 0.5 1.0 2.0; do # the face-load reading beside the paper's
+    rm -rf "${work:?}/single-flaw-traction-p-$p"
+    /usr/bin/time -f "%e" -o "$work/single-flaw-traction-p-$p.time" \
+        "$build/ehmsph" run examples/single_flaw.toml --quiet --out "$work/single-flaw-traction-p-$p" \
+        --set "flaws.0.water_pressure=$p MPa" --set "coupling.flaw_water=traction"
+    echo "single-flaw-traction-p-$p: wall $(cat "$work/single-flaw-traction-p-$p.time") s"
+done
 for p in 0 4 8; do
     rm -rf "${work:?}/two-flaws-p-$p"
     /usr/bin/time -f "%e" -o "$work/two-flaws-p-$p.time" \

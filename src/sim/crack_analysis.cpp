@@ -45,6 +45,10 @@ void CrackAnalysis<Dim>::record(const LoadState &load, const std::vector<BreakEv
             // In-plane distance: the components along the flaw and its normal.
             const double a = d.dot(tip.outward), b = d.dot(tip.normal);
             const double r = std::hypot(a, b);
+            // Shear-crack initiation: the same count of shear breaks in the tip zone, whatever
+            // broke first there (the paper's quasi-coplanar shear cracks after the wing cracks).
+            if (!tension && r <= radius_ && st.shear_count < needed_ && ++st.shear_count == needed_)
+                st.shear_initiation = load;
             Cluster *c = r <= radius_ ? &st.zone : r <= 3.0 * radius_ ? &st.ring : nullptr;
             if (!c || c->count >= needed_)
                 continue;
@@ -97,6 +101,7 @@ template <int Dim> nlohmann::json CrackAnalysis<Dim>::tips_json() const {
         } else {
             j["initiation"] = nullptr;
         }
+        j["shear_initiation"] = st.shear_initiation ? load_json(*st.shear_initiation) : nullptr;
         if (st.angle_deg) {
             j["initiation_angle_deg"] = *st.angle_deg;
             j["angle_measured_at_step"] = st.angle_at->step;
@@ -136,6 +141,8 @@ template <int Dim> std::vector<double> CrackAnalysis<Dim>::state() const {
         out.push_back(st.angle_deg ? 1.0 : 0.0);
         out.push_back(st.angle_deg.value_or(0.0));
         load(st.angle_at);
+        out.push_back(static_cast<double>(st.shear_count));
+        load(st.shear_initiation);
     }
     return out;
 }
@@ -170,6 +177,8 @@ template <int Dim> void CrackAnalysis<Dim>::restore(const std::vector<double> &i
         const double angle = next();
         st.angle_deg = has_angle ? std::optional<double>(angle) : std::nullopt;
         load(st.angle_at);
+        st.shear_count = static_cast<long>(next());
+        load(st.shear_initiation);
     }
     if (at != in.size())
         throw std::runtime_error("crack analysis state: size mismatch");

@@ -5,6 +5,7 @@
 #include "ehm/fracture/weibull.hpp"
 #include "ehm/mechanics/solid_model.hpp"
 #include "ehm/setup/solid_setup.hpp"
+#include "ehm/sim/crack_analysis.hpp"
 #include "scenario_text.hpp"
 #include "solid_fixtures.hpp"
 
@@ -313,4 +314,34 @@ TEST(LinkFracture, DetachedParticleFeelsNoHourglassForceUnderAffineMotion) {
     }
     EXPECT_GT(scale, 0.0);
     EXPECT_LE(diff, 1e-9 * scale); // the hourglass term vanishes for affine motion, here too
+}
+
+// The crack analysis of one tip: five tensile breaks in the tip zone are the (tensile)
+// initiation, at the step of the fifth; shear-crack initiation waits for five shear breaks
+// there, whatever came first; a restored state reports the same.
+TEST(CrackAnalysis, ReportsTheInitiationAndTheLaterShearInitiationOfATip) {
+    FlawTip<2> tip;
+    tip.at = Vec<2>(0, 0), tip.outward = Vec<2>(1, 0), tip.normal = Vec<2>(0, 1);
+    CrackAnalysis<2> cracks({tip}, 1.0, 4.0, 5);
+    auto breaks = [&](long step, FailureMode mode, int count) {
+        std::vector<BreakEvent> events(count);
+        std::vector<Vec<2>> midpoints(count, Vec<2>(1.0, 0.5));
+        for (auto &e : events)
+            e.mode = mode;
+        cracks.record({step, 1e-7 * double(step), 1e6, 1e-4}, events, midpoints);
+    };
+    breaks(10, FailureMode::Tension, 3);
+    breaks(11, FailureMode::Shear, 2); // the fifth break in the zone: initiation, by tension 3:2
+    breaks(20, FailureMode::Tension, 4);
+    breaks(30, FailureMode::Shear, 2); // the fourth shear break
+    auto j = cracks.tips_json()[0];
+    EXPECT_EQ(j["initiation"]["step"], 11);
+    EXPECT_EQ(j["initiation"]["mode"], "tension");
+    EXPECT_TRUE(j["shear_initiation"].is_null());
+    breaks(31, FailureMode::Shear, 1);
+    j = cracks.tips_json()[0];
+    EXPECT_EQ(j["shear_initiation"]["step"], 31);
+    CrackAnalysis<2> restored({tip}, 1.0, 4.0, 5);
+    restored.restore(cracks.state());
+    EXPECT_EQ(restored.tips_json(), cracks.tips_json());
 }

@@ -67,6 +67,8 @@ private:
         FailureMode mode = FailureMode::None;
         std::optional<double> angle_deg;
         std::optional<LoadState> angle_at;
+        long shear_count = 0; // shear breaks in the tip zone, up to the initiation count
+        std::optional<LoadState> shear_initiation;
     };
     std::vector<FlawTip<Dim>> tips_;
     std::vector<TipState> state_;
