@@ -163,10 +163,14 @@ def permeable_line(work):
 def main():
     work, figure = sys.argv[1:3]
     doc = sys.argv[3] if len(sys.argv) > 3 else None
-    tables = {"coupled-4.1": seepage_table(work),
-              "coupled-4.2": single_flaw_table(work, figure)}
-    print("4.1 flaw seepage at 1 ms: largest seepage force (Eq 16) on the rock\n")
-    print(tables["coupled-4.1"])
+    tables = {"coupled-4.2": single_flaw_table(work, figure)}
+    if os.path.exists(f"{work}/seepage-kappa-1e-9/summary.json"):
+        tables["coupled-4.1"] = seepage_table(work)
+        print("4.1 flaw seepage at 1 ms: largest seepage force (Eq 16) on the rock\n")
+        print(tables["coupled-4.1"])
+    elif doc:
+        print(f"{doc}: no seepage-kappa-1e-9 run, the coupled-4.1 table is left as it was",
+              file=sys.stderr)
     print("\n4.2 single flaw under compression\n")
     print(tables["coupled-4.2"])
     if os.path.exists(f"{work}/single-flaw-traction-p-0.5/summary.json"):
