@@ -21,6 +21,7 @@ gtest_discover_tests(ehm_unit_tests PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_
 add_executable(ehm_verification_tests
     verification/test_column.cpp
     verification/test_five_spot.cpp
+    verification/test_held_box.cpp
     verification/test_threads.cpp
     verification/test_solid_run.cpp
     verification/test_fracture_run.cpp

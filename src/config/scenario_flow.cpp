@@ -111,11 +111,6 @@ void check_coupled_seepage(Scenario &sc, const toml::table &doc, const toml::tab
         sc.seepage.dt = si(*dt);
         sc.seepage.dt_place = place_of(*dt);
     }
-    // The paper's two-pass scheme is not monotone beside a held reservoir (docs/validation.md):
-    // next to a pressurised flaw its heads overshoot the flaw's, and the explicit step limit
-    // does not follow the permeability as cracks open. Brookshaw's is the coupled default.
-    if (!sub(doc, "seepage").contains("scheme"))
-        sc.seepage.scheme = SeepageScheme::Brookshaw;
     if (sc.seepage.integration == Integration::Steady)
         throw InputError(place_of(*sub(doc, "seepage").get("integration")),
                          "key 'seepage.integration': a coupled run integrates the seepage in "

@@ -221,9 +221,10 @@ constexpr KeySpec keys[] = {
      "cracks raise the permeability; implicit: required (any step is stable). Longer or "
      "shorter than mechanics.dt: the seepage subcycles."},
     {"seepage", K::Table, "", "", "The seepage solver."},
-    {"seepage.scheme", K::String, "", "\"paper\"",
-     "paper = two-pass Eq 4/9 (gradient of Darcy velocity); brookshaw = single-pass Laplacian. "
-     "Coupled runs default to brookshaw (docs/model.md, Coupled step).",
+    {"seepage.scheme", K::String, "", "\"brookshaw\"",
+     "brookshaw = single-pass Laplacian, monotone, held patches act at their faces (the "
+     "default); paper = the paper's two-pass Eq 4/9 (gradient of Darcy velocity), whose "
+     "odd-even modes overshoot beside held pressures (docs/model.md, Seepage schemes).",
      false, R::Any, "paper|brookshaw"},
     {"seepage.integration", K::String, "", "\"explicit\"",
      "explicit (forward Euler), implicit (backward Euler) or steady (one solve of the steady "

@@ -3,6 +3,7 @@
 #include "ehm/boundary/ghosts.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace ehm {
 
@@ -49,6 +50,15 @@ template <int Dim> void SeepageModel<Dim>::set_storage(std::span<const double> s
 template <int Dim> void SeepageModel<Dim>::hold(Index i, double head) {
     fixed_[i] = 1;
     fixed_head_[i] = head;
+}
+
+template <int Dim> void SeepageModel<Dim>::hold_at_crossing(LinkIndex k, double fraction) {
+    if (scheme_ != SeepageScheme::Brookshaw)
+        throw std::logic_error("hold_at_crossing: the Brookshaw scheme only");
+    if (!(fraction > 0.0 && fraction <= 1.0))
+        throw std::logic_error("hold_at_crossing: fraction outside (0, 1]");
+    // w (H_i - H_j*) with H_j* = H_i + (H_j - H_i) / s is (w / s) (H_i - H_j).
+    laplacian_weight_[k] /= fraction;
 }
 
 template <int Dim>

@@ -5,6 +5,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <optional>
+
 namespace ehm {
 
 namespace {
@@ -53,21 +56,30 @@ template <int Dim> WallConditions<Dim> hydraulic_walls(const Scenario &sc) {
     return walls;
 }
 
-// Fixed-pressure boxes of hydraulics.boundaries: reservoirs at their pressure.
-template <int Dim> void hold_boundary_boxes(const Scenario &sc, SeepageSample<Dim> &m) {
+template <int Dim> Box<Dim> region_of(const PressureBoundary &pb) {
+    Box<Dim> region;
+    for (int d = 0; d < Dim; ++d)
+        region.lo[d] = pb.box_lo[d], region.hi[d] = pb.box_hi[d];
+    return region;
+}
+
+// Fixed-pressure boxes of hydraulics.boundaries: reservoirs at their pressure. held_by[i] is
+// the index of the box that holds particle i (-1: none).
+template <int Dim>
+void hold_boundary_boxes(const Scenario &sc, SeepageSample<Dim> &m, std::vector<int> &held_by) {
+    held_by.assign(m.particles.owned, -1);
     for (std::size_t b = 0; b < sc.hydraulics.boundaries.size(); ++b) {
         const auto &pb = sc.hydraulics.boundaries[b];
         if (pb.is_edge)
             continue;
-        Box<Dim> region;
-        for (int d = 0; d < Dim; ++d)
-            region.lo[d] = pb.box_lo[d], region.hi[d] = pb.box_hi[d];
+        const Box<Dim> region = region_of<Dim>(pb);
         Index held = 0;
         for (Index i = 0; i < m.particles.owned; ++i) {
             if (!region.contains(m.particles.position[i], 1e-12 * sc.spacing))
                 continue;
             m.seepage->hold(i, pb.pressure / water_unit_weight);
             m.initial_head[i] = pb.pressure / water_unit_weight;
+            held_by[i] = static_cast<int>(b);
             ++held;
         }
         if (held == 0)
@@ -78,8 +90,10 @@ template <int Dim> void hold_boundary_boxes(const Scenario &sc, SeepageSample<Di
     }
 }
 
-// Water-filled slots: reservoirs at the flaw's head, or rising from 0 along its ramp.
-template <int Dim> void hold_flaw_water(const Scenario &sc, SeepageSample<Dim> &m) {
+// Water-filled slots: reservoirs at the flaw's head, or rising from 0 along its ramp; a slot
+// takes its particles from any box that held them.
+template <int Dim>
+void hold_flaw_water(const Scenario &sc, SeepageSample<Dim> &m, std::vector<int> &held_by) {
     for (std::size_t f = 0; f < m.slots.size(); ++f) {
         const auto &s = m.slots[f];
         if (!s.has_water)
@@ -92,6 +106,7 @@ template <int Dim> void hold_flaw_water(const Scenario &sc, SeepageSample<Dim> &
             const double head = ramp > 0.0 ? 0.0 : s.head; // a ramp starts from 0
             m.seepage->hold(i, head);
             m.initial_head[i] = head;
+            held_by[i] = -1;
             if (ramp > 0.0)
                 m.ramped.push_back({i, s.head, ramp});
             ++held;
@@ -101,6 +116,76 @@ template <int Dim> void hold_flaw_water(const Scenario &sc, SeepageSample<Dim> &
                              fmt::format("flaws.{}: a water-filled flaw must contain particles; "
                                          "make it at least one spacing wide",
                                          f));
+    }
+}
+
+// Where the segment a -> b first enters the box, as a fraction of its length (slab method);
+// nullopt when it misses the box.
+template <int Dim>
+std::optional<double> entry_fraction(const Box<Dim> &box, const Vec<Dim> &a, const Vec<Dim> &b) {
+    double enter = 0.0, leave = 1.0;
+    for (int d = 0; d < Dim; ++d) {
+        const double step = b[d] - a[d];
+        if (step == 0.0) {
+            if (a[d] < box.lo[d] || a[d] > box.hi[d])
+                return std::nullopt;
+            continue;
+        }
+        double t0 = (box.lo[d] - a[d]) / step, t1 = (box.hi[d] - a[d]) / step;
+        if (t0 > t1)
+            std::swap(t0, t1);
+        enter = std::max(enter, t0);
+        leave = std::min(leave, t1);
+    }
+    if (enter > leave)
+        return std::nullopt;
+    return enter;
+}
+
+// Brookshaw's scheme holds a box's pressure at the box's faces (docs/model.md, Held patches):
+// every link from a free particle to a particle held by a box, or to its no-flow mirror
+// image, has its held head placed where the link first enters the held region: the box, or
+// for an image, the box or any of its mirror images across the walls that made the ghost (a
+// box against a wall continues through it). The fraction is floored at 0.1 (a free particle
+// closer than a tenth of the link to the face) to bound the operator.
+template <int Dim>
+void hold_boxes_at_their_faces(const Scenario &sc, SeepageSample<Dim> &m,
+                               const std::vector<int> &held_by) {
+    const auto &p = m.particles;
+    const auto &L = m.links;
+    for (Index i = 0; i < p.owned; ++i) {
+        if (held_by[i] >= 0 || m.seepage->fixed()[i])
+            continue;
+        for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+            const Index j = L.partner[k];
+            const Index source = j < p.owned ? j : p.ghost[j - p.owned].source;
+            if (held_by[source] < 0)
+                continue;
+            std::uint8_t flip = 0;
+            if (j >= p.owned) {
+                const auto &g = p.ghost[j - p.owned];
+                if (g.sign != 1.0 || g.offset != 0.0)
+                    continue; // the image across a held edge does not carry the box's head
+                flip = g.flip;
+            }
+            const auto box = region_of<Dim>(sc.hydraulics.boundaries[held_by[source]]);
+            double s = 1.0;
+            for (unsigned images = 0; images < (1u << Dim); ++images) {
+                if (images & ~flip)
+                    continue; // reflect only across the ghost's walls
+                Box<Dim> image = box;
+                for (int d = 0; d < Dim; ++d)
+                    if (images & (1u << d)) {
+                        const double wall = 0.5 * (p.position[j][d] + p.position[source][d]);
+                        image.lo[d] = 2.0 * wall - box.hi[d];
+                        image.hi[d] = 2.0 * wall - box.lo[d];
+                    }
+                if (const auto t = entry_fraction(image, p.position[i], p.position[j]))
+                    s = std::min(s, *t);
+            }
+            if (s < 1.0)
+                m.seepage->hold_at_crossing(k, std::max(s, 0.1));
+        }
     }
 }
 
@@ -129,8 +214,11 @@ template <int Dim> std::unique_ptr<SeepageSample<Dim>> build_seepage_sample(cons
 
     m.initial_head.assign(m.particles.size(), sc.hydraulics.initial_pressure / water_unit_weight);
     // Reservoirs: boundary boxes first, then water-filled slots (a slot wins where they overlap).
-    hold_boundary_boxes(sc, m);
-    hold_flaw_water(sc, m);
+    std::vector<int> held_by;
+    hold_boundary_boxes(sc, m, held_by);
+    hold_flaw_water(sc, m, held_by);
+    if (sc.seepage.scheme == SeepageScheme::Brookshaw)
+        hold_boxes_at_their_faces(sc, m, held_by);
     for (auto h : m.seepage->fixed())
         m.reservoirs += h;
     return owner;

@@ -175,7 +175,7 @@ TEST(Seepage, PaperSchemeIsBlindToTheCheckerboardBrookshawIsNot) {
 // The power-iteration stable step against an independent Fourier analysis of the two-pass
 // operator on the infinite lattice: lambda_max = (kappa/S) max_xi |sum_j V B g_j sin(xi.r_j)|^2.
 TEST(Seepage, StableStepAgreesWithFourierAnalysisAndTheGuide) {
-    auto sc = scenario_from(box_scenario(40, 40));
+    auto sc = scenario_from(with_scheme(box_scenario(40, 40), SeepageScheme::Paper));
     auto m = build_seepage_sample<2>(sc);
     const auto step = explicit_stable_step(*m->seepage, 400);
 

@@ -1,95 +1,176 @@
 #pragma once
-// An independent steady solution of the five-spot patch-well problem: a cell-centred
-// five-point finite-difference Laplace solve, no-flow walls (zero flux through the outer
-// faces), wells as held cells (12 x 12 m squares at the corners at +p, one at the centre at
-// -p). Shares no code with the SPH model; the steady pressure does not depend on kappa or S.
-#include <Eigen/IterativeLinearSolvers>
+// An independent solution of the five-spot patch-well problem (paper 2.2) in the continuum
+// geometry: square wells held on their whole closed squares, faces included (12 m squares
+// at the corners at +p, one at the centre at -p), no-flow outer walls. Vertex-centred finite
+// volumes on a square grid whose lines pass through every well face (the spacing must divide
+// half a well width), solved on one quarter of the sample (the problem is symmetric about
+// x = L/2 and y = L/2, which are no-flow lines). Steady: the Laplace equation; transient:
+// S dp/dt = kappa lap p from p = 0 with the wells held from t = 0, by BDF2 (first step
+// backward Euler). Shares no code with the SPH model; the steady pressure does not depend
+// on kappa or S, the transient on their ratio only.
 #include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace ehm::reference {
 
-struct FiveSpotField {
-    int n = 0;                    // cells per side
-    double h = 0;                 // cell size (m)
-    std::vector<double> pressure; // n x n, index j * n + i
+struct FiveSpotProblem {
+    double side = 400.0;      // m
+    double well = 12.0;       // well square side (m)
+    double p_in = 8e6;        // corner wells (Pa)
+    double p_out = -8e6;      // centre well (Pa)
+    double diffusivity = 0.0; // kappa / S (m^2/s), transient only
+};
 
-    // Bilinear interpolation at (x, y).
+struct FiveSpotField {
+    double side = 0;              // m
+    int n = 0;                    // grid intervals per quarter side
+    double h = 0;                 // spacing (m)
+    std::vector<double> pressure; // (n + 1)^2 quarter nodes, index j * (n + 1) + i
+
+    // Bilinear interpolation at (x, y) anywhere in the sample (folded into the quarter).
     [[nodiscard]] double at(double x, double y) const {
-        const double fx = std::clamp(x / h - 0.5, 0.0, n - 1.0),
-                     fy = std::clamp(y / h - 0.5, 0.0, n - 1.0);
-        const int i = std::min(static_cast<int>(fx), n - 2),
-                  j = std::min(static_cast<int>(fy), n - 2);
+        const double half = 0.5 * side;
+        x = std::clamp(x > half ? side - x : x, 0.0, half);
+        y = std::clamp(y > half ? side - y : y, 0.0, half);
+        const double fx = x / h, fy = y / h;
+        const int i = std::min(static_cast<int>(fx), n - 1), j = std::min(static_cast<int>(fy), n - 1);
         const double a = fx - i, b = fy - j;
-        auto p = [&](int ii, int jj) { return pressure[static_cast<std::size_t>(jj) * n + ii]; };
+        auto p = [&](int ii, int jj) { return pressure[static_cast<std::size_t>(jj) * (n + 1) + ii]; };
         return (1 - a) * (1 - b) * p(i, j) + a * (1 - b) * p(i + 1, j) + (1 - a) * b * p(i, j + 1) +
                a * b * p(i + 1, j + 1);
     }
 };
 
-inline FiveSpotField five_spot_steady(double side, double well, double p_in, double p_out, int n) {
-    FiveSpotField f;
-    f.n = n;
-    f.h = side / n;
-    const double c0 = 0.5 * side - 0.5 * well, c1 = 0.5 * side + 0.5 * well;
-    auto held = [&](int i, int j, double &p) {
-        const double x = (i + 0.5) * f.h, y = (j + 0.5) * f.h;
-        // Closed squares, as the SPH model holds the particles whose centres lie in them.
-        const double e = 1e-9 * f.h;
-        const bool lo_x = x <= well + e, hi_x = x >= side - well - e, lo_y = y <= well + e,
-                   hi_y = y >= side - well - e;
-        if ((lo_x || hi_x) && (lo_y || hi_y))
-            return p = p_in, true;
-        if (x >= c0 - e && x <= c1 + e && y >= c0 - e && y <= c1 + e)
-            return p = p_out, true;
-        return false;
-    };
-    std::vector<int> unknown(static_cast<std::size_t>(n) * n, -1);
-    std::vector<double> fixed_value(unknown.size(), 0.0);
-    int m = 0;
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-            double p;
-            if (held(i, j, p))
-                fixed_value[j * n + i] = p;
-            else
-                unknown[j * n + i] = m++;
-        }
-    std::vector<Eigen::Triplet<double>> t;
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(m);
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-            const int row = unknown[j * n + i];
-            if (row < 0)
-                continue;
-            double diag = 0;
-            const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-            for (int k = 0; k < 4; ++k) {
-                const int ii = i + di[k], jj = j + dj[k];
-                if (ii < 0 || jj < 0 || ii >= n || jj >= n)
-                    continue; // no-flow wall
-                diag += 1;
-                const int col = unknown[jj * n + ii];
-                if (col >= 0)
-                    t.emplace_back(row, col, -1.0);
+namespace detail {
+
+// The quarter grid: conductances (dual-face length / h) of the grid edges, node areas, the
+// held nodes and their values.
+struct QuarterGrid {
+    int n = 0, nodes = 0, unknowns = 0;
+    double h = 0;
+    std::vector<int> unknown;     // node -> row, -1 when held
+    std::vector<double> held;     // node -> held value
+    std::vector<double> area;     // node -> dual-cell area (m^2)
+    Eigen::SparseMatrix<double> a_ff; // free-free part of the conductance matrix
+    Eigen::VectorXd b_fd;             // -A_fd p_d: the held nodes' push on the free rows
+    Eigen::VectorXd mass;             // free rows' areas
+
+    QuarterGrid(const FiveSpotProblem &pr, double spacing) {
+        const double half = 0.5 * pr.side;
+        n = static_cast<int>(std::lround(half / spacing));
+        h = half / n;
+        const double e = 1e-9 * h;
+        if (std::abs(std::remainder(0.5 * pr.well, h)) > e)
+            throw std::invalid_argument("five-spot reference: the spacing must divide half a well");
+        const int m = n + 1;
+        nodes = m * m;
+        unknown.assign(nodes, -1);
+        held.assign(nodes, 0.0);
+        area.assign(nodes, 0.0);
+        for (int j = 0; j < m; ++j)
+            for (int i = 0; i < m; ++i) {
+                const double x = i * h, y = j * h;
+                const int node = j * m + i;
+                area[node] = h * h * ((i == 0 || i == n) ? 0.5 : 1.0) * ((j == 0 || j == n) ? 0.5 : 1.0);
+                if (x <= pr.well + e && y <= pr.well + e)
+                    held[node] = pr.p_in;
+                else if (x >= half - 0.5 * pr.well - e && y >= half - 0.5 * pr.well - e)
+                    held[node] = pr.p_out;
                 else
-                    rhs[row] += fixed_value[jj * n + ii];
+                    unknown[node] = unknowns++;
             }
-            t.emplace_back(row, row, diag);
+        std::vector<Eigen::Triplet<double>> t;
+        b_fd = Eigen::VectorXd::Zero(unknowns);
+        mass.resize(unknowns);
+        auto edge = [&](int a, int b, double c) { // conductance c between nodes a and b
+            for (const auto &[self, other] : {std::pair{a, b}, std::pair{b, a}}) {
+                const int row = unknown[self], col = unknown[other];
+                if (row < 0)
+                    continue;
+                t.emplace_back(row, row, c);
+                if (col >= 0)
+                    t.emplace_back(row, col, -c);
+                else
+                    b_fd[row] += c * held[other];
+            }
+        };
+        for (int j = 0; j < m; ++j)
+            for (int i = 0; i < m; ++i) {
+                const int node = j * m + i;
+                if (unknown[node] >= 0)
+                    mass[unknown[node]] = area[node];
+                if (i < n) // dual face of the x-edge: half as long on the y walls
+                    edge(node, node + 1, (j == 0 || j == n) ? 0.5 : 1.0);
+                if (j < n)
+                    edge(node, node + m, (i == 0 || i == n) ? 0.5 : 1.0);
+            }
+        a_ff.resize(unknowns, unknowns);
+        a_ff.setFromTriplets(t.begin(), t.end());
+    }
+
+    [[nodiscard]] FiveSpotField field(const FiveSpotProblem &pr, const Eigen::VectorXd &x) const {
+        FiveSpotField f;
+        f.side = pr.side;
+        f.n = n;
+        f.h = h;
+        f.pressure.resize(nodes);
+        for (int k = 0; k < nodes; ++k)
+            f.pressure[k] = unknown[k] >= 0 ? x[unknown[k]] : held[k];
+        return f;
+    }
+};
+
+// Sparse Cholesky (fill-reducing ordering): exact to round-off, and one factorisation
+// serves every time step.
+using Solver = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>;
+
+inline void factor(Solver &solver, const Eigen::SparseMatrix<double> &a) {
+    solver.compute(a);
+    if (solver.info() != Eigen::Success)
+        throw std::runtime_error("five-spot reference: factorisation failed");
+}
+
+} // namespace detail
+
+inline FiveSpotField five_spot_steady(const FiveSpotProblem &pr, double spacing) {
+    const detail::QuarterGrid g(pr, spacing);
+    detail::Solver solver;
+    detail::factor(solver, g.a_ff);
+    return g.field(pr, solver.solve(g.b_fd));
+}
+
+// p at t_end from p = 0, steps of at most dt_max (the last one shortened to land on t_end).
+inline FiveSpotField five_spot_transient(const FiveSpotProblem &pr, double spacing, double t_end,
+                                         double dt_max) {
+    const detail::QuarterGrid g(pr, spacing);
+    const int steps = std::max(2, static_cast<int>(std::ceil(t_end / dt_max)));
+    const double dt = t_end / steps;
+    // area dp/dt = D (b_fd - A_ff p): BE first, then BDF2 (3 p1 - 4 p0 + p_-1) / (2 dt).
+    Eigen::VectorXd older = Eigen::VectorXd::Zero(g.unknowns), now = older;
+    for (int s = 0; s < 2; ++s) {
+        const double c = s == 0 ? 1.0 : 1.5;
+        Eigen::SparseMatrix<double> sys = pr.diffusivity * g.a_ff;
+        for (int r = 0; r < g.unknowns; ++r)
+            sys.coeffRef(r, r) += c * g.mass[r] / dt;
+        detail::Solver solver;
+        detail::factor(solver, sys);
+        for (int k = s; k < (s == 0 ? 1 : steps); ++k) {
+            Eigen::VectorXd rhs = pr.diffusivity * g.b_fd;
+            if (s == 0)
+                rhs += g.mass.cwiseProduct(now) / dt;
+            else
+                rhs += g.mass.cwiseProduct(2.0 * now - 0.5 * older) / dt;
+            Eigen::VectorXd next = solver.solve(rhs);
+            older = now;
+            now = next;
         }
-    Eigen::SparseMatrix<double> a(m, m);
-    a.setFromTriplets(t.begin(), t.end());
-    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
-                             Eigen::IncompleteCholesky<double>>
-        cg;
-    cg.setTolerance(1e-12);
-    cg.compute(a);
-    const Eigen::VectorXd x = cg.solve(rhs);
-    f.pressure.resize(unknown.size());
-    for (std::size_t k = 0; k < unknown.size(); ++k)
-        f.pressure[k] = unknown[k] >= 0 ? x[unknown[k]] : fixed_value[k];
-    return f;
+    }
+    return g.field(pr, now);
 }
 
 } // namespace ehm::reference

@@ -13,7 +13,8 @@
 //    multiple of dx, which would make the diffusivity wrong at every resolution; n_i makes
 //    the operator exact for quadratic fields on a full neighbourhood. The pair average keeps
 //    the pair terms antisymmetric, so stored water is conserved.
-// Fixed-head particles (reservoirs) have dH/dt = 0. The seepage sums run over every link,
+// Fixed-head particles (reservoirs) have dH/dt = 0; with Brookshaw's scheme a held patch acts
+// at its geometric edge (hold_at_crossing). The seepage sums run over every link,
 // broken or not (guide): f_ij enters only through the damage, and so the permeability.
 #include "ehm/seepage/seepage_scheme.hpp"
 #include "ehm/geom/particles.hpp"
@@ -41,6 +42,11 @@ public:
     void set_permeability(std::span<const double> owned_permeability);
     void set_storage(std::span<const double> owned_storage);
     void hold(Index i, double head); // make i a fixed-head reservoir
+    // Brookshaw scheme: the held head of link k's partner applies where the link enters the
+    // held region, at `fraction` (0, 1] of the way from its particle (a Shortley-Weller
+    // boundary: H_i + (H_held - H_i) / fraction stands in for the partner's head), so a held
+    // patch holds its pressure at its geometric edge and not at its outermost particle centres.
+    void hold_at_crossing(LinkIndex k, double fraction);
 
     // rate = dH/dt for the owned particles. head must be sized size(); its ghost entries and
     // `darcy` (size()) are overwritten. homogeneous = true drops the ghost offsets (the
