@@ -59,6 +59,13 @@ CurveSummary summarise_curve(const std::vector<double> &strain, const std::vecto
     for (std::size_t k = 0; k < stress.size(); ++k)
         if (stress[k] > c.peak_stress)
             c.peak_stress = stress[k], c.peak_strain = strain[k], peak = k;
+    if (const std::size_t after = stress.size() - 1 - std::min(peak, stress.size() - 1); after > 0) {
+        const std::size_t tail = std::max<std::size_t>(1, after / 10);
+        double sum = 0.0;
+        for (std::size_t k = stress.size() - tail; k < stress.size(); ++k)
+            sum += stress[k];
+        c.residual_stress = sum / static_cast<double>(tail);
+    }
     // The loading branch only (up to the peak), above the start's transients and any offset
     // (a wet sample's push before the platens move, the impact wave of a sudden start).
     auto in_band = [&](std::size_t k) {
@@ -237,6 +244,8 @@ template <int Dim> void SolidStage<Dim>::summary(nlohmann::json &j) const {
     j["peak_stress_Pa"] = curve.peak_stress;
     j["peak_strain"] = curve.peak_strain;
     j["elastic_modulus_Pa"] = curve.modulus;
+    j["residual_stress_Pa"] = curve.residual_stress ? nlohmann::json(*curve.residual_stress)
+                                                    : nlohmann::json(nullptr);
     j["external_work_J"] = external_work_;
     if (const auto *contact = setup_.contact.get())
         j["contact"] = {{"stiffness_kappa", contact->parameters().kappa},

@@ -4,6 +4,7 @@
 #include "ehm/geom/lattice.hpp"
 #include "ehm/links/kernel.hpp"
 #include "ehm/mechanics/solid_model.hpp"
+#include "ehm/sim/solid_stage.hpp"
 #include "solid_fixtures.hpp"
 
 #include <gtest/gtest.h>
@@ -247,4 +248,56 @@ TEST(SolidDynamics, BarVibratesAtTheBarWaveSpeed) {
     std::printf("free-free bar: wave speed %.5f (c_bar %.5f), from %zu kinetic-energy minima\n",
                 speed, c_bar, minima.size());
     EXPECT_NEAR(speed, c_bar, 0.02 * c_bar);
+}
+
+// The summary figures of a nominal curve (docs/model.md, Nominal curve) on synthetic curves
+// whose answers are known by construction.
+namespace {
+struct Curve {
+    std::vector<double> strain, stress;
+    void add(double e, double s) { strain.push_back(e), stress.push_back(s); }
+};
+// Linear loading at E from stress `offset` at zero strain to `peak`, then a linear softening
+// to `residual` over as many points, then a plateau of `plateau` points.
+Curve synthetic(double e_mod, double offset, double peak, double residual, int plateau) {
+    Curve c;
+    const int n = 200;
+    const double e_peak = (peak - offset) / e_mod;
+    for (int k = 0; k <= n; ++k)
+        c.add(e_peak * k / n, offset + (peak - offset) * k / n);
+    for (int k = 1; k <= n; ++k)
+        c.add(e_peak * (1 + 0.5 * k / n), peak + (residual - peak) * k / n);
+    for (int k = 1; k <= plateau; ++k)
+        c.add(e_peak * 1.5 + 1e-5 * k, residual);
+    return c;
+}
+} // namespace
+
+TEST(CurveSummary, ModulusIgnoresAWetSamplesOffsetAndTheResidualIsThePlateau) {
+    // A wet sample: 3 MPa of water push before the platens move (10 % of the peak).
+    const auto c = synthetic(10e9, 3e6, 30e6, 18e6, 400);
+    const auto s = summarise_curve(c.strain, c.stress);
+    EXPECT_NEAR(s.modulus / 10e9, 1.0, 1e-9);
+    EXPECT_DOUBLE_EQ(s.peak_stress, 30e6);
+    ASSERT_TRUE(s.residual_stress.has_value());
+    EXPECT_NEAR(*s.residual_stress, 18e6, 1e-6); // the last tenth lies on the plateau
+}
+
+TEST(CurveSummary, ModulusIgnoresAnImpactSpikeBelowTheBand) {
+    // A sudden platen start: a 5 MPa spike in the first points (17 % of the peak), under the
+    // 20 % floor of the band.
+    auto c = synthetic(8e9, 0.0, 30e6, 10e6, 0);
+    for (int k = 1; k < 6; ++k)
+        c.stress[k] = 5e6;
+    const auto s = summarise_curve(c.strain, c.stress);
+    EXPECT_NEAR(s.modulus / 8e9, 1.0, 1e-9);
+}
+
+TEST(CurveSummary, NoResidualWhileTheCurveStillRises) {
+    Curve c;
+    for (int k = 0; k <= 100; ++k)
+        c.add(1e-5 * k, 1e5 * k);
+    const auto s = summarise_curve(c.strain, c.stress);
+    EXPECT_FALSE(s.residual_stress.has_value());
+    EXPECT_NEAR(s.modulus / 1e10, 1.0, 1e-9);
 }

@@ -1,5 +1,6 @@
 // End-to-end checks of the hydro-mechanical coupling (sim/hydro_coupling.hpp) against
 // independent solutions.
+#include "ehm/config/document.hpp"
 #include "ehm/coupling/hydro_coupling.hpp"
 #include "run_helpers.hpp"
 #include "scenario_text.hpp"
@@ -386,4 +387,29 @@ TEST(CoupledRun, BiotSourceAndEq20ResumeBitIdenticallyAcrossBreaks) {
 
 TEST(CoupledRun, Eq20ResumesBitIdenticallyAcrossBreaks) {
     split_across_breaks("eq20", false);
+}
+
+// The summary's modulus of a wet run (docs/model.md, Nominal curve): the flaw water of the
+// traction reading pushes the platens before they move (an offset of the whole curve, which
+// gave 0.17 GPa for this 10.2 GPa rock when the fit started at zero strain); the loading
+// branch's slope must be that of the dry twin. The 4.2 sample at 1.5 mm, elastic (2500
+// steps of 1e-7 s: 0.18 % nominal strain, below the first crack). Measured: dry 6.77 GPa, wet
+// 6.70 GPa (-1.1 %); the coarse rows next to the platens make both low (docs/validation.md).
+TEST(CoupledRun, WetSampleHasTheModulusOfItsDryTwin) {
+    auto modulus = [](const std::string &name, const std::string &water) {
+        const auto sc = load_scenario(
+            std::string(EHM_SOURCE_DIR) + "/examples/single_flaw.toml",
+            {"name=" + name, "domain.spacing=1.5 mm", "time.steps=2500", "output.every=2500",
+             "output.images=false", "output.fields=[]",
+             "coupling.flaw_water=traction", "flaws.0.water_pressure=" + water});
+        nlohmann::json summary;
+        ehm::testing::run_quietly(sc, &summary);
+        return summary["elastic_modulus_Pa"].get<double>();
+    };
+    const double dry = modulus("modulus-dry-twin", "0 MPa");
+    const double wet = modulus("modulus-wet-twin", "2 MPa");
+    std::printf("summary modulus: dry %.4g GPa, wet (2 MPa, traction) %.4g GPa\n", dry * 1e-9,
+                wet * 1e-9);
+    EXPECT_GT(dry, 0.5 * 10.2e9); // a fitted slope, not a degenerate one (the coarse platen rows are compliant)
+    EXPECT_NEAR(wet / dry, 1.0, 0.03);
 }

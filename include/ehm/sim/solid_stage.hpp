@@ -8,15 +8,18 @@
 #include "ehm/sim/frame_writer.hpp"
 #include "ehm/time/stage.hpp"
 
+#include <optional>
 #include <utility>
 
 namespace ehm {
 
-// Nominal stress-strain curve analysis (docs/model.md): the peak, and the elastic modulus as
-// the least-squares slope of the loading branch's points (up to the peak) whose stress lies
-// between 20 % and 50 % of the peak.
+// Nominal stress-strain curve analysis (docs/model.md): the peak, the elastic modulus as the
+// least-squares slope of the loading branch's points (up to the peak) whose stress lies
+// between 20 % and 50 % of the peak, and the residual stress as the mean of the last tenth of
+// the points after the peak (none when the peak is the last point).
 struct CurveSummary {
     double peak_stress = 0.0, peak_strain = 0.0, modulus = 0.0;
+    std::optional<double> residual_stress;
 };
 CurveSummary summarise_curve(const std::vector<double> &strain, const std::vector<double> &stress);
 
