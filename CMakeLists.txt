@@ -56,6 +56,7 @@ add_library(ehm
     src/fracture/weibull.cpp
     src/fracture/link_fracture.cpp
     src/sim/crack_analysis.cpp
+    src/sim/breakdown.cpp
     src/coupling/seepage_force.cpp
     src/coupling/pore_pressure_force.cpp
     src/setup/slot_setup.cpp

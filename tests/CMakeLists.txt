@@ -10,6 +10,7 @@ add_executable(ehm_unit_tests
     unit/test_mechanics_kinematics.cpp
     unit/test_solid_dynamics.cpp
     unit/test_fracture.cpp
+    unit/test_breakdown.cpp
     unit/test_coupling.cpp
     unit/test_contact.cpp
 )

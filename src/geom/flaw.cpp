@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ehm {
 
@@ -55,6 +56,24 @@ template <int Dim> bool Slot<Dim>::crosses(const Vec<Dim> &a, const Vec<Dim> &b)
             return false;
     }
     return true;
+}
+
+template <int Dim> double Slot<Dim>::surface_distance(const Vec<Dim> &x) const {
+    const Vec<Dim> s = axes.transpose() * (x - center);
+    // Signed distances to the bounding slabs: positive outside, negative inside.
+    Eigen::Matrix<double, Dim, 1> out;
+    if (circle) {
+        out.setConstant(-std::numeric_limits<double>::infinity());
+        out[0] = s.template head<2>().norm() - half[0];
+        if constexpr (Dim == 3)
+            out[2] = std::abs(s[2]) - half[2];
+    } else {
+        out = s.cwiseAbs() - half;
+    }
+    const double inside = out.maxCoeff();
+    if (inside <= 0.0)
+        return -inside;
+    return out.cwiseMax(0.0).norm();
 }
 
 template <int Dim> Slot<Dim> Slot<Dim>::mirrored(int axis, double wall) const {

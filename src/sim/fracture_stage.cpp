@@ -9,6 +9,29 @@
 
 namespace ehm {
 
+namespace {
+
+// The flaws that hold water in a coupled run, with their ramps.
+std::vector<PressurisedFlaw> pressurised_flaws(const Scenario &sc) {
+    std::vector<PressurisedFlaw> out;
+    if (!sc.coupled())
+        return out;
+    for (std::size_t k = 0; k < sc.flaws.size(); ++k)
+        if (sc.flaws[k].water_pressure)
+            out.push_back(
+                {static_cast<int>(k), *sc.flaws[k].water_pressure, sc.flaws[k].water_ramp});
+    return out;
+}
+
+template <int Dim> std::vector<std::uint8_t> rock_mask(const SolidSetup<Dim> &setup) {
+    std::vector<std::uint8_t> rock(setup.particles.owned, 0);
+    for (Index i = 0; i < setup.particles.owned; ++i)
+        rock[i] = setup.kind[i] == SolidKind::Rock;
+    return rock;
+}
+
+} // namespace
+
 template <int Dim>
 FractureStage<Dim>::FractureStage(const Scenario &sc, SolidSetup<Dim> &setup,
                                   const SolidStage<Dim> &solid_stage, FieldStore &store,
@@ -18,7 +41,9 @@ FractureStage<Dim>::FractureStage(const Scenario &sc, SolidSetup<Dim> &setup,
                                         : "step,time_s,x_m,y_m,z_m,mode,i,j,s_max_Pa,s_min_Pa"),
       tension_breaks_(setup.particles.owned, 0), shear_breaks_(setup.particles.owned, 0),
       cracks_(flaw_tips(setup.slots), sc.spacing, sc.damage.tip_radius,
-              sc.damage.initiation_links) {
+              sc.damage.initiation_links),
+      breakdown_(setup.slots, setup.particles, setup.links, rock_mask(setup), sc.spacing,
+                 pressurised_flaws(sc), sc.damage.initiation_links) {
     store.add_frame_field("", "crack_mode", 1, [this](std::vector<double> &v) {
         v.resize(setup_.particles.owned);
         for (Index i = 0; i < setup_.particles.owned; ++i)
@@ -36,6 +61,13 @@ template <int Dim> void FractureStage<Dim>::register_fields(Registry &registry) 
         [this](const io::CheckpointReader &r) {
             cracks_.restore(r.get<double>("crack_analysis"));
         });
+    if (breakdown_.any())
+        f.keep_custom(
+            "breakdown",
+            [this](io::CheckpointWriter &w) { w.add<double>("breakdown", breakdown_.state()); },
+            [this](const io::CheckpointReader &r) {
+                breakdown_.restore(r.get<double>("breakdown"));
+            });
     f.keep_text(
         "cracks.csv", [this] { return log_.text(); },
         [this](std::string text) { log_.restore(std::move(text)); });
@@ -89,6 +121,7 @@ void FractureStage<Dim>::links_changed(const StepWindow &w, const LinkBreaks &) 
     const auto t0 = std::chrono::steady_clock::now();
     const auto [strain, stress] = solid_stage_.nominal();
     cracks_.record({w.step, w.end, stress, strain}, events_, midpoints_);
+    breakdown_.record(w.step, w.end, events_);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -147,6 +180,8 @@ template <int Dim> void FractureStage<Dim>::summary(nlohmann::json &j) const {
         fr["first_break"] = {
             {"step", f->step}, {"nominal_stress_Pa", f->stress}, {"nominal_strain", f->strain}};
     fr["tips"] = cracks_.tips_json();
+    if (breakdown_.any())
+        fr["breakdown"] = breakdown_.json();
     j["fracture"] = fr;
 }
 

@@ -19,6 +19,10 @@ template <int Dim> struct Slot {
     [[nodiscard]] bool contains(const Vec<Dim> &x) const;
     // Does the segment a-b pass through the slot (its interior, or its line when width = 0)?
     [[nodiscard]] bool crosses(const Vec<Dim> &a, const Vec<Dim> &b) const;
+    // Distance from x to the flaw's surface, inside or outside (a circle: to its cylinder in
+    // the plane of the hole, 3D ends included; a slot: to its box, whose faces are the
+    // surface of a zero-width cut line too).
+    [[nodiscard]] double surface_distance(const Vec<Dim> &x) const;
     // The slot mirrored across the plane x_axis = wall.
     [[nodiscard]] Slot mirrored(int axis, double wall) const;
 };

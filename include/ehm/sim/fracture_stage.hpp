@@ -2,9 +2,10 @@
 // Fracture as the stepper's stage: after each step the links whose stress meets a criterion
 // break (Eqs 25-27, LinkFracture), each logged in cracks.csv and counted by mode for the
 // crack-mode field and map; the crack-initiation analysis per flaw tip (crack_analysis.hpp);
-// the fracture part of summary.json.
+// the breakdown of pressurised flaws (breakdown.hpp); the fracture part of summary.json.
 #include "ehm/io/csv_log.hpp"
 #include "ehm/setup/solid_setup.hpp"
+#include "ehm/sim/breakdown.hpp"
 #include "ehm/sim/crack_analysis.hpp"
 #include "ehm/sim/solid_stage.hpp"
 #include "ehm/time/stage.hpp"
@@ -23,6 +24,7 @@ public:
     void flush() override { log_.flush(); }
     void summary(nlohmann::json &j) const override;
     [[nodiscard]] const CrackAnalysis<Dim> &cracks() const { return cracks_; }
+    [[nodiscard]] const WallBreakdown<Dim> &breakdown() const { return breakdown_; }
 
 private:
     // 0 intact (D < 0.25), else 1 or 2: most of the particle's broken links broke in tension
@@ -39,6 +41,7 @@ private:
     CsvLog log_;
     std::vector<std::uint16_t> tension_breaks_, shear_breaks_;
     CrackAnalysis<Dim> cracks_;
+    WallBreakdown<Dim> breakdown_;
     std::vector<BreakEvent> events_;   // of this step
     std::vector<Vec<Dim>> midpoints_;  // of this step's events
     double seconds_ = 0.0;
