@@ -93,3 +93,36 @@ TEST(Restart, SolidFractureResumesBitIdentically) {
          {"history.csv", "cracks.csv", "probes/tip.csv", "fields/frame_001800.vtu", "fields.pvd"})
         EXPECT_EQ(slurp(whole / f), slurp(split / f)) << f;
 }
+
+// The breakdown of a pressurised hole (fracture.breakdown) is kept in the checkpoint: a run
+// resumed after the wall broke reports the same breakdown as the whole run.
+TEST(Restart, BreakdownResumesWithTheSameSummary) {
+    const std::string file = std::string(EHM_SOURCE_DIR) + "/examples/borehole_breakdown.toml";
+    // A 24 mm block with a 3 mm hole, the pressure ramped over 0.6 ms: the wall breaks at step
+    // 1272 of 2.5e-7 s; the split is at step 1400 (0.35 ms), the whole run 1800 steps.
+    auto scenario = [&](const std::string &name, const std::string &end) {
+        return load_scenario(file, {"name=" + name, "time.end_time=" + end, "mechanics.dt=2.5e-7 s",
+                                    R"(domain.box=[["0 mm","0 mm"],["24 mm","24 mm"]])",
+                                    R"(flaws.0.center=["12 mm","12 mm"])", "flaws.0.radius=3 mm",
+                                    "flaws.0.water_pressure.ramp=6e-4 s", "output.every=1400",
+                                    "output.images=false",
+                                    R"(output.probes=[{name="e",at=["15.5 mm","12 mm"]}])",
+                                    "output.checkpoint.every=1400"});
+    };
+    nlohmann::json whole_summary;
+    const auto whole =
+        ehm::testing::run_quietly(scenario("restart-breakdown-whole", "4.5e-4 s"), &whole_summary);
+    const auto split = ehm::testing::run_quietly(scenario("restart-breakdown-split", "3.5e-4 s"));
+    RunOptions opt;
+    opt.out = split;
+    opt.quiet = true;
+    opt.resume = true;
+    const auto summary = run_scenario(scenario("restart-breakdown-split", "4.5e-4 s"), opt);
+    EXPECT_EQ(summary["resumed_from_step"].get<long>(), 1400);
+    const auto &bd = whole_summary["fracture"]["breakdown"];
+    ASSERT_EQ(bd.size(), 1u);
+    ASSERT_FALSE(bd[0]["step"].is_null());
+    EXPECT_LT(bd[0]["step"].get<long>(), 1400) << "the wall breaks before the split";
+    EXPECT_EQ(summary["fracture"]["breakdown"], bd);
+    EXPECT_EQ(slurp(whole / "cracks.csv"), slurp(split / "cracks.csv"));
+}
