@@ -55,9 +55,10 @@ template <int Dim>
 void WallBreakdown<Dim>::record(long step, double time, const std::vector<BreakEvent> &events) {
     for (std::size_t k = 0; k < flaws_.size(); ++k) {
         auto &st = state_[k];
-        if (st.broke && st.early_step >= 0)
+        const bool first_step = !st.broke, early_open = st.early_step < 0;
+        if (!first_step && !early_open)
             continue;
-        const bool first_step = !st.broke;
+        // Every wall break of a step counts, so that a step's symmetric breaks stay together.
         for (const auto &e : events) {
             if (!wall_[k][e.i] && !wall_[k][e.j])
                 continue;
@@ -66,17 +67,16 @@ void WallBreakdown<Dim>::record(long step, double time, const std::vector<BreakE
                 st.broke = true;
                 st.first.add(theta);
             }
-            if (st.early.count < needed_) {
+            if (early_open)
                 st.early.add(theta);
-                if (st.early.count == needed_)
-                    st.early_step = step;
-            }
         }
         if (first_step && st.broke) {
             st.step = step;
             st.time = time;
             st.pressure = flaws_[k].pressure * cosine_ramp(time, flaws_[k].ramp);
         }
+        if (early_open && st.early.count >= needed_)
+            st.early_step = step;
     }
 }
 

@@ -125,9 +125,9 @@ TEST(Breakdown, FirstWallBreakGivesTheStepPressureAndDirection) {
     EXPECT_NEAR(j[0]["direction_concentration"].get<double>(), 1.0, 1e-12);
     EXPECT_EQ(j[0]["wall_breaks"], 2);
     EXPECT_TRUE(j[0]["early"].is_null()); // 2 of the 3 wall breaks that it needs
-    // Later wall breaks above the hole leave the breakdown as it was; the third completes the
-    // early direction: two at 0 deg and one at 90 deg.
-    bd.record(30, 6e-4, {b.link({9.5, 13.5}, {10.5, 13.5}), b.link({9.5, 6.5}, {10.5, 6.5})});
+    // A later wall break above the hole leaves the breakdown as it was and completes the
+    // early direction: two breaks at 0 deg and one at 90 deg.
+    bd.record(30, 6e-4, {b.link({9.5, 13.5}, {10.5, 13.5})});
     j = bd.json();
     EXPECT_EQ(j[0]["step"], 20);
     EXPECT_NEAR(j[0]["direction_deg"].get<double>(), 0.0, 1e-9);
@@ -136,6 +136,23 @@ TEST(Breakdown, FirstWallBreakGivesTheStepPressureAndDirection) {
     EXPECT_EQ(j[0]["early"]["wall_breaks"], 3);
     EXPECT_NEAR(j[0]["early"]["direction_deg"].get<double>(), 0.0, 1e-9);
     EXPECT_NEAR(j[0]["early"]["direction_concentration"].get<double>(), 1.0 / 3.0, 1e-12);
+    // Once complete it stays as it was.
+    bd.record(40, 7e-4, {b.link({9.5, 6.5}, {10.5, 6.5})});
+    EXPECT_EQ(bd.json(), j);
+}
+
+TEST(Breakdown, EarlyDirectionTakesEveryWallBreakOfTheStepThatCompletesIt) {
+    const Borehole b;
+    auto bd = b.breakdown(3);
+    // Four symmetric breaks in one step, N = 3: all four count, and they have no direction.
+    bd.record(5, 1e-4,
+              {b.link({13.5, 9.5}, {13.5, 10.5}), b.link({6.5, 9.5}, {6.5, 10.5}),
+               b.link({9.5, 13.5}, {10.5, 13.5}), b.link({9.5, 6.5}, {10.5, 6.5})});
+    const auto j = bd.json();
+    EXPECT_EQ(j[0]["wall_breaks"], 4);
+    EXPECT_EQ(j[0]["early"]["wall_breaks"], 4);
+    EXPECT_NEAR(j[0]["direction_concentration"].get<double>(), 0.0, 1e-12);
+    EXPECT_NEAR(j[0]["early"]["direction_concentration"].get<double>(), 0.0, 1e-12);
 }
 
 TEST(Breakdown, DirectionFoldsIntoMinus90To90) {

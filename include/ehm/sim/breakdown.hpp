@@ -10,8 +10,9 @@
 // reference midpoints of that step's wall breaks about the flaw centre, measured from +x
 // (in the x-z plane in 3D), 1/2 atan2(sum sin 2 theta_e, sum cos 2 theta_e), in (-90, 90] deg;
 // its concentration |sum exp(2 i theta_e)| / n is 1 when every break lies on one axis through
-// the centre and 0 when they are spread evenly around it. The same over the first N wall
-// breaks (N = damage.initiation_links), which may take several steps.
+// the centre and 0 when they are spread evenly around it. The same over the wall breaks up to
+// the step at which they number N = damage.initiation_links or more (`early`), which may take
+// several steps; all of that step's wall breaks count.
 #include "ehm/fracture/link_fracture.hpp"
 #include "ehm/geom/flaw.hpp"
 #include "ehm/geom/particles.hpp"
