@@ -10,6 +10,7 @@ add_executable(ehm_unit_tests
     unit/test_mechanics_kinematics.cpp
     unit/test_solid_dynamics.cpp
     unit/test_fracture.cpp
+    unit/test_breakdown.cpp
     unit/test_coupling.cpp
     unit/test_contact.cpp
 )
@@ -29,6 +30,7 @@ add_executable(ehm_verification_tests
     verification/test_coupled_run.cpp
     verification/test_consolidation.cpp
     verification/test_contact_run.cpp
+    verification/test_breakdown_run.cpp
 )
 target_link_libraries(ehm_verification_tests PRIVATE ehm GTest::gtest_main)
 target_include_directories(ehm_verification_tests PRIVATE support)
