@@ -163,7 +163,7 @@ void check_table(const toml::table &t, const std::string &pattern, const std::st
 void check_table_array(const toml::node &node, const KeySpec &s, const std::string &pattern,
                        const std::string &key, int dim) {
     auto arr = node.as_array();
-    if (!arr || !arr->is_array_of_tables())
+    if (!arr || (!arr->empty() && !arr->is_array_of_tables())) // an empty array lists nothing
         fail_kind(node, s, key);
     for (std::size_t k = 0; k < arr->size(); ++k)
         check_table(*arr->get(k)->as_table(), pattern + "[]", fmt::format("{}.{}", key, k), dim);

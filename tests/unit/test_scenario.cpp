@@ -63,6 +63,17 @@ TEST(Scenario, OverridesReachArraysAndUnitStrings) {
     EXPECT_THROW(apply_override(doc, "flaws.3.angle=1"), InputError);
 }
 
+// An empty array of tables lists nothing (toml++ does not call it an array of tables), so
+// `--set output.probes=[]` drops an example's probes.
+TEST(Scenario, EmptyArrayOfTablesListsNothing) {
+    const auto sc = load_scenario(std::string(EHM_SOURCE_DIR) + "/examples/single_flaw.toml",
+                                  {"output.probes=[]"});
+    EXPECT_TRUE(sc.output.probes.empty());
+    auto doc = parse_document(box_scenario(4, 4) + "[[flaws]]\ncenter = [2, 2]\nlength = 1\n", "t.toml");
+    apply_override(doc, "flaws=[1, 2]");
+    EXPECT_THROW(read_scenario(doc, "t.toml"), InputError); // not tables: still refused
+}
+
 TEST(Scenario, DocsScenarioMdIsGeneratedFromTheSchema) {
     std::ifstream in(std::string(EHM_SOURCE_DIR) + "/docs/scenario.md");
     ASSERT_TRUE(in) << "docs/scenario.md is missing: run `ehmsph schema > docs/scenario.md`";
