@@ -68,6 +68,7 @@ add_library(ehm
     src/sim/solid_stage.cpp
     src/sim/fracture_stage.cpp
     src/sim/probe_output.cpp
+    src/sim/head_bounds.cpp
     src/sim/seepage_stage.cpp
     src/sim/line_output.cpp
     src/sim/frame_writer.cpp

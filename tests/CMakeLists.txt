@@ -28,6 +28,7 @@ add_executable(ehm_verification_tests
     verification/test_coupled_run.cpp
     verification/test_consolidation.cpp
     verification/test_contact_run.cpp
+    verification/test_guards.cpp
 )
 target_link_libraries(ehm_verification_tests PRIVATE ehm GTest::gtest_main)
 target_include_directories(ehm_verification_tests PRIVATE support)

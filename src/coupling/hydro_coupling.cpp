@@ -17,6 +17,8 @@ HydroCoupling<Dim>::HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid, do
     run_ = std::make_unique<SeepageStepper<Dim>>(sc, *model_);
     match_particles();
     const auto &seepage_particles = model_->particles;
+    head_bounds_ = given_head_bounds(
+        sc, std::span<const double>(model_->initial_head).first(seepage_particles.owned));
     flaw_damage_ = model_->damage;
     damage_ = flaw_damage_;
     seepage_force_.assign(seepage_particles.owned, Vec<Dim>::Zero());
@@ -225,6 +227,29 @@ template <int Dim> void HydroCoupling<Dim>::set_biot_source(double span) {
         volume_seen_[i] = volume;
     }
     run_->set_source(source_);
+}
+
+// Undrained, S dH = -alpha dJ: the skeleton's volume change since the start raises (or lowers)
+// the head by at most alpha |J - 1| / S; drainage only brings it back towards the given heads.
+template <int Dim> void HydroCoupling<Dim>::guard(GuardFailure &failure) const {
+    double undrained = 0.0;
+    const auto f = solid_.solid->deformation();
+    if (!source_.empty() && !f.empty()) {
+        const auto &storage = model_->seepage->storage();
+        for (Index i = 0; i < model_->particles.owned; ++i) {
+            const Index j = solid_of_[i];
+            if (j >= 0 && !solid_.solid->detached(j))
+                undrained =
+                    std::max(undrained, biot_ * std::abs(f[j].determinant() - 1.0) / storage[i]);
+        }
+    }
+    check_heads(run_->head(), model_->particles.owned, head_bounds_.reach(undrained), failure);
+    if (!failure.failed())
+        return;
+    const Index i = failure.particle; // a seepage particle: name the skeleton's
+    failure.particle = solid_of_[i];
+    if (failure.particle < 0)
+        failure.what += fmt::format(" (seepage particle {}, flaw water)", i);
 }
 
 template <int Dim> void HydroCoupling<Dim>::push_skeleton() {

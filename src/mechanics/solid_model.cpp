@@ -226,6 +226,11 @@ template <int Dim> double SolidModel<Dim>::load_power() const {
                 if (!(held_[i] & (1u << d)))
                     power += particles_.volume[i] * (*load)[i][d] * v_[i][d];
     }
+    if (body_ != Vec<Dim>::Zero())
+        for (Index i = 0; i < particles_.owned; ++i)
+            for (int d = 0; d < Dim; ++d)
+                if (!(held_[i] & (1u << d)))
+                    power += particles_.volume[i] * body_[d] * v_[i][d];
     return power;
 }
 

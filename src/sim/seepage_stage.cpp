@@ -3,9 +3,9 @@
 #include "ehm/boundary/ghosts.hpp"
 #include "ehm/coupling/seepage_force.hpp"
 #include "ehm/links/kernel.hpp"
+#include "ehm/sim/head_bounds.hpp"
 
 #include <cmath>
-#include <fmt/format.h>
 
 namespace ehm {
 
@@ -32,9 +32,10 @@ template <int Dim> void put_vectors(std::span<const Vec<Dim>> v, std::vector<dou
 
 template <int Dim>
 SeepageStage<Dim>::SeepageStage(const Scenario &sc, SeepageSample<Dim> &model, SeepageStepper<Dim> &run)
-    : sc_(sc), model_(model), run_(run) {
-    for (double h : model.initial_head)
-        head_scale_ = std::max(head_scale_, std::abs(h));
+    : sc_(sc), model_(model), run_(run),
+      head_reach_(given_head_bounds(sc, std::span<const double>(model.initial_head)
+                                            .first(model.particles.owned))
+                      .reach()) {
     const auto &p = model.particles;
     std::vector<std::uint8_t> water(p.owned, 0);
     for (Index i = 0; i < p.owned; ++i)
@@ -124,19 +125,10 @@ template <int Dim> void SeepageStage<Dim>::seepage(StepWindow &w) {
     w.end = run_.time();
 }
 
-// A diverging explicit step grows without bound: heads must stay finite and below 1000 times
-// the largest given head.
+// A diverging explicit step grows without bound; a stable one stays within the given heads
+// and the scheme's overshoot (head_bounds.hpp).
 template <int Dim> void SeepageStage<Dim>::guard(GuardFailure &failure) const {
-    const auto head = run_.head();
-    for (Index i = 0; i < model_.particles.owned; ++i) {
-        const double h = head[i];
-        if (std::isfinite(h) && std::abs(h) <= 1e3 * head_scale_)
-            continue;
-        failure.who = "seepage";
-        failure.particle = i;
-        failure.what = fmt::format("head {} m (the largest given is {:.4g} m)", h, head_scale_);
-        return;
-    }
+    check_heads(run_.head(), model_.particles.owned, head_reach_, failure);
 }
 
 template <int Dim> void SeepageStage<Dim>::history(long, double) {

@@ -95,6 +95,11 @@ SolidStage<Dim>::SolidStage(const Scenario &sc, SolidSetup<Dim> &setup, FieldSto
             width_ *= setup.sample.size()[d];
     separation0_ = mean_up(top_) - mean_up(bottom_);
     height_ = setup.sample.size()[up];
+    double volume = 0.0;
+    for (Index i = 0; i < setup.particles.owned; ++i)
+        volume += setup.particles.volume[i];
+    const double modulus = solid_.parameters().law.p_wave_modulus();
+    energy_floor_ = 0.5 * modulus * floor_strain * floor_strain * volume;
 }
 
 template <int Dim> double SolidStage<Dim>::mean_up(const std::vector<Index> &set) const {
@@ -206,13 +211,17 @@ template <int Dim> void SolidStage<Dim>::guard(GuardFailure &failure) const {
             return;
         }
     }
+    // Energy balance: the kinetic energy never exceeds the work of every load (platens, edge
+    // tractions, the pore water's push and the seepage force, the body force) plus the initial
+    // kinetic energy. The floor stands for a sample that nothing has loaded yet (flaw water
+    // still seeping in), whose round-off motion is no runaway.
     const double kinetic = solid_.kinetic_energy();
-    const bool body = sc_.body_force[0] != 0 || sc_.body_force[1] != 0 || sc_.body_force[2] != 0;
-    if (!body && kinetic > 1e3 * (std::abs(external_work_) + kinetic0_) + 1e-30)
+    const double put_in = std::abs(external_work_) + kinetic0_ + energy_floor_;
+    if (kinetic > 1e3 * put_in)
         failure = {"solid", -1,
                    fmt::format("kinetic energy {:.3g} J exceeds 1000 times the work put in "
-                               "({:.3g} J)",
-                               kinetic, std::abs(external_work_) + kinetic0_)};
+                               "({:.3g} J, with the {:.3g} J floor of a {:g} strain)",
+                               kinetic, put_in, energy_floor_, floor_strain)};
 }
 
 template <int Dim> void SolidStage<Dim>::history(long, double) {

@@ -7,17 +7,19 @@
 // paper's two-pass operator never damps (guide); the smooth start does not.
 #include "ehm/setup/seepage_setup.hpp"
 #include "ehm/sim/seepage_stepper.hpp"
+#include "column_scenario.hpp"
 #include "scenario_text.hpp"
 
 #include <cmath>
-#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 using namespace ehm;
 
 namespace {
 
-constexpr double length = 1.0, kappa = 1e-6, storage = 1e-6, head_left = 100.0, t_end = 0.05;
+constexpr double length = ehm::testing::column_length, kappa = ehm::testing::column_kappa,
+                 storage = ehm::testing::column_storage, t_end = ehm::testing::column_end,
+                 head_left = 100.0;
 
 constexpr double smooth_amplitude = 30.0;
 
@@ -41,35 +43,8 @@ double exact_head(double x, double t, bool smooth) {
 
 std::string column(int cells, const std::string &scheme, const std::string &integration,
                    int dimension) {
-    const double dx = length / cells;
-    const std::string box = dimension == 2
-                                ? fmt::format("[[0, 0], [{}, {}]]", length, 3 * dx)
-                                : fmt::format("[[0, 0, 0], [{}, {}, {}]]", length, 3 * dx, 3 * dx);
-    return fmt::format(
-        R"(name = "column"
-dimension = {}
-[domain]
-box = {}
-spacing = {}
-[hydraulics]
-permeability = {}
-specific_storage = {}
-[[hydraulics.boundaries]]
-where = {{ edge = "left" }}
-pressure = {}
-[[hydraulics.boundaries]]
-where = {{ edge = "right" }}
-pressure = 0
-[seepage]
-scheme = "{}"
-integration = "{}"
-{}
-[time]
-end_time = {}
-)",
-        dimension, box, dx, kappa, storage, head_left * water_unit_weight, scheme, integration,
-        integration == "implicit" ? fmt::format("dt = {}", 0.25 * dx * dx * storage / kappa) : "",
-        t_end);
+    return ehm::testing::column_scenario(cells, scheme, integration, dimension,
+                                         head_left * water_unit_weight);
 }
 
 template <int Dim>

@@ -29,6 +29,7 @@
 #include "ehm/setup/seepage_setup.hpp"
 #include "ehm/setup/solid_setup.hpp"
 #include "ehm/sim/frame_writer.hpp"
+#include "ehm/sim/head_bounds.hpp"
 #include "ehm/sim/seepage_stepper.hpp"
 #include "ehm/time/stage.hpp"
 
@@ -81,6 +82,9 @@ public:
             advance_to(w.end);
     }
     void links_changed(const StepWindow &, const LinkBreaks &b) override { links_broke(b.touched); }
+    // The seepage's guard (head_bounds.hpp); with the Biot source the bound grows by the
+    // skeleton's undrained pore pressure.
+    void guard(GuardFailure &failure) const override;
     void register_fields(Registry &registry) override;
     void restored() override;
     void summary(nlohmann::json &j) const override;
@@ -114,6 +118,7 @@ private:
     std::vector<double> volume_seen_;     // per seepage owned particle: J at the last source
     std::vector<double> source_;          // per seepage owned particle: dH/dt of the source
     std::vector<std::uint8_t> rebase_;    // per skeleton particle: gradients changed (breaks)
+    HeadBounds head_bounds_; // of the given pressures (the guard)
     double biot_ = 1.0;
     double dt_ = 0.0;                // seepage step in use
     double dt_requested_ = 0.0;      // coupling.seepage_dt, or 0.9 x the stable step

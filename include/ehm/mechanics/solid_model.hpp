@@ -104,7 +104,8 @@ public:
     [[nodiscard]] double strain_energy() const;
     // Power of the prescribed motion: - sum over held components of V_i f_i,d v_i,d.
     [[nodiscard]] double external_power() const;
-    // Power of the particle and edge loads: sum over free components of V_i load_i,d v_i,d.
+    // Power of the particle and edge loads and of the body force: sum over free components of
+    // V_i (load_i,d + edge_load_i,d + b_d) v_i,d.
     [[nodiscard]] double load_power() const;
 
 private:

@@ -33,7 +33,7 @@ private:
     const Scenario &sc_;
     SeepageSample<Dim> &model_;
     SeepageStepper<Dim> &run_;
-    double head_scale_ = 1.0;       // the guard's scale: the largest given head, at least 1 m
+    double head_reach_;             // the guard's scale (head_bounds.hpp), m
     std::vector<Index> near_water_; // rock particles within two spacings of flaw water
     double seepage_force_peak_ = 0.0, seepage_force_max_ = 0.0;
     Vec<Dim> seepage_force_max_at_ = Vec<Dim>::Zero();

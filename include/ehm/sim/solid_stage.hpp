@@ -2,8 +2,8 @@
 // The skeleton's stage in a solid or coupled run: the TLSPH velocity-Verlet step split into
 // the stepper's phases (platen ramp, first kick and drift, second kick), the external work of
 // the prescribed motion and the loads, the nominal stress-strain curve of the platens, the
-// guard (finite state, bounded displacements, kinetic energy below 1000 times the work put
-// in), the kept state, the frame fields and maps of the skeleton, and its summary.
+// guard (finite state, bounded displacements, kinetic energy below 1000 times the work of
+// every load put in), the kept state, the frame fields and maps of the skeleton, and its summary.
 #include "ehm/setup/solid_setup.hpp"
 #include "ehm/sim/frame_writer.hpp"
 #include "ehm/time/stage.hpp"
@@ -67,6 +67,10 @@ private:
     double separation0_ = 0.0, height_ = 0.0;
     double external_work_ = 0.0, kinetic0_ = 0.0;
     double power_before_ = 0.0; // the step's external power at its start
+    // The guard's energy floor: the strain energy of a uniform strain floor_strain, eight
+    // orders above the round-off of an unloaded sample (about 1e-17) and far below any load's.
+    static constexpr double floor_strain = 1e-9;
+    double energy_floor_ = 0.0;
     std::vector<double> curve_strain_, curve_stress_;
     double strain_ = 0.0, stress_ = 0.0; // of the history row
 };
