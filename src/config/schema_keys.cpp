@@ -261,7 +261,9 @@ constexpr KeySpec keys[] = {
      "pressure|head|darcy_velocity|damage|permeability|osmotic_force|displacement|velocity|stress|"
      "effective_stress|strain|max_principal_stress|von_mises"},
     {"output.images", K::Boolean, "", "true", "Write images/<field>_<step>.png colour maps."},
-    {"output.lines", K::TableArray, "", "", "Sampling lines, written to lines/<name>.csv."},
+    {"output.lines", K::TableArray, "", "",
+     "Sampling lines, written to lines/<name>.csv; a steady run adds a last column steady (0: "
+     "the initial state, 1: the steady result, both at t = 0)."},
     {"output.lines[].name", K::String, "", "", "File name of the line.", true},
     {"output.lines[].from", K::Point, "m", "", "Start point.", true},
     {"output.lines[].to", K::Point, "m", "", "End point.", true},

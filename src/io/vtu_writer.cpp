@@ -159,9 +159,13 @@ void write_pvd(const std::filesystem::path &path, std::span<const PvdEntry> entr
     xml += "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
     xml += "  <Collection>\n";
     for (const PvdEntry &e : entries) {
+        // The steady result shares the initial state's time: a name (ParaView's block name)
+        // and a comment tell it apart; readers ignore both.
+        if (e.steady)
+            xml += "    <!-- the steady state (seepage.integration = \"steady\") -->\n";
         // "{}" prints the shortest decimal that reads back to the same double.
-        xml += fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n",
-                           e.time, xml_escape(e.file));
+        xml += fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"{}/>\n",
+                           e.time, xml_escape(e.file), e.steady ? " name=\"steady\"" : "");
     }
     xml += "  </Collection>\n";
     xml += "</VTKFile>\n";

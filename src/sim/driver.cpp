@@ -46,7 +46,9 @@ template <int Dim> nlohmann::json run_seepage(const Scenario &sc, const RunOptio
     FieldStore store;
     SeepageStage<Dim> seepage(sc, *model, run);
     LineOutput<Dim> lines(sc, model->particles, store, opt.out);
-    FrameWriter<Dim> frames({opt.out, sc.output.fields, sc.output.images, false}, store,
+    FrameWriter<Dim> frames({opt.out, sc.output.fields, sc.output.images, false,
+                             sc.seepage.integration == Integration::Steady},
+                            store,
                             model->lattice, model->particles,
                             [&] { return std::span<const Vec<Dim>>(model->particles.position); });
     seepage.add_maps(frames);

@@ -51,11 +51,15 @@ template <int Dim> void FrameWriter<Dim>::frame(long step, double time) {
             add(name);
     for (const auto &name : store_.fields_of(""))
         add(name);
-    const auto file = fmt::format("fields/frame_{:06d}.vtu", step);
+    const auto file = fmt::format("fields/frame_{:06d}{}.vtu", step, suffix());
     io::write_vtu(options_.out / file, vtu_points<Dim>(points_(), n), arrays);
-    frames_.add(time, file);
+    frames_.add(time, file, store_.steady_frame());
     if (options_.images)
         write_maps(step, time);
+}
+
+template <int Dim> std::string FrameWriter<Dim>::suffix() const {
+    return options_.steady && !store_.steady_frame() ? "_initial" : "";
 }
 
 template <int Dim> void FrameWriter<Dim>::write_maps(long step, double time) {
@@ -75,7 +79,8 @@ template <int Dim> void FrameWriter<Dim>::write_maps(long step, double time) {
                     sum += f.at(i, c) * f.at(i, c);
                 return std::sqrt(sum);
             };
-            write_field_image(options_.out / "images" / fmt::format("{}_{:06d}.png", m.stem, step),
+            write_field_image(options_.out / "images" /
+                                  fmt::format("{}_{:06d}{}.png", m.stem, step, suffix()),
                               lattice_, particles_, fmt::format("{}, {}", m.title, when), m.scale,
                               value);
         }

@@ -7,7 +7,7 @@ namespace ehm {
 template <int Dim>
 LineOutput<Dim>::LineOutput(const Scenario &sc, const Particles<Dim> &particles, FieldStore &store,
                             const std::filesystem::path &out)
-    : store_(store) {
+    : store_(store), steady_(sc.seepage.integration == Integration::Steady) {
     std::string header = "time_s,distance_m,x_m,y_m";
     if (Dim == 3)
         header += ",z_m";
@@ -15,6 +15,8 @@ LineOutput<Dim>::LineOutput(const Scenario &sc, const Particles<Dim> &particles,
     if (Dim == 3)
         header += ",darcy_z_m_per_s";
     header += ",damage,permeability_m_per_s";
+    if (steady_) // the result and the initial state both have t = 0: the last column tells
+        header += ",steady";
     for (const auto &line : sc.output.lines) {
         names_.push_back(line.name);
         samplers_.emplace_back(line, particles, sc.horizon * sc.spacing);
@@ -45,7 +47,10 @@ template <int Dim> void LineOutput<Dim>::frame(long, double time) {
             rows += fmt::format(",{:.9g},{:.9g}", water_unit_weight * h, h);
             for (int d = 0; d < Dim; ++d)
                 rows += fmt::format(",{:.9g}", s.sample(q, darcy, d));
-            rows += fmt::format(",{:.6g},{:.6g}\n", s.sample(q, damage), s.sample(q, kappa));
+            rows += fmt::format(",{:.6g},{:.6g}", s.sample(q, damage), s.sample(q, kappa));
+            if (steady_)
+                rows += store_.steady_frame() ? ",1" : ",0";
+            rows += '\n';
         }
         logs_[k].append(rows);
     }

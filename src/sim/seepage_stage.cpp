@@ -63,6 +63,8 @@ template <int Dim> void SeepageStage<Dim>::register_fields(Registry &registry) {
     h.add_column("mean_pressure_Pa", [this] { return mean_pressure_; });
     h.add_column("max_pressure_Pa", [this] { return max_pressure_; });
     h.add_column("max_darcy_speed_m_per_s", [this] { return max_darcy_; });
+    if (sc_.seepage.integration == Integration::Steady) // both rows have t = 0
+        h.add_column("steady", [this] { return steady_solved_ ? 1.0 : 0.0; });
 }
 
 template <int Dim> void SeepageStage<Dim>::register_frame_fields(FieldStore &store) {
@@ -118,9 +120,10 @@ template <int Dim> void SeepageStage<Dim>::seepage_force(std::vector<double> &va
 }
 
 template <int Dim> void SeepageStage<Dim>::seepage(StepWindow &w) {
-    if (w.steady)
+    if (w.steady) {
         run_.solve_steady();
-    else
+        steady_solved_ = true;
+    } else
         run_.step(w.limit);
     w.end = run_.time();
 }

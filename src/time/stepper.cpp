@@ -73,7 +73,7 @@ void Stepper::guard() {
     for (auto *s : stages_)
         s->history(step_, time_);
     history_.row(step_, time_);
-    store_.next_frame();
+    store_.next_frame(steady_solved_);
     for (auto *s : stages_)
         s->frame(step_, time_);
     const auto name = fmt::format("failed_step_{:012d}.ckpt", step_);
@@ -96,7 +96,7 @@ void Stepper::output(const StepDue &due, bool guarded) {
         s->history(step_, time_);
     history_.row(step_, time_);
     if (due.frame) {
-        store_.next_frame();
+        store_.next_frame(steady_solved_);
         for (auto *s : stages_)
             s->frame(step_, time_);
         for (auto *s : stages_)
@@ -187,6 +187,7 @@ nlohmann::json Stepper::run(const std::optional<io::CheckpointReader> &resume_fr
         w.steady = true;
         for (auto *s : stages_)
             s->seepage(w);
+        steady_solved_ = true; // its frame has the initial state's step and time
         output({true, true, true});
     }
     while (!schedule_.steady() && !schedule_.finished(step_, time_)) {

@@ -3,6 +3,7 @@
 #include "ehm/core/error.hpp"
 #include "ehm/io/atomic_file.hpp"
 #include "ehm/io/checkpoint.hpp"
+#include "ehm/io/csv_log.hpp"
 #include "ehm/io/png_writer.hpp"
 #include "ehm/io/vtu_writer.hpp"
 
@@ -129,6 +130,24 @@ TEST_F(IoTest, PvdListsEveryFrame) {
     EXPECT_NE(text.find("timestep=\"0\" group=\"\" part=\"0\" file=\"frames/f_0000.vtu\""),
               std::string::npos);
     EXPECT_NE(text.find("timestep=\"86400\""), std::string::npos);
+}
+
+// A steady result shares the initial state's time: its entry is named, and the name survives
+// the checkpoint text of the frame list.
+TEST_F(IoTest, PvdNamesTheSteadyFrameAndKeepsTheMarkThroughACheckpoint) {
+    const fs::path path = dir() / "steady.pvd";
+    ehm::FrameList frames(path);
+    frames.add(0.0, "fields/frame_000000.vtu");
+    frames.add(0.0, "fields/frame_000001.vtu", true);
+    const std::string text = read_all(path);
+    EXPECT_NE(text.find("file=\"fields/frame_000001.vtu\" name=\"steady\"/>"), std::string::npos)
+        << text;
+    EXPECT_EQ(text.find("name="), text.rfind("name=")) << text; // the initial state has none
+    EXPECT_NE(text.find("<!-- the steady state"), std::string::npos) << text;
+    ehm::FrameList restored(dir() / "restored.pvd");
+    restored.restore(frames.text());
+    EXPECT_EQ(restored.text(), frames.text());
+    EXPECT_EQ(read_all(dir() / "restored.pvd"), text);
 }
 
 TEST_F(IoTest, PngMapHasComputedSizeAndBottomLeftIsMinimumColour) {

@@ -8,9 +8,11 @@
 #include "ehm/setup/seepage_setup.hpp"
 #include "ehm/sim/seepage_stepper.hpp"
 #include "column_scenario.hpp"
+#include "run_helpers.hpp"
 #include "scenario_text.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <gtest/gtest.h>
 
 using namespace ehm;
@@ -122,4 +124,48 @@ TEST(Column, DryStartLeavesOddEvenErrorInThePaperScheme) {
 
 TEST(Column, SteadyBrookshawIsTheLinearProfile) {
     EXPECT_LT(column_error<2>(20, "brookshaw", "steady"), 1e-8);
+}
+
+// The steady run end to end: its result and its initial state both carry t = 0 and step 0, and
+// the `steady` marker tells them apart in lines/*.csv (last column), history.csv and
+// fields.pvd (name="steady"), and the initial state's frame file is its own.
+TEST(Column, SteadyRunMarksItsResult) {
+    auto text = column(20, "brookshaw", "steady", 2);
+    text += "[output]\nimages = false\n"
+            "lines = [{ name = \"axis\", from = [0.025, 0.075], to = [0.975, 0.075], points = 5 }]\n";
+    auto sc = ehm::testing::scenario_from(text);
+    sc.name = "column-steady";
+    const auto out = ehm::testing::run_quietly(sc);
+    const auto line = out / "lines" / "axis.csv";
+    const auto steady = ehm::testing::csv_column(line, "steady");
+    const auto head = ehm::testing::csv_column(line, "head_m");
+    const auto x = ehm::testing::csv_column(line, "x_m");
+    ASSERT_EQ(steady.size(), 10u); // two frames of 5 points
+    const auto csv = ehm::testing::slurp(line);
+    const auto header = csv.substr(0, csv.find('\n'));
+    EXPECT_TRUE(header.ends_with(",steady")) << header;
+    for (std::size_t k = 0; k < steady.size(); ++k) {
+        const bool result = k >= 5;
+        EXPECT_EQ(steady[k], result ? 1.0 : 0.0) << k;
+        // The result is the linear profile; the initial state is dry (beyond the kernel's
+        // reach of the held edge's mirror ghosts).
+        if (result)
+            EXPECT_NEAR(head[k], head_left * (1 - x[k] / length), 1e-3 * head_left) << k;
+        else if (k % 5 != 0 && k % 5 != 4)
+            EXPECT_EQ(head[k], 0.0) << k;
+    }
+    const auto rows = ehm::testing::csv_column(out / "history.csv", "steady");
+    EXPECT_EQ(rows, (std::vector<double>{0.0, 1.0}));
+    const auto pvd = ehm::testing::slurp(out / "fields.pvd");
+    const auto named = pvd.find("name=\"steady\"");
+    ASSERT_NE(named, std::string::npos) << pvd;
+    EXPECT_EQ(pvd.find("name=\"steady\"", named + 1), std::string::npos) << pvd; // once
+    EXPECT_LT(pvd.rfind("<DataSet", named), named); // on the second DataSet, the result
+    EXPECT_NE(pvd.find("<DataSet"), pvd.rfind("<DataSet", named));
+    // The result keeps the step's file name; the initial state has its own.
+    EXPECT_NE(pvd.find("file=\"fields/frame_000000_initial.vtu\""), std::string::npos) << pvd;
+    EXPECT_NE(pvd.find("file=\"fields/frame_000000.vtu\" name=\"steady\""), std::string::npos)
+        << pvd;
+    EXPECT_TRUE(std::filesystem::exists(out / "fields" / "frame_000000_initial.vtu"));
+    std::filesystem::remove_all(out);
 }

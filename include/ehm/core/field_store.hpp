@@ -93,8 +93,14 @@ public:
     // Frame fields.
     void add_frame_field(std::string key, std::string name, int components,
                          std::function<void(std::vector<double> &)> compute);
-    // Starts a new frame: every field is computed again when next read.
-    void next_frame() { ++frame_; }
+    // Starts a new frame: every field is computed again when next read. `steady` marks the
+    // result of a steady solve (seepage.integration = "steady"), which has the initial state's
+    // time and step; the output stages write the mark (lines/*.csv, fields.pvd).
+    void next_frame(bool steady = false) {
+        ++frame_;
+        steady_frame_ = steady;
+    }
+    [[nodiscard]] bool steady_frame() const { return steady_frame_; }
     // The values of this frame, computed on the first read. Throws RunError for an unknown name.
     const FrameField &field(std::string_view name);
     [[nodiscard]] bool has_field(std::string_view name) const;
@@ -110,6 +116,7 @@ private:
     std::vector<Kept> kept_;
     std::deque<FrameField> fields_; // stable addresses
     long frame_ = 0;
+    bool steady_frame_ = false;
 };
 
 // ---- templates ----

@@ -51,12 +51,13 @@ private:
 class FrameList {
 public:
     explicit FrameList(std::filesystem::path pvd) : pvd_(std::move(pvd)) {}
-    void add(double time, const std::string &file) {
-        entries_.push_back({time, file});
+    void add(double time, const std::string &file, bool steady = false) {
+        entries_.push_back({time, file, steady});
         io::write_pvd(pvd_, entries_);
     }
     [[nodiscard]] int size() const { return static_cast<int>(entries_.size()); }
-    // For checkpoints: "time file" lines, and their restoration.
+    // For checkpoints: "time file" lines ("time file steady" for a steady result), and their
+    // restoration.
     [[nodiscard]] std::string text() const;
     void restore(const std::string &text);
 

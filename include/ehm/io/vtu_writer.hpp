@@ -22,6 +22,7 @@ void write_vtu(const std::filesystem::path &path, std::span<const std::array<dou
 struct PvdEntry {
     double time = 0.0;
     std::string file; // relative to the .pvd
+    bool steady = false; // a steady solve's result, at the initial state's time: name="steady"
 };
 void write_pvd(const std::filesystem::path &path, std::span<const PvdEntry> entries);
 

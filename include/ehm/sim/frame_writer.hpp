@@ -30,6 +30,9 @@ struct FrameWriterOptions {
     std::vector<std::string> keys; // output.fields, in order
     bool images = false;
     bool step_in_title = false; // "title, step N, t = T" (mechanical runs) or "title, t = T"
+    // seepage.integration = "steady": the initial state and the result share step 0; the
+    // result keeps the step's file names, the initial state's end in "_initial".
+    bool steady = false;
 };
 
 template <int Dim> class FrameWriter final : public Stage {
@@ -46,6 +49,8 @@ public:
 
 private:
     void write_maps(long step, double time);
+    // "_initial" for the initial state of a steady run (FrameWriterOptions::steady), else "".
+    [[nodiscard]] std::string suffix() const;
 
     FrameWriterOptions options_;
     FieldStore &store_;

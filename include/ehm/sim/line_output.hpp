@@ -1,7 +1,8 @@
 #pragma once
 // lines/<name>.csv of a seepage run: at each frame, the pressure, head, Darcy velocity, damage
 // and permeability sampled along each output line (line_sampler.hpp), read from the store's
-// frame fields by name. The logs are kept in checkpoints.
+// frame fields by name; a steady run adds a last column `steady` (0: the initial state, 1: the
+// steady result, both at t = 0). The logs are kept in checkpoints.
 #include "ehm/config/scenario.hpp"
 #include "ehm/io/csv_log.hpp"
 #include "ehm/sim/line_sampler.hpp"
@@ -18,6 +19,7 @@ public:
 
 private:
     FieldStore &store_;
+    bool steady_; // seepage.integration = "steady": the `steady` column
     std::vector<std::string> names_;
     std::vector<LineSampler<Dim>> samplers_;
     std::vector<CsvLog> logs_;

@@ -34,6 +34,7 @@ private:
     SeepageSample<Dim> &model_;
     SeepageStepper<Dim> &run_;
     double head_reach_;             // the guard's scale (head_bounds.hpp), m
+    bool steady_solved_ = false;    // integration = "steady": the heads are the steady result
     std::vector<Index> near_water_; // rock particles within two spacings of flaw water
     double seepage_force_peak_ = 0.0, seepage_force_max_ = 0.0;
     Vec<Dim> seepage_force_max_at_ = Vec<Dim>::Zero();

@@ -62,6 +62,7 @@ private:
     long step_ = 0;      // steps done
     double time_ = 0.0;  // simulated time
     long first_ = 0;     // steps done when this process started
+    bool steady_solved_ = false; // the frames from now on are a steady solve's result
     std::chrono::steady_clock::time_point start_;
     double output_seconds_ = 0.0;
 };
