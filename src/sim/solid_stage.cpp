@@ -102,6 +102,23 @@ SolidStage<Dim>::SolidStage(const Scenario &sc, SolidSetup<Dim> &setup, FieldSto
             width_ *= setup.sample.size()[d];
     separation0_ = mean_up(top_) - mean_up(bottom_);
     height_ = setup.sample.size()[up];
+    if (!top_.empty()) {
+        // The middle half, as a laboratory's gauges away from the ends (one horizon inside
+        // each end still reads 7 % low on the 16 x 32 mm block: the platens' end zone is
+        // several rows deep).
+        const double y1 = setup.sample.lo[up] + 0.25 * height_,
+                     y2 = setup.sample.lo[up] + 0.75 * height_;
+        for (Index i = 0; i < setup.particles.owned; ++i) {
+            if (setup.kind[i] != SolidKind::Rock)
+                continue;
+            const double y = setup.particles.position[i][up];
+            if (std::abs(y - y1) <= 0.5 * sc.spacing * (1 + 1e-9))
+                gauge_low_.push_back(i);
+            if (std::abs(y - y2) <= 0.5 * sc.spacing * (1 + 1e-9))
+                gauge_high_.push_back(i);
+        }
+        gauge0_ = mean_up(gauge_high_) - mean_up(gauge_low_);
+    }
     double volume = 0.0;
     for (Index i = 0; i < setup.particles.owned; ++i)
         volume += setup.particles.volume[i];
@@ -114,6 +131,15 @@ template <int Dim> double SolidStage<Dim>::mean_up(const std::vector<Index> &set
     for (Index i : set)
         sum += solid_.position()[i][Dim - 1];
     return set.empty() ? 0.0 : sum / static_cast<double>(set.size());
+}
+
+// Compression positive, as the nominal strain: the change of the gauge rows' mean separation
+// over its reference value (a pair of rows in the same layer of each band: exact for a uniform
+// strain).
+template <int Dim> double SolidStage<Dim>::gauge_strain() const {
+    if (gauge_low_.empty() || gauge_high_.empty() || gauge0_ <= 0.0)
+        return 0.0;
+    return (gauge0_ - (mean_up(gauge_high_) - mean_up(gauge_low_))) / gauge0_;
 }
 
 template <int Dim> std::pair<double, double> SolidStage<Dim>::nominal() const {
@@ -137,6 +163,7 @@ template <int Dim> void SolidStage<Dim>::register_fields(Registry &registry) {
     f.keep_value("initial_kinetic_energy", kinetic0_);
     f.keep_growing("curve_strain", curve_strain_);
     f.keep_growing("curve_stress", curve_stress_);
+    f.keep_growing("curve_gauge_strain", curve_gauge_);
     f.keep<Dim, 1>("position", solid_.position());
     f.keep<Dim, 1>("velocity", solid_.velocity());
     f.keep<Dim, 1>("force", solid_.force_for_restore());
@@ -164,6 +191,8 @@ template <int Dim> void SolidStage<Dim>::register_fields(Registry &registry) {
     h.add_column("kinetic_energy_J", [this] { return solid_.kinetic_energy(); });
     h.add_column("strain_energy_J", [this] { return solid_.strain_energy(); });
     h.add_column("external_work_J", [this] { return external_work_; });
+    if (!top_.empty())
+        h.add_column("gauge_strain", [this] { return gauge_strain_; });
 }
 
 template <int Dim> void SolidStage<Dim>::start() {
@@ -235,6 +264,8 @@ template <int Dim> void SolidStage<Dim>::history(long, double) {
     std::tie(strain_, stress_) = nominal();
     curve_strain_.push_back(strain_);
     curve_stress_.push_back(stress_);
+    gauge_strain_ = gauge_strain();
+    curve_gauge_.push_back(gauge_strain_);
 }
 
 template <int Dim> void SolidStage<Dim>::summary(nlohmann::json &j) const {
@@ -255,6 +286,9 @@ template <int Dim> void SolidStage<Dim>::summary(nlohmann::json &j) const {
     j["elastic_modulus_Pa"] = curve.modulus;
     j["residual_stress_Pa"] = curve.residual_stress ? nlohmann::json(*curve.residual_stress)
                                                     : nlohmann::json(nullptr);
+    // The same band of the same points, against the gauge's strain.
+    j["gauge_modulus_Pa"] = has_platens() ? nlohmann::json(summarise_curve(curve_gauge_, curve_stress_).modulus)
+                                          : nlohmann::json(nullptr);
     j["external_work_J"] = external_work_;
     if (const auto *contact = setup_.contact.get())
         j["contact"] = {{"stiffness_kappa", contact->parameters().kappa},

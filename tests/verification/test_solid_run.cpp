@@ -63,6 +63,11 @@ probes = [{ name = "middle", at = ["8 mm", "16 mm"] }]
         "small block: nominal modulus %.4g Pa (plane strain E/(1-nu^2) = %.4g), peak strain %.3g\n",
         got, want, summary["peak_strain"].get<double>());
     EXPECT_NEAR(got, want, 0.10 * want);
+    // The gauge (rows at a quarter and three quarters of the height) leaves out the compliant
+    // rows bonded to the platens.
+    const double gauge = summary["gauge_modulus_Pa"].get<double>();
+    std::printf("small block: gauge modulus %.4g Pa (%+.2f %%)\n", gauge, 100 * (gauge / want - 1));
+    EXPECT_NEAR(gauge, want, 0.02 * want); // measured -0.35 % (the platens: -7.6 %)
     // Equilibrium: the reaction-based stress against the probe in the middle, last output.
     const double nominal = last_row_field(out / "history.csv", 3),
                  middle = -last_row_field(out / "probes" / "middle.csv", 2); // compression positive

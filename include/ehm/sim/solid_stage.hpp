@@ -76,6 +76,12 @@ private:
     double energy_floor_ = 0.0;
     std::vector<double> curve_strain_, curve_stress_;
     double strain_ = 0.0, stress_ = 0.0; // of the history row
+    // The gauge (docs/model.md, Nominal curve): the rock rows nearest a quarter and three
+    // quarters of the height, away from the compliant rows bonded to the platens.
+    std::vector<Index> gauge_low_, gauge_high_;
+    double gauge0_ = 0.0, gauge_strain_ = 0.0;
+    std::vector<double> curve_gauge_;
+    [[nodiscard]] double gauge_strain() const;
 };
 
 } // namespace ehm
