@@ -142,7 +142,7 @@ std::optional<double> entry_fraction(const Box<Dim> &box, const Vec<Dim> &a, con
     return enter;
 }
 
-// Brookshaw's scheme holds a box's pressure at the box's faces (docs/model.md, Held patches):
+// Brookshaw's scheme holds a box's pressure at the box's faces (docs/model.md, Boundaries):
 // every link from a free particle to a particle held by a box, or to its no-flow mirror
 // image, has its held head placed where the link first enters the held region: the box, or
 // for an image, the box or any of its mirror images across the walls that made the ghost (a

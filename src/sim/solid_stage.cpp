@@ -59,7 +59,9 @@ CurveSummary summarise_curve(const std::vector<double> &strain, const std::vecto
     for (std::size_t k = 0; k < stress.size(); ++k)
         if (stress[k] > c.peak_stress)
             c.peak_stress = stress[k], c.peak_strain = strain[k], peak = k;
-    if (const std::size_t after = stress.size() - 1 - std::min(peak, stress.size() - 1); after > 0) {
+    if (stress.empty())
+        return c;
+    if (const std::size_t after = stress.size() - 1 - peak; after > 0) {
         const std::size_t tail = std::max<std::size_t>(1, after / 10);
         double sum = 0.0;
         for (std::size_t k = stress.size() - tail; k < stress.size(); ++k)

@@ -301,3 +301,9 @@ TEST(CurveSummary, NoResidualWhileTheCurveStillRises) {
     EXPECT_FALSE(s.residual_stress.has_value());
     EXPECT_NEAR(s.modulus / 1e10, 1.0, 1e-9);
 }
+
+TEST(CurveSummary, EmptyCurveHasNoFigures) {
+    const auto s = summarise_curve({}, {});
+    EXPECT_EQ(s.modulus, 0.0);
+    EXPECT_FALSE(s.residual_stress.has_value());
+}
