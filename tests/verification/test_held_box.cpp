@@ -6,6 +6,7 @@
 // would shift the profile by half a spacing (here 3 % of H1).
 #include "ehm/setup/seepage_setup.hpp"
 #include "ehm/sim/seepage_stepper.hpp"
+#include "column_scenario.hpp"
 #include "scenario_text.hpp"
 
 #include <cmath>
@@ -16,31 +17,15 @@ using namespace ehm;
 
 namespace {
 
-constexpr double length = 1.0, dx = 0.05, head_box = 100.0;
+constexpr double length = ehm::testing::column_length, head_box = 100.0;
+constexpr int cells = 20; // dx = 0.05 m
 
+// The column with a box [0, face] x [0, 3 dx] held at its left end instead of the edge.
 std::string column_with_box(double face) {
-    return fmt::format(
-        R"(name = "held-box column"
-dimension = 2
-[domain]
-box = [[0, 0], [{0}, {1}]]
-spacing = {2}
-[hydraulics]
-permeability = 1e-6
-specific_storage = 1e-6
-[[hydraulics.boundaries]]
-where = {{ box = [[0, 0], [{3}, {1}]] }}
-pressure = {4}
-[[hydraulics.boundaries]]
-where = {{ edge = "right" }}
-pressure = 0
-[seepage]
-scheme = "brookshaw"
-integration = "steady"
-[time]
-end_time = 1
-)",
-        length, 4 * dx, dx, face, head_box * water_unit_weight);
+    const double dx = length / cells;
+    return ehm::testing::column_scenario(cells, "brookshaw", "steady", 2,
+                                         head_box * water_unit_weight,
+                                         fmt::format("{{ box = [[0, 0], [{}, {}]] }}", face, 3 * dx));
 }
 
 // Max |H - H_exact| / H1 over the free particles, steady state.
