@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(EHM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(EHM_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(EHM_BUILD_FUZZ "Build the libFuzzer targets (clang only; see fuzz/run.sh)" OFF)
+option(EHM_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
@@ -62,6 +63,7 @@ add_library(ehm
     src/setup/slot_setup.cpp
     src/setup/seepage_setup.cpp
     src/sim/seepage_stepper.cpp
+    src/sim/simulation.cpp
     src/sim/frame_helpers.cpp
     src/setup/solid_setup.cpp
     src/coupling/hydro_coupling.cpp
@@ -84,10 +86,27 @@ target_link_libraries(ehm PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::f
                                  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
                       PRIVATE PNG::PNG ZLIB::ZLIB)
 target_compile_options(ehm PRIVATE -Wall -Wextra -Wpedantic)
+# The Python module links the library into a shared object.
+set_target_properties(ehm PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(ehmsph app/main.cpp)
 target_link_libraries(ehmsph PRIVATE ehm CLI11::CLI11)
 target_compile_options(ehmsph PRIVATE -Wall -Wextra)
+
+# Python: Debian's /usr/bin/python3 (whose numpy is Debian's), unless told otherwise.
+if(EHM_BUILD_PYTHON)
+    if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+        set(Python3_EXECUTABLE /usr/bin/python3)
+    endif()
+    find_package(Python3 COMPONENTS Interpreter Development.Module)
+    find_package(pybind11 CONFIG QUIET)
+    if(pybind11_FOUND AND Python3_FOUND)
+        add_subdirectory(python)
+        set(EHM_PYTHON_MODULE ON)
+    else()
+        message(STATUS "pybind11 or the Python headers not found: no Python module")
+    endif()
+endif()
 
 if(EHM_BUILD_TESTS)
     enable_testing()

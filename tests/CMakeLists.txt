@@ -59,3 +59,17 @@ if(Python3_Interpreter_FOUND)
                      ${PROJECT_SOURCE_DIR})
     set_tests_properties(style.sizes PROPERTIES LABELS style)
 endif()
+
+# The Python module (tests/python, pytest from Debian): the module against the command line,
+# the figures command, and every command of docs/guide.md.
+if(EHM_PYTHON_MODULE)
+    foreach(suite module figures guide)
+        add_test(NAME python.${suite}
+                 COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python
+                         EHMSPH_CLI=$<TARGET_FILE:ehmsph> EHMSPH_BUILD=${CMAKE_BINARY_DIR}
+                         OMP_WAIT_POLICY=passive
+                         ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                         ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py)
+        set_tests_properties(python.${suite} PROPERTIES LABELS python)
+    endforeach()
+endif()

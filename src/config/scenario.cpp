@@ -13,6 +13,7 @@
 #include "ehm/core/types.hpp"
 
 #include <fmt/format.h>
+#include <sstream>
 #include <stdexcept>
 #include <tuple>
 
@@ -308,17 +309,33 @@ InputError locate_override_error(const InputError &e, const std::string &source,
     return InputError({source, 0, 0}, message);
 }
 
-Scenario load_scenario(const std::string &path, const std::vector<std::string> &overrides) {
-    auto doc = load_document(path);
+namespace {
+
+Scenario read_with_overrides(toml::table doc, const std::string &path,
+                             const std::vector<std::string> &overrides) {
     for (const auto &o : overrides)
         apply_override(doc, o);
     try {
         auto sc = read_scenario(doc, path);
         sc.overrides = overrides;
+        std::ostringstream text;
+        text << doc;
+        sc.document = text.str();
         return sc;
     } catch (const InputError &e) {
         throw locate_override_error(e, path, overrides);
     }
+}
+
+} // namespace
+
+Scenario load_scenario(const std::string &path, const std::vector<std::string> &overrides) {
+    return read_with_overrides(load_document(path), path, overrides);
+}
+
+Scenario load_scenario_text(const std::string &text, const std::string &source_name,
+                            const std::vector<std::string> &overrides) {
+    return read_with_overrides(parse_document(text, source_name), source_name, overrides);
 }
 
 } // namespace ehm

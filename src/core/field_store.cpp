@@ -67,4 +67,11 @@ std::vector<std::string> FieldStore::fields_of(std::string_view key) const {
     return names;
 }
 
+std::vector<std::string> FieldStore::field_names() const {
+    std::vector<std::string> names;
+    for (const auto &f : fields_)
+        names.push_back(f.name);
+    return names;
+}
+
 } // namespace ehm

@@ -2,6 +2,7 @@
 
 #include "ehm/sim/frame_writer.hpp"
 #include "ehm/sim/line_output.hpp"
+#include "ehm/sim/run_assembly.hpp"
 #include "ehm/sim/run_control.hpp"
 #include "ehm/sim/seepage_stage.hpp"
 #include "ehm/sim/solid_run.hpp"
@@ -34,35 +35,67 @@ std::vector<double> output_times(const Scenario &sc) {
     return t;
 }
 
-template <int Dim> nlohmann::json run_seepage(const Scenario &sc, const RunOptions &opt) {
-    auto model = build_seepage_sample<Dim>(sc);
-    SeepageStepper<Dim> run(sc, *model); // refuses an unstable dt before anything is written
-    for (const auto &w : model->warnings)
+// A seepage run: the sample, its stages (the seepage, line samples, frames), the schedule of
+// output times and the stepper.
+template <int Dim> struct SeepageRun final : RunAssembly {
+    std::unique_ptr<SeepageSample<Dim>> model;
+    std::unique_ptr<SeepageStepper<Dim>> stepping;
+    std::unique_ptr<SeepageStage<Dim>> seepage;
+    std::unique_ptr<LineOutput<Dim>> lines;
+    std::unique_ptr<FrameWriter<Dim>> frames;
+
+    [[nodiscard]] ParticleValues positions(bool /*reference*/) const override {
+        return row_positions<Dim>(rows, [&](Index i) { return model->particles.position[i]; });
+    }
+    [[nodiscard]] LinkPairs links() const override {
+        return row_links(rows, model->particles.owned, model->links);
+    }
+};
+
+} // namespace
+
+template <int Dim>
+std::unique_ptr<RunAssembly> assemble_seepage_run(const Scenario &sc, const RunOptions &opt) {
+    auto run = std::make_unique<SeepageRun<Dim>>();
+    auto &r = *run;
+    r.model = build_seepage_sample<Dim>(sc);
+    auto &model = *r.model;
+    // Refuses an unstable dt before anything is written.
+    r.stepping = std::make_unique<SeepageStepper<Dim>>(sc, model);
+    for (const auto &w : model.warnings)
         if (!opt.quiet)
             fmt::print(stderr, "warning: {}\n", w);
     const auto resume_from = open_output_folder(opt, sc, "seepage");
     make_run_folders(opt.out, sc, {"fields", "images", "lines"});
+    for (Index i = 0; i < model.particles.owned; ++i)
+        r.rows.push_back(i);
 
-    FieldStore store;
-    SeepageStage<Dim> seepage(sc, *model, run);
-    LineOutput<Dim> lines(sc, model->particles, store, opt.out);
-    FrameWriter<Dim> frames({opt.out, sc.output.fields, sc.output.images, false,
-                             sc.seepage.integration == Integration::Steady},
-                            store,
-                            model->lattice, model->particles,
-                            [&] { return std::span<const Vec<Dim>>(model->particles.position); });
-    seepage.add_maps(frames);
-    TimeStops schedule(output_times(sc), sc.end_time, sc.steps, sc.output.every_steps,
-                       sc.seepage.integration == Integration::Steady);
-    Stepper stepper({opt.out, "seepage", resolved_text(sc), sc.name, Dim,
-                     sc.output.checkpoint_every, sc.output.checkpoint_keep,
-                     model->particles.owned, opt.quiet},
-                    schedule, store);
-    stepper.add(seepage);
-    stepper.add(lines);
-    stepper.add(frames);
-    return stepper.run(resume_from);
+    const bool steady = sc.seepage.integration == Integration::Steady;
+    r.seepage = std::make_unique<SeepageStage<Dim>>(sc, model, *r.stepping);
+    r.lines = std::make_unique<LineOutput<Dim>>(sc, model.particles, r.store, opt.out);
+    r.frames = std::make_unique<FrameWriter<Dim>>(
+        FrameWriterOptions{opt.out, sc.output.fields, sc.output.images, false, steady}, r.store,
+        model.lattice, model.particles,
+        [&model] { return std::span<const Vec<Dim>>(model.particles.position); });
+    r.seepage->add_maps(*r.frames);
+    r.schedule = std::make_unique<TimeStops>(output_times(sc), sc.end_time, sc.steps,
+                                             sc.output.every_steps, steady);
+    r.stepper = std::make_unique<Stepper>(
+        StepperOptions{opt.out, "seepage", resolved_text(sc), sc.name, Dim,
+                       sc.output.checkpoint_every, sc.output.checkpoint_keep,
+                       model.particles.owned, opt.quiet, sc.document, sc.source},
+        *r.schedule, r.store);
+    r.stepper->add(*r.seepage);
+    r.stepper->add(*r.lines);
+    r.stepper->add(*r.frames);
+    r.stepper->begin(resume_from);
+    return run;
 }
+
+template std::unique_ptr<RunAssembly> assemble_seepage_run<2>(const Scenario &, const RunOptions &);
+template std::unique_ptr<RunAssembly> assemble_seepage_run<3>(const Scenario &, const RunOptions &);
+
+namespace {
 
 template <int Dim> std::string check_seepage(const Scenario &sc) {
     auto model = build_seepage_sample<Dim>(sc);
@@ -98,16 +131,9 @@ template <int Dim> std::string check_seepage(const Scenario &sc) {
 } // namespace
 
 nlohmann::json run_scenario(const Scenario &sc, const RunOptions &opt) {
-    if (opt.threads > 0)
-        omp_set_num_threads(opt.threads);
-    try {
-        check_memory(sc, memory_estimate(sc)); // before anything is allocated
-        if (sc.has_material)
-            return sc.dimension == 3 ? run_solid<3>(sc, opt) : run_solid<2>(sc, opt);
-        return sc.dimension == 3 ? run_seepage<3>(sc, opt) : run_seepage<2>(sc, opt);
-    } catch (const InputError &e) {
-        throw locate_override_error(e, sc.source, sc.overrides);
-    }
+    Simulation run(sc, opt);
+    InterruptWatch watch;
+    return run.run_to_end(&watch);
 }
 
 std::string check_scenario(const Scenario &sc) {

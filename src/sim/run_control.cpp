@@ -168,6 +168,16 @@ void check_resume_scenario(const io::CheckpointReader &ck, const Scenario &sc) {
                     list));
 }
 
+Scenario scenario_of_run(const fs::path &out) {
+    const io::CheckpointReader ck(latest_checkpoint(out, nullptr));
+    if (!ck.has("scenario_document") || !ck.has("scenario_source"))
+        throw InputError({out.string(), 0, 0},
+                         "its checkpoint does not keep the scenario it was loaded from (an "
+                         "older checkpoint): resume it with ehmsph run FILE --resume " +
+                             out.string());
+    return load_scenario_text(ck.text("scenario_document"), ck.text("scenario_source"), {});
+}
+
 std::optional<io::CheckpointReader> open_output_folder(const RunOptions &opt, const Scenario &sc,
                                                        const std::string &kind) {
     if (!opt.resume) {

@@ -6,6 +6,7 @@
 #include "ehm/sim/fracture_stage.hpp"
 #include "ehm/sim/frame_writer.hpp"
 #include "ehm/sim/probe_output.hpp"
+#include "ehm/sim/run_assembly.hpp"
 #include "ehm/sim/run_control.hpp"
 #include "ehm/sim/solid_stage.hpp"
 #include "ehm/time/stepper.hpp"
@@ -52,19 +53,59 @@ void plot_curve(const Scenario &sc, const std::filesystem::path &path,
 
 } // namespace
 
-// The stages of a solid or coupled run, in the order their hooks run within each phase: the
-// skeleton, the edge tractions, the seepage join, fracture, then output.
-template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions &opt) {
-    auto setup = build_solid<Dim>(sc);
-    auto &s = *setup;
+// A solid or coupled run: the setup, its stages in the order their hooks run within each
+// phase (the skeleton, the edge tractions, the seepage join, fracture, then output), the
+// schedule and the stepper.
+template <int Dim> struct SolidRun final : RunAssembly {
+    const Scenario &sc;
+    std::filesystem::path out;
+    bool images = false;
+    std::unique_ptr<SolidSetup<Dim>> setup;
+    std::unique_ptr<HydroCoupling<Dim>> coupling;
+    std::unique_ptr<EdgeTractions<Dim>> tractions;
+    std::unique_ptr<SolidStage<Dim>> solid;
+    std::unique_ptr<TractionStage<Dim>> traction_stage;
+    std::unique_ptr<FractureStage<Dim>> fracture;
+    std::unique_ptr<ProbeOutput<Dim>> probes;
+    std::unique_ptr<FrameWriter<Dim>> frames;
+
+    explicit SolidRun(const Scenario &s) : sc(s) {}
+
+    nlohmann::json finish() override {
+        auto j = stepper->finish();
+        if (images && solid->has_platens()) {
+            std::optional<double> first;
+            if (fracture)
+                if (const auto f = fracture->cracks().first_initiation())
+                    first = f->strain;
+            plot_curve(sc, out / "images" / "stress_strain.png", solid->curve_strain(),
+                       solid->curve_stress(), first);
+        }
+        return j;
+    }
+    [[nodiscard]] ParticleValues positions(bool reference) const override {
+        if (reference)
+            return row_positions<Dim>(rows, [&](Index i) { return setup->particles.position[i]; });
+        return row_positions<Dim>(rows, [&](Index i) { return setup->solid->position()[i]; });
+    }
+    [[nodiscard]] LinkPairs links() const override {
+        return row_links(rows, setup->particles.owned, setup->links);
+    }
+};
+
+template <int Dim>
+std::unique_ptr<RunAssembly> assemble_solid_run(const Scenario &sc, const RunOptions &opt) {
+    auto run = std::make_unique<SolidRun<Dim>>(sc);
+    auto &r = *run;
+    r.setup = build_solid<Dim>(sc);
+    auto &s = *r.setup;
     const auto [dt, stable] = mechanical_step(sc, *s.solid);
     // Coupled: the seepage model of the same sample (refuses an unstable seepage step here,
     // before anything is written).
-    std::unique_ptr<HydroCoupling<Dim>> coupling;
     if (sc.coupled())
-        coupling = std::make_unique<HydroCoupling<Dim>>(sc, s, dt);
-    EdgeTractions<Dim> tractions(sc, s); // refuses an edge without rock
-    const char *kind = coupling ? "coupled" : "solid";
+        r.coupling = std::make_unique<HydroCoupling<Dim>>(sc, s, dt);
+    r.tractions = std::make_unique<EdgeTractions<Dim>>(sc, s); // refuses an edge without rock
+    const char *kind = r.coupling ? "coupled" : "solid";
     for (const auto &w : s.warnings)
         if (!opt.quiet)
             fmt::print(stderr, "warning: {}\n", w);
@@ -72,42 +113,42 @@ template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions
     // is read (and the scenario compared with its) before anything is written.
     const auto resume_from = open_output_folder(opt, sc, kind);
     make_run_folders(opt.out, sc, {"fields", "images", "probes"});
+    r.out = opt.out;
+    r.images = sc.output.images;
+    for (Index i = 0; i < s.particles.owned; ++i)
+        if (s.kind[i] == SolidKind::Rock)
+            r.rows.push_back(i);
 
-    FieldStore store;
-    SolidStage<Dim> solid(sc, s, store, dt, stable);
-    TractionStage<Dim> traction_stage(tractions, *s.solid);
-    std::unique_ptr<FractureStage<Dim>> fracture;
+    r.solid = std::make_unique<SolidStage<Dim>>(sc, s, r.store, dt, stable);
+    r.traction_stage = std::make_unique<TractionStage<Dim>>(*r.tractions, *s.solid);
     if (s.fracture)
-        fracture = std::make_unique<FractureStage<Dim>>(sc, s, solid, store, opt.out);
-    ProbeOutput<Dim> probes(sc, s.particles, store, opt.out, coupling != nullptr);
-    FrameWriter<Dim> frames({opt.out, sc.output.fields, sc.output.images, true}, store, s.lattice,
-                            s.particles, [&] { return std::span<const Vec<Dim>>(s.solid->position()); });
-    solid.add_maps(frames);
-    if (coupling)
-        coupling->add_maps(frames);
+        r.fracture = std::make_unique<FractureStage<Dim>>(sc, s, *r.solid, r.store, opt.out);
+    r.probes = std::make_unique<ProbeOutput<Dim>>(sc, s.particles, r.store, opt.out,
+                                                  r.coupling != nullptr);
+    r.frames = std::make_unique<FrameWriter<Dim>>(
+        FrameWriterOptions{opt.out, sc.output.fields, sc.output.images, true}, r.store, s.lattice,
+        s.particles, [&s] { return std::span<const Vec<Dim>>(s.solid->position()); });
+    r.solid->add_maps(*r.frames);
+    if (r.coupling)
+        r.coupling->add_maps(*r.frames);
 
-    auto schedule = fixed_schedule<Dim>(sc, dt);
-    Stepper stepper({opt.out, kind, resolved_text(sc), sc.name, Dim, sc.output.checkpoint_every,
-                     sc.output.checkpoint_keep, s.particles.owned, opt.quiet},
-                    schedule, store);
-    stepper.add(solid);
-    stepper.add(traction_stage);
-    if (coupling)
-        stepper.add(*coupling);
-    if (fracture)
-        stepper.add(*fracture);
-    stepper.add(probes);
-    stepper.add(frames);
-    auto j = stepper.run(resume_from);
-    if (sc.output.images && solid.has_platens()) {
-        std::optional<double> first;
-        if (fracture)
-            if (const auto f = fracture->cracks().first_initiation())
-                first = f->strain;
-        plot_curve(sc, opt.out / "images" / "stress_strain.png", solid.curve_strain(),
-                   solid.curve_stress(), first);
-    }
-    return j;
+    r.schedule = std::make_unique<FixedSteps>(fixed_schedule<Dim>(sc, dt));
+    r.stepper = std::make_unique<Stepper>(
+        StepperOptions{opt.out, kind, resolved_text(sc), sc.name, Dim, sc.output.checkpoint_every,
+                       sc.output.checkpoint_keep, s.particles.owned, opt.quiet,
+                       sc.document, sc.source},
+        *r.schedule, r.store);
+    auto &stepper = *r.stepper;
+    stepper.add(*r.solid);
+    stepper.add(*r.traction_stage);
+    if (r.coupling)
+        stepper.add(*r.coupling);
+    if (r.fracture)
+        stepper.add(*r.fracture);
+    stepper.add(*r.probes);
+    stepper.add(*r.frames);
+    stepper.begin(resume_from);
+    return run;
 }
 
 template <int Dim> std::string check_solid(const Scenario &sc) {
@@ -181,8 +222,8 @@ template <int Dim> std::string check_solid(const Scenario &sc) {
     return out;
 }
 
-template nlohmann::json run_solid<2>(const Scenario &, const RunOptions &);
-template nlohmann::json run_solid<3>(const Scenario &, const RunOptions &);
+template std::unique_ptr<RunAssembly> assemble_solid_run<2>(const Scenario &, const RunOptions &);
+template std::unique_ptr<RunAssembly> assemble_solid_run<3>(const Scenario &, const RunOptions &);
 template std::string check_solid<2>(const Scenario &);
 template std::string check_solid<3>(const Scenario &);
 

@@ -113,6 +113,8 @@ void Stepper::save_checkpoint(const std::string &name) {
     io::CheckpointWriter w;
     w.add_text("kind", options_.kind);
     w.add_text("scenario", options_.scenario_text);
+    w.add_text("scenario_document", options_.scenario_document);
+    w.add_text("scenario_source", options_.scenario_source);
     w.add_value<long>("step", step_);
     w.add_value<double>("clock_time", time_);
     store_.save(w);
@@ -156,7 +158,7 @@ void Stepper::interrupt(int signal, bool checkpoint_written) {
                                           signal, step_, options_.out.string()));
 }
 
-nlohmann::json Stepper::run(const std::optional<io::CheckpointReader> &resume_from) {
+void Stepper::begin(const std::optional<io::CheckpointReader> &resume_from) {
     store_.keep_text(
         "history.csv", [this] { return history_.text(); },
         [this](std::string text) { history_.restore(std::move(text)); });
@@ -180,8 +182,7 @@ nlohmann::json Stepper::run(const std::optional<io::CheckpointReader> &resume_fr
         output({true, true, false}, false); // the initial state
     }
     schedule_.resume(step_, time_);
-    InterruptWatch watch;
-    Progress progress(Progress::terminal_wanted(options_.quiet));
+    progress_.emplace(Progress::terminal_wanted(options_.quiet));
     if (schedule_.steady()) { // one solve, written as a frame of step 0
         StepWindow w;
         w.steady = true;
@@ -190,30 +191,52 @@ nlohmann::json Stepper::run(const std::optional<io::CheckpointReader> &resume_fr
         steady_solved_ = true; // its frame has the initial state's step and time
         output({true, true, true});
     }
-    while (!schedule_.steady() && !schedule_.finished(step_, time_)) {
-        advance();
-        const auto due = schedule_.after_step(step_, time_);
-        output(due);
-        const bool checkpointing = options_.checkpoint_every > 0;
-        const bool checkpoint_due = checkpoints_.due(step_) || (checkpointing && due.last);
-        if (checkpoint_due) { // only of a state that passed the guard
-            guard();
-            save_checkpoint("");
-        }
-        if (const int sig = watch.signal()) {
-            progress.finish();
-            interrupt(sig, checkpoint_due);
-        }
-        const double elapsed = seconds_since(start_);
-        progress.update(step_, time_, schedule_.fraction(step_, time_),
-                        elapsed > 0 ? double(options_.particles) * (step_ - first_) / elapsed : 0.0);
+}
+
+bool Stepper::finished() const {
+    return schedule_.steady() || schedule_.finished(step_, time_);
+}
+
+void Stepper::step(const InterruptWatch *watch) {
+    advance();
+    const auto due = schedule_.after_step(step_, time_);
+    output(due);
+    const bool checkpointing = options_.checkpoint_every > 0;
+    const bool checkpoint_due = checkpoints_.due(step_) || (checkpointing && due.last);
+    if (checkpoint_due) { // only of a state that passed the guard
+        guard();
+        save_checkpoint("");
     }
-    progress.finish();
+    if (const int sig = watch ? watch->signal() : 0) {
+        progress_->finish();
+        interrupt(sig, checkpoint_due);
+    }
+    const double elapsed = seconds_since(start_);
+    progress_->update(step_, time_, schedule_.fraction(step_, time_),
+                      elapsed > 0 ? double(options_.particles) * (step_ - first_) / elapsed
+                                  : 0.0);
+}
+
+void Stepper::checkpoint() {
+    guard();
+    save_checkpoint("");
+}
+
+nlohmann::json Stepper::finish() {
+    progress_->finish();
     for (auto *s : stages_)
         s->finish();
     auto j = summary("completed");
     io::write_file_atomic(options_.out / "summary.json", j.dump(2) + "\n");
     return j;
+}
+
+nlohmann::json Stepper::run(const std::optional<io::CheckpointReader> &resume_from) {
+    begin(resume_from);
+    InterruptWatch watch;
+    while (!finished())
+        step(&watch);
+    return finish();
 }
 
 } // namespace ehm

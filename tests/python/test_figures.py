@@ -34,7 +34,7 @@ WATER_PRESSURES = ("0.5 MPa", "3 MPa")
 def run_example(example, out, *overrides):
     """Runs examples/EXAMPLE.toml into out; returns out."""
     if not (CLI.is_file() and os.access(CLI, os.X_OK)):
-        pytest.skip(f"no ehmsph CLI at {CLI} (set EHMSPH_CLI)")
+        pytest.fail(f"no ehmsph CLI at {CLI} (set EHMSPH_CLI)")
     command = [str(CLI), "run", str(ROOT / "examples" / f"{example}.toml"), "--out", str(out),
                "--quiet", *overrides]
     subprocess.run(command, check=True, timeout=120)

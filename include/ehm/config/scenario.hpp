@@ -62,6 +62,9 @@ enum class Integration { Explicit, Implicit, Steady };
 // ([hydraulics], [material] and the solid's tables) are left at {} and are not used.
 struct Scenario {
     std::string source; // file the scenario came from
+    // The document as read, overrides applied, before defaults: loading it again gives this
+    // scenario (kept in checkpoints, so that a folder alone can be resumed).
+    std::string document;
     std::string name;
     int dimension{};
     unsigned long seed{};
@@ -192,6 +195,9 @@ Scenario read_scenario(const toml::table &doc, const std::string &source);
 
 // Loads FILE, applies the overrides, and reads it.
 Scenario load_scenario(const std::string &path, const std::vector<std::string> &overrides);
+// The same for a scenario given as text; `source_name` stands for the file in messages.
+Scenario load_scenario_text(const std::string &text, const std::string &source_name,
+                            const std::vector<std::string> &overrides);
 
 // Damaged-domain permeability kappa_d = rho_w g b0^2 / (12 eta) (Eq 5, guide: eta dynamic).
 double damaged_permeability(const Scenario::Hydraulics &h);

@@ -101,11 +101,16 @@ public:
         steady_frame_ = steady;
     }
     [[nodiscard]] bool steady_frame() const { return steady_frame_; }
+    // The state changed outside a frame (a read between frames): every field is computed
+    // again when next read, in the same frame.
+    void invalidate() { ++frame_; }
     // The values of this frame, computed on the first read. Throws RunError for an unknown name.
     const FrameField &field(std::string_view name);
     [[nodiscard]] bool has_field(std::string_view name) const;
     // The fields written under an output key, in registration order.
     [[nodiscard]] std::vector<std::string> fields_of(std::string_view key) const;
+    // Every frame field's array name, in registration order.
+    [[nodiscard]] std::vector<std::string> field_names() const;
 
 private:
     struct Kept {

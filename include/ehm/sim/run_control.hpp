@@ -34,6 +34,11 @@ void prepare_output_folder(const std::filesystem::path &out, const Scenario &sc,
 std::filesystem::path latest_checkpoint(const std::filesystem::path &out,
                                         std::vector<std::string> *skipped);
 
+// The scenario of the run in `out`, as loaded for it (overrides applied), from its latest
+// checkpoint: resuming needs the folder alone. Throws InputError when there is no checkpoint,
+// or one without the scenario's document (written before it was kept).
+Scenario scenario_of_run(const std::filesystem::path &out);
+
 // Checks that the scenario matches the checkpoint's: only [time] may differ (a run may be
 // extended). Throws InputError listing what differs.
 void check_resume_scenario(const io::CheckpointReader &ck, const Scenario &sc);

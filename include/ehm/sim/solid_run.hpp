@@ -5,7 +5,6 @@
 
 namespace ehm {
 
-template <int Dim> nlohmann::json run_solid(const Scenario &sc, const RunOptions &options);
 template <int Dim> std::string check_solid(const Scenario &sc);
 
 } // namespace ehm

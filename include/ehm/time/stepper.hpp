@@ -7,6 +7,7 @@
 // summary.json from its own counters and the stages' parts (docs/developer.md).
 #include "ehm/core/field_store.hpp"
 #include "ehm/io/checkpoint.hpp"
+#include "ehm/sim/progress.hpp"
 #include "ehm/sim/run_control.hpp"
 #include "ehm/time/history_log.hpp"
 #include "ehm/time/schedule.hpp"
@@ -30,6 +31,8 @@ struct StepperOptions {
     long checkpoint_every = 0, checkpoint_keep = 2;
     Index particles = 0; // for the throughput
     bool quiet = false;
+    std::string scenario_document; // the scenario as loaded (Scenario::document)
+    std::string scenario_source;   // its file
 };
 
 class Stepper {
@@ -39,10 +42,29 @@ public:
     // Stages in the order their hooks run within each phase; the frame writer last.
     void add(Stage &stage) { stages_.push_back(&stage); }
     // Runs to the schedule's end, fresh or from a checkpoint; returns summary.json's content
-    // (also written). Throws RunError (a guard failed) or Interrupted.
+    // (also written). Throws RunError (a guard failed) or Interrupted. The same as begin(),
+    // step() until finished(), then finish(): the command line and the Python module take
+    // the same steps.
     nlohmann::json run(const std::optional<io::CheckpointReader> &resume_from);
 
+    // Registers the stages' fields, then restores the checkpoint or starts the stages and
+    // writes the initial state (a steady solve is done here, whole).
+    void begin(const std::optional<io::CheckpointReader> &resume_from);
+    // One step with its history row, frame and due checkpoint. When `watch` saw SIGINT or
+    // SIGTERM: a checkpoint (unless one was just written), an "interrupted" summary.json,
+    // then Interrupted is thrown.
+    void step(const InterruptWatch *watch = nullptr);
+    [[nodiscard]] bool finished() const;
+    // The stages' last hooks and summary.json ("completed"); returns its content.
+    nlohmann::json finish();
+    // A checkpoint of the current state now (guarded first), whatever the schedule says.
+    void checkpoint();
+    // summary.json's content as it would read now, with this status.
+    [[nodiscard]] nlohmann::json summary(const std::string &status) const;
+
     [[nodiscard]] HistoryLog &history() { return history_; }
+    [[nodiscard]] long steps() const { return step_; }
+    [[nodiscard]] double time() const { return time_; }
 
 private:
     void advance();
@@ -50,7 +72,6 @@ private:
     void guard();
     void save_checkpoint(const std::string &name);
     [[noreturn]] void interrupt(int signal, bool checkpoint_written);
-    [[nodiscard]] nlohmann::json summary(const std::string &status) const;
     [[nodiscard]] double seconds_since(std::chrono::steady_clock::time_point t) const;
 
     StepperOptions options_;
@@ -63,6 +84,7 @@ private:
     double time_ = 0.0;  // simulated time
     long first_ = 0;     // steps done when this process started
     bool steady_solved_ = false; // the frames from now on are a steady solve's result
+    std::optional<Progress> progress_;
     std::chrono::steady_clock::time_point start_;
     double output_seconds_ = 0.0;
 };
