@@ -123,11 +123,21 @@ def test_a_bad_scenario_gives_the_command_lines_message(tmp_path):
     assert by_cli.stderr.strip() == f"error: {e.value}"
     assert (e.value.file, e.value.line) == (str(bad), 5) and e.value.column > 0
     assert isinstance(e.value, ValueError)
-    # The same mistake as an override: a dict entry and --set give one message.
+    # The same mistake as an override: a dict entry and --set give one message, and the
+    # message of the same mistake in the file (which names its line instead).
     with pytest.raises(ehmsph.InputError) as e:
         ehmsph.Scenario.load(EXAMPLE, set={"mechanics.damping": "fast"})
     by_cli = cli("check", EXAMPLE, "--set", "mechanics.damping=fast", check=False)
     assert by_cli.returncode == 2 and by_cli.stderr.strip() == f"error: {e.value}"
+    assert e.value.file == "--set mechanics.damping=fast"
+    in_file = tmp_path / "bad_damping.toml"
+    text = Path(EXAMPLE).read_text()
+    assert 'damping = "2.4e5 1/s"' in text
+    in_file.write_text(text.replace('damping = "2.4e5 1/s"', 'damping = "fast"'))
+    with pytest.raises(ehmsph.InputError) as f:
+        ehmsph.Scenario.load(str(in_file))
+    assert f.value.message == e.value.message and "mechanics.damping" in f.value.message
+    assert f.value.line > 0 and str(f.value).startswith(f"{in_file}:{f.value.line}:")
     # Numbers, booleans and lists are read as --set reads their TOML.
     sc = ehmsph.Scenario.load(EXAMPLE, set={"mechanics.damping": 1.2e5, "output.images": True,
                                             "output.fields": ["pressure", "stress"]})
