@@ -1,22 +1,22 @@
 """Tables and figures of the wet section-4 runs of coupled_validation.sh.
 Usage: coupled_figures.py WORK_DIR FIGURE [DOC]   (prints markdown tables; with DOC, also
-writes them between the document's coupled-4.1, -4.2 and -4.3 markers, see doc_tables.py)"""
-import csv
-import json
+writes them between the document's coupled-4.1, -4.2 and -4.3 markers, see doc_tables.py)
+The runs are read with ehmsph.outputs, the stress-strain curves drawn with ehmsph.figures."""
+import glob
 import os
 import sys
+from pathlib import Path
 
-import matplotlib
+import doc_tables
+from fracture_figures import import_figures
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-import doc_tables  # noqa: E402
+figures = import_figures()
+outputs = figures.outputs
+plt = figures.plt
 
 
 def summary(work, name):
-    with open(f"{work}/{name}/summary.json") as f:
-        return json.load(f)
+    return outputs.read_summary(f"{work}/{name}")
 
 
 def wall(work, name):
@@ -54,7 +54,7 @@ def single_flaw_table(work, figure, prefix="single-flaw"):
              "|---|---|---|---|---|---|---|---|---|"]
     base = summary(work, f"{prefix}-p-0.5")
     if figure:
-        plt.figure(figsize=(6, 4))
+        fig, ax = plt.subplots(figsize=(6, 4))
     for p in ("0.5", "1.0", "2.0"):
         name = f"{prefix}-p-{p}"
         s = summary(work, name)
@@ -80,31 +80,49 @@ def single_flaw_table(work, figure, prefix="single-flaw"):
                      f"{'(' + paper_de + ')' if paper_de else ''} | {first} | {other} | "
                      f"{shear} | {wall(work, name):.1f} |")
         if figure:
-            with open(f"{work}/{name}/history.csv") as f:
-                rows = list(csv.DictReader(f))
-            plt.plot([100 * float(r["strain"]) for r in rows],
-                     [1e-6 * float(r["stress_Pa"]) for r in rows], label=f"p = {p} MPa")
+            figures.draw_stress_strain(ax, outputs.read_history(f"{work}/{name}"),
+                                       label=f"p = {p} MPa")
     if figure:
-        plt.xlabel("nominal strain (%)")
-        plt.ylabel("nominal stress (MPa)")
-        plt.title("single flaw, uniaxial compression and flaw water (paper Fig 18)")
-        plt.legend()
-        plt.tight_layout()
-        plt.savefig(figure, dpi=110)
+        save_curves(fig, ax, "single flaw, uniaxial compression and flaw water (paper Fig 18)",
+                    figure)
     return "\n".join(lines)
+
+
+def save_curves(fig, ax, title, figure):
+    """Titles and writes a figure of stress-strain curves, one labelled curve per pressure."""
+    ax.set_title(title)
+    ax.legend()
+    fig.tight_layout()
+    figures.save(fig, Path(figure))
+
+
+def probe(run, name):
+    """One probe's history (probes/NAME.csv) as a dict of arrays by column."""
+    return outputs.read_csv_columns(f"{run}/probes/{name}.csv")
 
 
 def probe_peaks(run):
     """Largest s1 over time at each of the 14 points: (name, peak Pa, time s)."""
-    import glob
     out = []
     for path in sorted(glob.glob(f"{run}/probes/tip2-*.csv")):
-        with open(path) as f:
-            rows = list(csv.DictReader(f))
-        best = max(rows, key=lambda r: float(r["s1_effective_Pa"]))
-        out.append((os.path.basename(path)[:-4], float(best["s1_effective_Pa"]),
-                    float(best["time_s"])))
+        name = os.path.basename(path)[:-4]
+        columns = probe(run, name)
+        k = int(columns["s1_effective_Pa"].argmax())
+        out.append((name, float(columns["s1_effective_Pa"][k]), float(columns["time_s"][k])))
     return out
+
+
+def time_at_load(history, stress):
+    """The time of the first history row with the nominal stress at or above stress (Pa)."""
+    reached = history["stress_Pa"] >= stress
+    if not reached.any():
+        raise ValueError(f"the nominal stress never reaches {stress:.4g} Pa")
+    return float(history["time_s"][reached.argmax()])
+
+
+def value_near(columns, column, time):
+    """The value of a column in the row whose time is nearest time (the first of a tie)."""
+    return float(columns[column][abs(columns["time_s"] - time).argmin()])
 
 
 def two_flaws_table(work, figure):
@@ -113,7 +131,7 @@ def two_flaws_table(work, figure):
              "dry peak load (MPa) | first initiation: step, stress (MPa) | wall (s) |",
              "|---|---|---|---|---|---|---|"]
     dry_peak = summary(work, "two-flaws-p-0")["peak_stress_Pa"]
-    plt.figure(figsize=(6, 4))
+    fig, ax = plt.subplots(figsize=(6, 4))
     for p in ("0", "4", "8"):
         name = f"two-flaws-p-{p}"
         run = f"{work}/{name}"
@@ -124,12 +142,9 @@ def two_flaws_table(work, figure):
         s = summary(work, name)
         peaks = probe_peaks(run)
         top = max(peaks, key=lambda x: x[1])
-        with open(f"{run}/history.csv") as f:
-            hist = list(csv.DictReader(f))
-        t30 = next(float(r["time_s"]) for r in hist if float(r["stress_Pa"]) >= 0.3 * dry_peak)
-        with open(f"{run}/probes/{top[0]}.csv") as f:
-            rows = list(csv.DictReader(f))
-        at30 = min(rows, key=lambda r: abs(float(r["time_s"]) - t30))
+        hist = outputs.read_history(run)
+        at30 = value_near(probe(run, top[0]), "s1_effective_Pa",
+                          time_at_load(hist, 0.3 * dry_peak))
         tips = sorted((t for t in s["fracture"]["tips"] if t["initiation"]),
                       key=lambda t: t["initiation"]["step"])
         first = (f"{tips[0]['initiation']['step']}, "
@@ -137,16 +152,10 @@ def two_flaws_table(work, figure):
         lines.append(f"| {p} MPa | {1e-6 * s['peak_stress_Pa']:.2f} | "
                      f"{100 * s['peak_strain']:.4f} | "
                      f"{1e-6 * top[1]:.2f}, {top[0]}, {1e3 * top[2]:.3f} | "
-                     f"{1e-6 * float(at30['s1_effective_Pa']):.2f} | {first} | "
+                     f"{1e-6 * at30:.2f} | {first} | "
                      f"{wall(work, name):.1f} |")
-        plt.plot([100 * float(r["strain"]) for r in hist],
-                 [1e-6 * float(r["stress_Pa"]) for r in hist], label=f"p = {p} MPa")
-    plt.xlabel("nominal strain (%)")
-    plt.ylabel("nominal stress (MPa)")
-    plt.title("two flaws, uniaxial compression and flaw water (paper Fig 25)")
-    plt.legend()
-    plt.tight_layout()
-    plt.savefig(figure, dpi=110)
+        figures.draw_stress_strain(ax, hist, label=f"p = {p} MPa")
+    save_curves(fig, ax, "two flaws, uniaxial compression and flaw water (paper Fig 25)", figure)
     return "\n".join(lines)
 
 

@@ -19,7 +19,8 @@ writes. Without --figure it draws every figure the folders hold the data for; wi
   maps            Maps of the particles of one field frame (fields/frame_*.vtu) of each
                   DIR: pore pressure (MPa), damage and the crack mode of each particle
                   (intact, tension, shear; platens in grey), whichever the frame holds, or
-                  the point arrays named by --fields (vectors are drawn as their magnitude).
+                  the point arrays named by --fields (vectors are drawn as their magnitude,
+                  or as one component with NAME:x, NAME:y or NAME:z, centred on zero).
                   Axes in mm, one colour bar per map, each particle a square of the
                   scenario's particle spacing. The latest frame unless --frame STEP (the
                   step of the frame file, frame_STEP.vtu) or --time T (the frame nearest T;
@@ -104,12 +105,36 @@ def value_scale(name):
 
 
 def quantity_label(name):
-    """An axis label from a column or array name: "pressure_Pa" -> "pressure (MPa)"."""
+    """An axis label from a column or array name: "pressure_Pa" -> "pressure (MPa)",
+    "osmotic_force_N_per_m3:x" -> "osmotic force x (N/m3)"."""
+    name, component = split_component(name)
     factor, unit = value_scale(name)
     base = re.sub(r"_(Pa|m|m_per_s|N_per_m3|m3|J|s)$", "", name).replace("_", " ")
+    if component is not None:
+        base += " " + "xyz"[component]
     suffix = re.search(r"_(m_per_s|N_per_m3|m3|J|s)$", name)
     unit = unit or (suffix.group(1).replace("_per_", "/") if suffix else "")
     return f"{base} ({unit})" if unit else base
+
+
+def split_component(name):
+    """(array name, component index or None) of "NAME:x", "NAME:y", "NAME:z" or "NAME".
+
+    A signed component (the horizontal seepage force, say) shows what the magnitude hides:
+    which way the force points on each side of a flaw."""
+    match = re.fullmatch(r"(.+):([xyz])", name)
+    if not match:
+        return name, None
+    return match.group(1), "xyz".index(match.group(2))
+
+
+def time_scale(extent_s):
+    """(factor, unit) for times: us, ms or s, whichever keeps the numbers of a run readable."""
+    if extent_s < 1e-3:
+        return 1e6, "us"
+    if extent_s < 1.0:
+        return 1e3, "ms"
+    return 1.0, "s"
 
 
 def length_scale(extent_m):
@@ -199,11 +224,18 @@ def length_factor(arrays, spacing):
 
 
 def map_values(arrays, name):
-    """A scalar per point: the array itself, or the magnitude of a vector array."""
+    """A scalar per point: the array itself, one component of a vector array (NAME:x, :y,
+    :z), or the magnitude of a vector array."""
+    name, component = split_component(name)
     if name not in arrays or name == "Points":
         have = ", ".join(k for k in arrays if k != "Points")
         raise OutputError(f"maps: the frame has no array '{name}' (it has {have})")
     values = arrays[name]
+    if component is not None:
+        if values.ndim != 2 or values.shape[1] != 3:
+            raise OutputError(f"maps: '{name}' is not a vector; it has no component "
+                              f"{'xyz'[component]}")
+        return values[:, component]
     if values.ndim == 2:
         if values.shape[1] == 9:
             raise OutputError(f"maps: '{name}' is a tensor; choose a scalar or vector array")
@@ -232,8 +264,11 @@ def draw_particles(ax, arrays, spacing, name, mask=None):
     rock = layer & ~platen
     xy = points * factor
     if np.any(layer & platen):
+        # One colour per square: a collection of one colour is stamped at whole pixels, which
+        # leaves gaps between squares a pixel or two wide.
+        count = int(np.sum(layer & platen))
         ax.scatter(xy[layer & platen, h], xy[layer & platen, v], s=1, marker="s",
-                   c=PLATEN_COLOUR, linewidths=0)
+                   c=[PLATEN_COLOUR] * count, linewidths=0)
     values = map_values(arrays, name)[rock]
     if name == "crack_mode":
         cmap = mcolors.ListedColormap([c for _, c in CRACK_MODES])
@@ -241,9 +276,8 @@ def draw_particles(ax, arrays, spacing, name, mask=None):
         mappable = ax.scatter(xy[rock, h], xy[rock, v], c=values, cmap=cmap, norm=norm, s=1,
                               marker="s", linewidths=0)
     else:
-        scale, _ = value_scale(name)
-        cmap = "viridis" if name != "damage" else "inferno_r"
-        limits = (0.0, 1.0) if name == "damage" else (None, None)
+        scale, _ = value_scale(split_component(name)[0])
+        cmap, limits = map_colours(name, values * scale)
         mappable = ax.scatter(xy[rock, h], xy[rock, v], c=values * scale, cmap=cmap, s=1,
                               marker="s", linewidths=0, vmin=limits[0], vmax=limits[1])
     ax.set_aspect("equal")
@@ -252,6 +286,18 @@ def draw_particles(ax, arrays, spacing, name, mask=None):
     ax.set_title(quantity_label(name) if name != "crack_mode" else "crack mode", fontsize=9)
     ax.margins(0.02)
     return mappable
+
+
+def map_colours(name, values):
+    """(colour map, (low, high) limits) of a map: damage on its fixed 0-1 scale, a vector
+    component on a diverging scale centred on zero (so the sign reads at a glance), anything
+    else on viridis over its range."""
+    if name == "damage":
+        return "inferno_r", (0.0, 1.0)
+    if split_component(name)[1] is not None:
+        largest = float(np.max(np.abs(values), initial=0.0)) or 1.0
+        return "RdBu_r", (-largest, largest)
+    return "viridis", (None, None)
 
 
 def add_colour_bar(fig, ax, mappable, name):
@@ -266,13 +312,18 @@ def add_colour_bar(fig, ax, mappable, name):
 
 
 def fit_particle_squares(fig, axes, spacing, scale_factor):
-    """Sets every scatter's markers to squares one particle spacing wide on its axes."""
+    """Sets every scatter's markers to squares one particle spacing wide on its axes.
+
+    The squares are drawn without antialiasing: slightly wider than the spacing, they cover
+    every pixel, while antialiased edges of squares a few pixels wide blend with the
+    background between them into a grid of faint lines."""
     fig.canvas.draw()
     for ax in axes:
         size = square_size(ax, spacing * scale_factor)
         for collection in ax.collections:
             collection.set_sizes([size])
             collection.set_snap(False)  # snapped squares round to whole pixels and leave gaps
+            collection.set_antialiased(False)
 
 
 def map_fields(arrays, requested):
@@ -375,6 +426,24 @@ def draw_line_samples(ax, blocks, column, time=None):
     ax.set_ylabel(quantity_label(column))
     ax.grid(alpha=0.3)
     return factor, scale
+
+
+def draw_histories(ax, series, column):
+    """One curve of a column against time per (label, columns) pair, such as the probes of a
+    run (probes/NAME.csv read with outputs.read_csv_columns): time in us, ms or s by the
+    longest series, the value in plot units, colours along viridis in the given order."""
+    extent = max((float(np.max(c["time_s"], initial=0.0)) for _, c in series), default=0.0)
+    factor, unit = time_scale(extent)
+    scale, _ = value_scale(column)
+    colours = plt.cm.viridis(np.linspace(0.0, 1.0, max(len(series), 1)))
+    for (label, columns), colour in zip(series, colours):
+        if column not in columns:
+            raise OutputError(f"histories: '{label}' has no column '{column}'")
+        ax.plot(columns["time_s"] * factor, columns[column] * scale, color=colour, lw=0.8,
+                label=label)
+    ax.set_xlabel(f"time ({unit})")
+    ax.set_ylabel(quantity_label(column))
+    ax.grid(alpha=0.3)
 
 
 def lines_figure(folder, out, column=None, reference=None, time=None):
