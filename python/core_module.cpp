@@ -13,6 +13,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <csignal>
 #include <limits>
 #include <optional>
 
@@ -82,6 +83,8 @@ py::object run_blocks(ehm::Simulation &sim, std::optional<double> until, long ev
         if (callback && !sim.finished())
             (*callback)(self);
     }
+    if (const int sig = watch.signal()) // after the last step: not lost
+        sim.interrupted(sig);
     if (sim.finished())
         return to_python(sim.run_to_end(&watch));
     return to_python(sim.summary());
@@ -102,7 +105,11 @@ void register_errors(py::module_ &m) {
             err.attr("message") = std::string(e.what());
             PyErr_SetObject(input_error.ptr(), err.ptr());
         } catch (const ehm::Interrupted &e) {
-            PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
+            // Ctrl-C as Python's own; SIGTERM as the command line's exit status (143).
+            if (e.signal() == SIGTERM)
+                PyErr_SetObject(PyExc_SystemExit, py::int_(128 + e.signal()).ptr());
+            else
+                PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
         } catch (const ehm::RunError &e) {
             PyErr_SetString(run_error.ptr(), e.what());
         }
@@ -113,6 +120,8 @@ void bind_simulation(py::module_ &m) {
     py::class_<ehm::Simulation>(m, "Simulation")
         .def(py::init([](const ScenarioHandle &sc, const std::string &out, int threads,
                          bool quiet, bool force, bool resume) {
+                 // The build (and a steady solve) without the GIL, as the steps.
+                 py::gil_scoped_release release;
                  return std::make_unique<ehm::Simulation>(
                      *sc.scenario, run_options(out, threads, quiet, force, resume));
              }),
@@ -123,7 +132,10 @@ void bind_simulation(py::module_ &m) {
             [](ehm::Simulation &s, long n) {
                 ehm::InterruptWatch watch;
                 py::gil_scoped_release release;
-                return s.step(n, &watch);
+                const long taken = s.step(n, &watch);
+                if (const int sig = watch.signal()) // after the last step: not lost
+                    s.interrupted(sig);
+                return taken;
             },
             py::arg("n") = 1)
         .def(

@@ -122,10 +122,12 @@ class Simulation(_core.Simulation):
         super().__init__(scenario._handle, str(out), threads, quiet, force, _resume)
 
     @classmethod
-    def resume(cls, out, threads=0, quiet=False):
-        """Continues the run in folder ``out`` from its latest checkpoint (as ``--resume``)."""
+    def resume(cls, out, threads=0, quiet=False, set=None):
+        """Continues the run in folder ``out`` from its latest checkpoint (as ``--resume``),
+        with the scenario the checkpoint keeps; ``set`` may change ``[time]`` to extend it
+        (``{"time.steps": 20000}``), as ``--set`` with ``--resume`` does."""
         _, document, source = _core.scenario_of_run(str(out))
-        scenario = Scenario(document, source=source)
+        scenario = Scenario(document, set=set, source=source)
         return cls(scenario, out=out, threads=threads, quiet=quiet, _resume=True)
 
     def step(self, n=1):
@@ -134,14 +136,18 @@ class Simulation(_core.Simulation):
 
     def run(self, until=None, every=1, callback=None):
         """Steps to the end (or to simulated time ``until``, s), calling ``callback(sim)``
-        every ``every`` steps; returns the summary. The GIL is released while stepping;
-        Ctrl-C stops after the current step with a checkpoint and raises KeyboardInterrupt;
-        :meth:`resume` continues."""
+        after every ``every`` steps while the run goes on (not after its last step: the
+        summary is returned then). The GIL is released while stepping; Ctrl-C stops after
+        the current step with a checkpoint and an "interrupted" summary.json and raises
+        KeyboardInterrupt (SIGTERM: SystemExit(143), as the command line's exit status);
+        :meth:`resume` continues. An exception raised by the callback ends the call with no
+        checkpoint: call :meth:`checkpoint` first where that matters."""
         return super().run(until, every, callback)
 
     def field(self, name):
         """A per-particle field by output key (``"pressure"``, ``"stress"``, ``"damage"``) or
-        array name (``"stress_Pa"``); ``"position"`` is :meth:`positions`."""
+        array name (``"stress_Pa"``); ``"position"`` is :meth:`positions`. A copy, computed
+        from the current state; ValueError names the fields the run has."""
         if name in ("position", "positions"):
             return self.positions()
         return super().field(name)

@@ -131,8 +131,8 @@ template <int Dim> std::string check_seepage(const Scenario &sc) {
 } // namespace
 
 nlohmann::json run_scenario(const Scenario &sc, const RunOptions &opt) {
+    InterruptWatch watch; // from the start: a steady solve is done while the run is built
     Simulation run(sc, opt);
-    InterruptWatch watch;
     return run.run_to_end(&watch);
 }
 

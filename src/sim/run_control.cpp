@@ -227,13 +227,19 @@ void CheckpointFiles::write_named(const io::CheckpointWriter &writer,
 
 InterruptWatch::InterruptWatch() {
     g_signal = 0;
-    previous_int_ = std::signal(SIGINT, on_signal);
-    previous_term_ = std::signal(SIGTERM, on_signal);
+    // sigaction, not signal(): the embedding program's handlers (Python's) come back with
+    // their own flags, and ours has no SA_RESTART, so a blocking call sees the signal.
+    struct sigaction ours {};
+    ours.sa_handler = on_signal;
+    sigemptyset(&ours.sa_mask);
+    ours.sa_flags = 0;
+    sigaction(SIGINT, &ours, &previous_int_);
+    sigaction(SIGTERM, &ours, &previous_term_);
 }
 
 InterruptWatch::~InterruptWatch() {
-    std::signal(SIGINT, previous_int_ == SIG_ERR ? SIG_DFL : previous_int_);
-    std::signal(SIGTERM, previous_term_ == SIG_ERR ? SIG_DFL : previous_term_);
+    sigaction(SIGINT, &previous_int_, nullptr);
+    sigaction(SIGTERM, &previous_term_, nullptr);
 }
 
 int InterruptWatch::signal() const {

@@ -7,14 +7,26 @@
 #include <algorithm>
 #include <fmt/format.h>
 #include <omp.h>
+#include <stdexcept>
 
 namespace ehm {
 
+namespace {
+
+// OpenMP's own choice (OMP_NUM_THREADS, or the cores) as the process started, before any
+// Simulation set its own: what threads = 0 means.
+int default_threads() {
+    static const int threads = omp_get_max_threads();
+    return threads;
+}
+
+} // namespace
+
 Simulation::Simulation(const Scenario &sc, const RunOptions &options)
     : scenario_(std::make_unique<const Scenario>(sc)), out_(options.out),
-      dimension_(sc.dimension) {
-    if (options.threads > 0)
-        omp_set_num_threads(options.threads);
+      dimension_(sc.dimension),
+      threads_(options.threads > 0 ? options.threads : default_threads()) {
+    use_threads();
     const Scenario &s = *scenario_; // the stages keep references to it
     try {
         check_memory(s, memory_estimate(s)); // before anything is allocated
@@ -31,7 +43,19 @@ Simulation::Simulation(const Scenario &sc, const RunOptions &options)
 
 Simulation::~Simulation() = default;
 
+void Simulation::use_threads() const {
+    omp_set_num_threads(threads_);
+}
+
+void Simulation::interrupted(int signal) {
+    if (!finished())
+        run_->stepper->interrupt(signal, false);
+    throw Interrupted(signal, fmt::format("interrupted by signal {} after the run finished",
+                                          signal));
+}
+
 long Simulation::step(long n, const InterruptWatch *watch) {
+    use_threads();
     long taken = 0;
     while (taken < n && !run_->stepper->finished()) {
         run_->stepper->step(watch);
@@ -43,6 +67,7 @@ long Simulation::step(long n, const InterruptWatch *watch) {
 }
 
 nlohmann::json Simulation::run_to_end(const InterruptWatch *watch) {
+    use_threads();
     while (!finished())
         step(1, watch);
     if (!completed_) // a run resumed at its end, or a steady solve
@@ -63,10 +88,12 @@ double Simulation::time() const {
 }
 
 nlohmann::json Simulation::summary() const {
+    use_threads(); // its "threads" figure
     return completed_ ? *completed_ : run_->stepper->summary("running");
 }
 
 void Simulation::checkpoint() {
+    use_threads();
     run_->stepper->checkpoint();
 }
 
@@ -83,11 +110,12 @@ ParticleValues Simulation::field(std::string_view name) {
             std::string known;
             for (const auto &f : store.field_names())
                 known += (known.empty() ? "" : ", ") + f;
-            throw InputError({"field", 0, 0},
-                             fmt::format("no field '{}' in this run; it has {}", name, known));
+            throw std::invalid_argument(
+                fmt::format("no field '{}' in this run; it has {}", name, known));
         }
         array = of_key.front();
     }
+    use_threads();
     store.invalidate(); // the state may have moved since the last frame
     const auto &f = store.field(array);
     ParticleValues v{f.name, f.components, {}};

@@ -17,7 +17,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 GUIDE = ROOT / "docs" / "guide.md"
 BUILD = Path(os.environ.get("EHMSPH_BUILD", ROOT / "build" / "release"))
-FENCE = re.compile(r"^```(\w+)([^\n]*)\n(.*?)^```$", re.M | re.S)
+FENCE = re.compile(r"^```(\w*)([^\n]*)\n(.*?)^```$", re.M | re.S)
 
 
 def blocks():
@@ -50,12 +50,14 @@ def test_the_guide_runs_end_to_end(tmp_path):
             r = subprocess.run(["bash", "-euo", "pipefail", "-c", body], cwd=tmp_path, env=env,
                                capture_output=True, text=True, timeout=600)
             assert r.returncode == 0, f"{where} failed:\n{r.stdout}\n{r.stderr}"
-        elif lang == "python":
-            r = subprocess.run([sys.executable, "-c", body], cwd=tmp_path, env=env,
+        elif lang == "python":  # as a script file, as a reader would save it
+            script = tmp_path / f"guide_block_{line}.py"
+            script.write_text(body)
+            r = subprocess.run([sys.executable, str(script)], cwd=tmp_path, env=env,
                                capture_output=True, text=True, timeout=600)
             assert r.returncode == 0, f"{where} failed:\n{r.stdout}\n{r.stderr}"
         else:
-            assert lang == "text", f"{where}: unknown block language"
+            assert lang == "text", f"{where}: a block names its language (bash, python, toml, text)"
             continue
         ran[lang] += 1
     # The guide's walkthrough: its scenario, its run, its study, its restart.

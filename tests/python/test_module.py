@@ -12,6 +12,8 @@ import signal
 import subprocess
 import sys
 import textwrap
+import threading
+import time
 from pathlib import Path
 
 import numpy as np
@@ -100,7 +102,7 @@ def test_fields_have_one_row_per_rock_particle_in_si_units():
     pairs, factor = sim.links()
     assert pairs.shape[1] == 2 and pairs.shape[0] == factor.shape[0] > n
     assert pairs.min() >= 0 and pairs.max() < n and np.all(pairs[:, 0] < pairs[:, 1])
-    with pytest.raises(ehmsph.InputError, match="no field 'porosity'"):
+    with pytest.raises(ValueError, match="no field 'porosity'"):
         sim.field("porosity")
 
 
@@ -156,7 +158,7 @@ def test_a_sweep_of_three_variants_survives_a_bad_one(tmp_path):
     # Less damping, another path to the settlement: the variants really differ.
     assert rows[0]["external_work_J"] != rows[2]["external_work_J"]
     table = (tmp_path / "sweep.csv").read_text().splitlines()
-    assert len(table) == 4 and table[0].startswith("mechanics.damping,folder,")
+    assert len(table) == 4 and table[0].startswith("mechanics.damping,folder,status,error,")
     for r in (rows[0], rows[2]):
         assert json.loads(Path(r["folder"], "summary.json").read_text())["status"] == "completed"
 
@@ -195,13 +197,83 @@ def test_ctrl_c_in_run_leaves_a_resumable_run(tmp_path):
 
 def test_checkpoint_then_resume_continues_where_it_stopped(tmp_path):
     sc = ehmsph.Scenario.load(EXAMPLE, set=SHORT)
-    sim = ehmsph.Simulation(sc, out=tmp_path, threads=1, quiet=True)
+    sim = ehmsph.Simulation(sc, out=tmp_path / "split", threads=1, quiet=True)
     sim.step(1234)
     sim.checkpoint()
     x = sim.positions()
     del sim
-    again = ehmsph.Simulation.resume(str(tmp_path), quiet=True)
+    again = ehmsph.Simulation.resume(str(tmp_path / "split"), quiet=True)
     assert again.steps == 1234 and np.array_equal(again.positions(), x)
+    resumed = again.run()
+    straight = ehmsph.Simulation(sc, out=tmp_path / "straight", threads=1, quiet=True).run()
+    assert resumed.pop("resumed_from_step") == 1234
+    assert without_timings(resumed) == without_timings(straight)
+    assert ((tmp_path / "split" / "history.csv").read_bytes()
+            == (tmp_path / "straight" / "history.csv").read_bytes())
+    # Extended from the same checkpoint: only [time] may change, as with --resume --set.
+    longer = ehmsph.Simulation.resume(str(tmp_path / "split"), set={"time.end_time": "5e-4 s"},
+                                      quiet=True)
+    assert longer.steps == 1234
+    assert longer.run()["steps"] > resumed["steps"]
+    with pytest.raises(ehmsph.InputError, match="only \\[time\\] may change"):
+        ehmsph.Simulation.resume(str(tmp_path / "split"), set={"mechanics.damping": "1e5 1/s"})
+
+
+def test_each_simulation_keeps_its_own_thread_count():
+    sc = ehmsph.Scenario.load(EXAMPLE, set=SHORT)
+    default = ehmsph.Simulation(sc, quiet=True)
+    all_cores = default.summary()["threads"]
+    one = ehmsph.Simulation(sc, threads=1, quiet=True)
+    assert one.summary()["threads"] == 1
+    assert default.summary()["threads"] == all_cores  # not the last one set
+    assert ehmsph.Simulation(sc, quiet=True).summary()["threads"] == all_cores
+
+
+SIGNAL_AFTER_THE_LAST_STEP = textwrap.dedent("""\
+    import os, signal, sys
+    import ehmsph
+    sc = ehmsph.Scenario.load(sys.argv[1], set={"time.end_time": "4e-4 s"})
+    sim = ehmsph.Simulation(sc, out=sys.argv[2], threads=1, quiet=True)
+    dt = sim.summary()["mechanics"]["dt_s"]
+    def press_ctrl_c(s):  # the last callback before `until`: no step follows in this call
+        if s.steps == 40:
+            os.kill(os.getpid(), signal.SIGINT)
+    sim.run(until=40 * dt, every=20, callback=press_ctrl_c)
+    print("not interrupted")
+    """)
+
+
+def test_a_signal_after_the_last_step_of_a_call_is_not_lost(tmp_path):
+    script = tmp_path / "late.py"
+    script.write_text(SIGNAL_AFTER_THE_LAST_STEP)
+    r = subprocess.run([sys.executable, str(script), EXAMPLE, str(tmp_path / "run")],
+                       capture_output=True, text=True, timeout=300, env=os.environ)
+    assert "KeyboardInterrupt" in r.stderr and "not interrupted" not in r.stdout, r.stderr
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["status"] == "interrupted" and summary["steps"] == 40
+
+
+def test_python_keeps_its_ctrl_c_handler_after_a_step():
+    """The engine's watch restores Python's SIGINT handler with its flags (no SA_RESTART
+    left behind), so Ctrl-C still interrupts a blocking call afterwards."""
+    before = signal.getsignal(signal.SIGINT)
+    sim = ehmsph.Simulation(ehmsph.Scenario.load(EXAMPLE, set=SHORT), threads=1, quiet=True)
+    sim.step(1)
+    assert signal.getsignal(signal.SIGINT) is before
+    r, w = os.pipe()
+
+    def press_ctrl_c():  # to the main thread, blocked in its read
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        time.sleep(0.2)
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(2.0)
+        os.write(w, b"x")  # ends the read if the signal did not
+
+    threading.Thread(target=press_ctrl_c, daemon=True).start()
+    start = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        os.read(r, 1)
+    assert time.monotonic() - start < 1.5  # the signal ended the read, not the write
 
 
 def test_run_in_one_call_returns_the_summary(tmp_path):

@@ -6,6 +6,7 @@
 #include "ehm/io/checkpoint.hpp"
 
 #include <csignal>
+#include <signal.h> // sigaction (POSIX)
 #include <filesystem>
 #include <initializer_list>
 #include <optional>
@@ -81,8 +82,8 @@ public:
     [[nodiscard]] int signal() const; // 0 while none arrived
 
 private:
-    void (*previous_int_)(int) = SIG_DFL; // restored on destruction
-    void (*previous_term_)(int) = SIG_DFL;
+    struct sigaction previous_int_ {}; // restored on destruction, flags and all
+    struct sigaction previous_term_ {};
 };
 
 // Refuses (InputError at domain.spacing) a scenario whose memory estimate exceeds the

@@ -60,9 +60,15 @@ public:
     [[nodiscard]] nlohmann::json summary() const;
     // A checkpoint of the current state in out/checkpoints, whatever the scenario asks.
     void checkpoint();
+    // A signal the caller's watch saw after the last step it took: an unfinished run is
+    // checkpointed and marked "interrupted" (as between steps); either way Interrupted.
+    [[noreturn]] void interrupted(int signal);
+    // Makes this run's thread count the process's OpenMP setting (it is process-wide, and
+    // another Simulation may have changed it); every stepping call does this first.
+    void use_threads() const;
 
     // The frame field of this output key ("pressure", "stress") or array name ("stress_Pa"),
-    // computed from the current state. Throws InputError naming the known fields.
+    // computed from the current state. Throws std::invalid_argument naming the known fields.
     [[nodiscard]] ParticleValues field(std::string_view name);
     [[nodiscard]] std::vector<std::string> field_names() const;
     [[nodiscard]] ParticleValues positions() const;           // current, x y z (m)
@@ -77,6 +83,7 @@ private:
     std::optional<nlohmann::json> completed_;
     std::filesystem::path out_;
     int dimension_ = 2;
+    int threads_ = 1;
 };
 
 } // namespace ehm

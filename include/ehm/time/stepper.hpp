@@ -59,6 +59,9 @@ public:
     nlohmann::json finish();
     // A checkpoint of the current state now (guarded first), whatever the schedule says.
     void checkpoint();
+    // SIGINT or SIGTERM arrived between steps: a checkpoint (unless one was just written), an
+    // "interrupted" summary.json, then Interrupted is thrown.
+    [[noreturn]] void interrupt(int signal, bool checkpoint_written);
     // summary.json's content as it would read now, with this status.
     [[nodiscard]] nlohmann::json summary(const std::string &status) const;
 
@@ -71,7 +74,6 @@ private:
     void output(const StepDue &due, bool guarded = true);
     void guard();
     void save_checkpoint(const std::string &name);
-    [[noreturn]] void interrupt(int signal, bool checkpoint_written);
     [[nodiscard]] double seconds_since(std::chrono::steady_clock::time_point t) const;
 
     StepperOptions options_;
