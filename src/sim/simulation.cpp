@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <fmt/format.h>
+#include <limits>
 #include <omp.h>
 #include <stdexcept>
 
@@ -67,9 +68,7 @@ long Simulation::step(long n, const InterruptWatch *watch) {
 }
 
 nlohmann::json Simulation::run_to_end(const InterruptWatch *watch) {
-    use_threads();
-    while (!finished())
-        step(1, watch);
+    step(std::numeric_limits<long>::max(), watch);
     if (!completed_) // a run resumed at its end, or a steady solve
         completed_ = run_->finish();
     return *completed_;

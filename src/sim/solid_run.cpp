@@ -59,7 +59,6 @@ void plot_curve(const Scenario &sc, const std::filesystem::path &path,
 template <int Dim> struct SolidRun final : RunAssembly {
     const Scenario &sc;
     std::filesystem::path out;
-    bool images = false;
     std::unique_ptr<SolidSetup<Dim>> setup;
     std::unique_ptr<HydroCoupling<Dim>> coupling;
     std::unique_ptr<EdgeTractions<Dim>> tractions;
@@ -73,7 +72,7 @@ template <int Dim> struct SolidRun final : RunAssembly {
 
     nlohmann::json finish() override {
         auto j = stepper->finish();
-        if (images && solid->has_platens()) {
+        if (sc.output.images && solid->has_platens()) {
             std::optional<double> first;
             if (fracture)
                 if (const auto f = fracture->cracks().first_initiation())
@@ -114,7 +113,6 @@ std::unique_ptr<RunAssembly> assemble_solid_run(const Scenario &sc, const RunOpt
     const auto resume_from = open_output_folder(opt, sc, kind);
     make_run_folders(opt.out, sc, {"fields", "images", "probes"});
     r.out = opt.out;
-    r.images = sc.output.images;
     for (Index i = 0; i < s.particles.owned; ++i)
         if (s.kind[i] == SolidKind::Rock)
             r.rows.push_back(i);

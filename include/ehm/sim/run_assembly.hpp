@@ -29,10 +29,9 @@ struct RunAssembly {
 // Positions of the rows as three components (z = 0 in 2D).
 template <int Dim, class Position>
 ParticleValues row_positions(const std::vector<Index> &rows, Position &&x) {
-    ParticleValues p{"position_m", 3, std::vector<double>(3 * rows.size(), 0.0)};
-    for (std::size_t r = 0; r < rows.size(); ++r)
-        for (int d = 0; d < Dim; ++d)
-            p.values[3 * r + d] = x(rows[r])[d];
+    ParticleValues p{"position_m", 3, {}};
+    fill_vectors<Dim>(p.values, static_cast<Index>(rows.size()),
+                      [&](Index r) { return Vec<Dim>(x(rows[r])); });
     return p;
 }
 
