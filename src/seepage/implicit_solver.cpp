@@ -2,8 +2,11 @@
 
 #include "ehm/core/error.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <numbers>
 
 namespace ehm {
 namespace {
@@ -129,6 +132,61 @@ void add_brookshaw_row(const SeepageModel<Dim> &m, Index i, double inv_s, RowAcc
     }
 }
 
+// The entry of each link's partner column in its row of the Brookshaw operator; -1 for the
+// links of held rows, which add nothing.
+template <int Dim>
+std::vector<std::int32_t> link_entries(const SeepageModel<Dim> &m, const SparseMatrix &A) {
+    const auto &p = m.particles();
+    const auto &L = m.links();
+    std::vector<std::int32_t> entry(L.size(), -1);
+    const auto *start = A.outerIndexPtr();
+    const auto *col = A.innerIndexPtr();
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < p.owned; ++i) {
+        if (m.fixed()[i])
+            continue;
+        for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+            const auto c = static_cast<std::int32_t>(source_of(p, L.partner[k]).col);
+            entry[k] = static_cast<std::int32_t>(
+                std::lower_bound(col + start[i], col + start[i + 1], c) - col);
+        }
+    }
+    return entry;
+}
+
+// The Brookshaw operator's values again on its pattern: the same sums in the same order as
+// add_brookshaw_row, so the same bits as assembling it anew.
+template <int Dim>
+void refresh_brookshaw(const SeepageModel<Dim> &m, const std::vector<std::int32_t> &entry,
+                       AffineOperator<Dim> &op) {
+    const auto &p = m.particles();
+    const auto &L = m.links();
+    const auto &kappa = m.permeability();
+    const auto *start = op.matrix.outerIndexPtr();
+    const auto *col = op.matrix.innerIndexPtr();
+    double *val = op.matrix.valuePtr();
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < p.owned; ++i) {
+        std::fill(val + start[i], val + start[i + 1], 0.0);
+        double shift = 0.0;
+        if (!m.fixed()[i]) {
+            const auto diag =
+                std::lower_bound(col + start[i], col + start[i + 1], static_cast<std::int32_t>(i)) -
+                col;
+            const double inv_s = 1.0 / m.storage()[i];
+            for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+                const Index j = L.partner[k];
+                const double c = inv_s * 0.5 * (kappa[i] + kappa[j]) * m.laplacian_weight()[k];
+                const Source s = source_of(p, j);
+                val[diag] += c;
+                val[entry[k]] += -c * s.sign;
+                shift -= c * s.offset;
+            }
+        }
+        op.shift[i] = shift;
+    }
+}
+
 // The operator row by row, before it is packed into one CSR matrix.
 struct OperatorRows {
     std::vector<std::vector<std::int32_t>> cols;
@@ -206,26 +264,155 @@ template <int Dim> AffineOperator<Dim> assemble_operator(const SeepageModel<Dim>
     return pack_operator<Dim>(m.particles().owned, rows);
 }
 
+namespace {
+
+// Whether scale_i L_ij = scale_j L_ji for every pair of free rows (entry and mirror both
+// found, or both absent), within the round-off of summing a few link terms into one entry.
+bool symmetric_when_scaled(const SparseMatrix &L, const std::vector<std::uint8_t> &fixed,
+                           const Eigen::VectorXd &scale) {
+    const auto *start = L.outerIndexPtr();
+    const auto *col = L.innerIndexPtr();
+    const auto *val = L.valuePtr();
+    const Index n = L.rows();
+    for (Index i = 0; i < n; ++i) {
+        if (fixed[i])
+            continue;
+        for (auto e = start[i]; e < start[i + 1]; ++e) {
+            const Index j = col[e];
+            if (j == i || fixed[j])
+                continue;
+            const auto *mirror =
+                std::lower_bound(col + start[j], col + start[j + 1], static_cast<std::int32_t>(i));
+            const double there =
+                mirror != col + start[j + 1] && *mirror == i ? scale[j] * val[mirror - col] : 0.0;
+            const double here = scale[i] * val[e];
+            if (std::abs(here - there) > 1e-10 * std::max(std::abs(here), std::abs(there)))
+                return false;
+        }
+    }
+    return true;
+}
+
+// The c the preconditioner is factored for: 2^(e + 1/2) for c in [2^e, 2^(e+1)), within a
+// factor sqrt(2) of c. Steps of one dt (and those cut by the round-off of t + dt) share one
+// factor, and steps that grow by dt_growth share one over several steps.
+double factor_key(double c) {
+    return c > 0.0 ? std::ldexp(std::numbers::sqrt2, std::ilogb(c)) : c;
+}
+
+} // namespace
+
 template <int Dim>
 ImplicitSeepage<Dim>::ImplicitSeepage(const SeepageModel<Dim> &model, double tolerance)
-    : model_(model), op_(assemble_operator(model)), tolerance_(tolerance), system_(op_.matrix) {}
+    : model_(model), op_(assemble_operator(model)), tolerance_(tolerance), system_(op_.matrix) {
+    scale_rows();
+    // Brookshaw's pair weight times the pair mean of the permeability: a permeability that
+    // changes later keeps the symmetry checked here.
+    symmetric_ = model.scheme() == SeepageScheme::Brookshaw &&
+                 symmetric_when_scaled(op_.matrix, model.fixed(), row_scale_);
+    if (model.scheme() == SeepageScheme::Brookshaw)
+        link_entry_ = link_entries(model, op_.matrix);
+    cg_.setMaxIterations(20000);
+}
+
+template <int Dim> void ImplicitSeepage<Dim>::scale_rows() {
+    const Index n = model_.particles().owned;
+    row_scale_.resize(n);
+    for (Index i = 0; i < n; ++i)
+        row_scale_[i] = model_.particles().volume[i] * model_.storage()[i];
+    row_scale_ /= row_scale_.maxCoeff();
+}
+
+template <int Dim> void ImplicitSeepage<Dim>::refresh() {
+    const Eigen::VectorXd scale_before = row_scale_;
+    scale_rows(); // V_i S_i L_ij is symmetric for any storage: follow it if it changed
+    const std::vector<double> before(op_.matrix.valuePtr(),
+                                     op_.matrix.valuePtr() + op_.matrix.nonZeros());
+    if (link_entry_.empty())
+        op_ = assemble_operator(model_);
+    else
+        refresh_brookshaw(model_, link_entry_, op_);
+    // Breaks below Eq 6's c1 leave the permeability, and so the operator, as it was: the
+    // factor is kept (a function of the operator's values, so a resumed run keeps it too).
+    const bool unchanged = scale_before == row_scale_ &&
+                           std::ssize(before) == op_.matrix.nonZeros() &&
+                           std::equal(before.begin(), before.end(), op_.matrix.valuePtr());
+    factored_ = factored_ && unchanged;
+}
+
+template <int Dim>
+void ImplicitSeepage<Dim>::assemble_system(double a, double c, Eigen::VectorXd &rhs) {
+    const Index n = model_.particles().owned;
+    const auto &fixed = model_.fixed();
+    const auto *start = op_.matrix.outerIndexPtr();
+    const auto *col = op_.matrix.innerIndexPtr();
+    const auto *L = op_.matrix.valuePtr();
+    double *out = system_.valuePtr();
+    for (Index i = 0; i < n; ++i) {
+        const double scale = symmetric_ && !fixed[i] ? row_scale_[i] : 1.0;
+        for (auto e = start[i]; e < start[i + 1]; ++e) {
+            const Index j = col[e];
+            const double identity = j == i ? 1.0 : 0.0;
+            double v = fixed[i] ? identity : a * identity - c * L[e];
+            if (symmetric_ && !fixed[i] && j != i && fixed[j]) {
+                rhs[i] -= v * model_.fixed_head()[j]; // a held head is known: moved right
+                v = 0.0;
+            }
+            v *= scale;
+            out[e] = v;
+        }
+        rhs[i] *= scale;
+    }
+}
+
+template <int Dim>
+void ImplicitSeepage<Dim>::prepare_system(double a, double c, Eigen::VectorXd &rhs) {
+    if (symmetric_ && !(factored_ && factored_a_ == a && factored_c_ == factor_key(c))) {
+        // The preconditioner is that of a I - factor_key(c) L, a function of the operator and
+        // the key alone (the same after a resume as in the run that wrote the checkpoint).
+        Eigen::VectorXd scratch = rhs;
+        assemble_system(a, factor_key(c), scratch);
+        if (!analysed_)
+            cg_.analyzePattern(system_), analysed_ = true; // CG keeps a reference to system_
+        cg_.preconditioner().factorize(system_);
+        if (cg_.preconditioner().info() != Eigen::Success)
+            throw RunError("seepage: the incomplete Cholesky factorisation failed");
+        factored_ = true, factored_a_ = a, factored_c_ = factor_key(c), ++factorisations_;
+    }
+    assemble_system(a, c, rhs);
+}
 
 template <int Dim>
 SolveReport ImplicitSeepage<Dim>::solve(const Eigen::VectorXd &rhs, const Eigen::VectorXd &guess,
                                         std::span<double> head) {
-    Eigen::BiCGSTAB<SparseMatrix, Eigen::DiagonalPreconditioner<double>> solver;
-    solver.setTolerance(tolerance_);
-    solver.setMaxIterations(20000);
-    solver.compute(system_);
     const Index n = model_.particles().owned;
     Eigen::Map<Eigen::VectorXd> x(head.data(), n);
-    const Eigen::VectorXd sol = solver.solveWithGuess(rhs, guess);
-    if (solver.info() != Eigen::Success || !sol.allFinite())
+    Eigen::VectorXd sol;
+    int iterations = 0;
+    double error = 0.0;
+    bool converged = false;
+    if (symmetric_) {
+        cg_.setTolerance(tolerance_);
+        sol = cg_.solveWithGuess(rhs, guess);
+        iterations = static_cast<int>(cg_.iterations());
+        error = cg_.error();
+        converged = cg_.info() == Eigen::Success;
+    } else {
+        Eigen::BiCGSTAB<SparseMatrix, Eigen::DiagonalPreconditioner<double>> solver;
+        solver.setTolerance(tolerance_);
+        solver.setMaxIterations(20000);
+        solver.compute(system_);
+        sol = solver.solveWithGuess(rhs, guess);
+        iterations = static_cast<int>(solver.iterations());
+        error = solver.error();
+        converged = solver.info() == Eigen::Success;
+    }
+    if (!converged || !sol.allFinite())
         throw RunError(
             fmt::format("seepage: linear solve did not converge ({} iterations, residual {:.3g})",
-                        solver.iterations(), solver.error()));
+                        iterations, error));
     x = sol;
-    return {static_cast<int>(solver.iterations()), solver.error()};
+    return {iterations, error};
 }
 
 template <int Dim>
@@ -233,18 +420,11 @@ SolveReport ImplicitSeepage<Dim>::step(std::span<double> head, double dt,
                                        std::span<const double> source) {
     const Index n = model_.particles().owned;
     const auto &fixed = model_.fixed();
-    // system = I - dt L on free rows, identity on reservoir rows; same pattern as L.
-    for (Index i = 0; i < n; ++i) {
-        for (auto e = op_.matrix.outerIndexPtr()[i]; e < op_.matrix.outerIndexPtr()[i + 1]; ++e) {
-            const auto c = op_.matrix.innerIndexPtr()[e];
-            const double diag = c == i ? 1.0 : 0.0;
-            system_.valuePtr()[e] = fixed[i] ? diag : diag - dt * op_.matrix.valuePtr()[e];
-        }
-    }
     Eigen::VectorXd rhs(n);
     for (Index i = 0; i < n; ++i)
         rhs[i] = fixed[i] ? model_.fixed_head()[i]
                           : head[i] + dt * (op_.shift[i] + (source.empty() ? 0.0 : source[i]));
+    prepare_system(1.0, dt, rhs); // I - dt L
     const Eigen::Map<const Eigen::VectorXd> now(head.data(), n);
     Eigen::VectorXd guess = now;
     if (previous_dt_ > 0)
@@ -257,15 +437,10 @@ SolveReport ImplicitSeepage<Dim>::step(std::span<double> head, double dt,
 template <int Dim> SolveReport ImplicitSeepage<Dim>::steady(std::span<double> head) {
     const Index n = model_.particles().owned;
     const auto &fixed = model_.fixed();
-    for (Index i = 0; i < n; ++i) {
-        for (auto e = op_.matrix.outerIndexPtr()[i]; e < op_.matrix.outerIndexPtr()[i + 1]; ++e) {
-            const auto c = op_.matrix.innerIndexPtr()[e];
-            system_.valuePtr()[e] = fixed[i] ? (c == i ? 1.0 : 0.0) : -op_.matrix.valuePtr()[e];
-        }
-    }
     Eigen::VectorXd rhs(n);
     for (Index i = 0; i < n; ++i)
         rhs[i] = fixed[i] ? model_.fixed_head()[i] : op_.shift[i];
+    prepare_system(0.0, 1.0, rhs); // -L
     const Eigen::VectorXd guess = Eigen::Map<const Eigen::VectorXd>(head.data(), n);
     return solve(rhs, guess, head);
 }

@@ -35,10 +35,14 @@ double asymmetry(const SeepageSample<2> &m, std::span<const double> head) {
 
 } // namespace
 
+// The operator's symmetry, with the solver's own error made negligible: the incomplete
+// Cholesky factor (natural ordering) of the Brookshaw solves is not symmetric about the
+// diagonals, so at the example's tolerance (1e-8) each solve leaves an asymmetric error of
+// that order (2e-8 of the well pressure at 0.5 d).
 TEST(FiveSpot, FieldIsSymmetricAboutBothDiagonals) {
     for (const char *scheme : {"paper", "brookshaw"}) {
-        const auto sc = five_spot(
-            {std::string("seepage.scheme=") + scheme, "time.end_time=0.5 d", "output.times=[]"});
+        const auto sc = five_spot({std::string("seepage.scheme=") + scheme, "time.end_time=0.5 d",
+                                   "output.times=[]", "seepage.tolerance=1e-14"});
         auto m = build_seepage_sample<2>(sc);
         SeepageStepper<2> run(sc, *m);
         while (run.time() < *sc.end_time)
@@ -66,7 +70,7 @@ double to_wells(const Vec<2> &x) {
 }
 
 struct Difference {
-    double far_max = 0;   // max |p - p_ref| beyond 10 m of the wells (Pa)
+    double far_max = 0;     // max |p - p_ref| beyond 10 m of the wells (Pa)
     double relative_l2 = 0; // ||p - p_ref|| / ||p_ref|| over every particle
 };
 
@@ -87,9 +91,9 @@ Difference difference(const SeepageSample<2> &m, std::span<const double> head,
 }
 
 Difference steady_difference(double spacing, const reference::FiveSpotField &ref) {
-    const auto sc = load_scenario(std::string(EHM_SOURCE_DIR) + "/examples/five_spot.toml",
-                                  {"domain.spacing=" + std::to_string(spacing),
-                                   "seepage.integration=steady"});
+    const auto sc =
+        load_scenario(std::string(EHM_SOURCE_DIR) + "/examples/five_spot.toml",
+                      {"domain.spacing=" + std::to_string(spacing), "seepage.integration=steady"});
     auto m = build_seepage_sample<2>(sc);
     SeepageStepper<2> run(sc, *m);
     run.solve_steady();
@@ -105,11 +109,10 @@ TEST(FiveSpot, SteadyStateConvergesToTheContinuumPatchWells) {
     std::printf("five-spot steady (default scheme) against the 0.5 m continuum reference, "
                 "8 m / 4 m: max |p - p_ref| beyond 10 m of the wells %.3f / %.3f MPa, "
                 "relative L2 %.4f / %.4f\n",
-                coarse.far_max / 1e6, medium.far_max / 1e6, coarse.relative_l2,
-                medium.relative_l2);
+                coarse.far_max / 1e6, medium.far_max / 1e6, coarse.relative_l2, medium.relative_l2);
     EXPECT_LT(medium.far_max, 0.5 * coarse.far_max); // converges, at about second order
-    EXPECT_LT(medium.far_max, 0.12e6); // measured 0.087 MPa (8 m: 0.275)
-    EXPECT_LT(medium.relative_l2, 0.04); // measured 0.028 (8 m: 0.077)
+    EXPECT_LT(medium.far_max, 0.12e6);               // measured 0.087 MPa (8 m: 0.275)
+    EXPECT_LT(medium.relative_l2, 0.04);             // measured 0.028 (8 m: 0.077)
 }
 
 // The example's transient (backward Euler from 0.002 d, steps growing by 20 %) at 4 m

@@ -2,10 +2,19 @@
 // Implicit seepage: the discrete operator is affine, dH/dt = L H + b (b from fixed-pressure
 // edges through the ghost offsets), assembled once as a sparse matrix over owned particles.
 // Backward Euler solves (I - dt L) H^{n+1} = H^n + dt b; steady solves L H = -b. Reservoir
-// rows are identities. The matrix is non-symmetric (corrected gradients), so BiCGSTAB with a
-// Jacobi preconditioner: measured on the five-spot, incomplete LU cost 2.5-6 s to factor and
-// broke down (NaN) at dt = 1 d, while Jacobi costs 2.5 ms per iteration. Each step starts
-// from the linear extrapolation of the last two states.
+// rows are identities. Each step starts from the linear extrapolation of the last two states.
+//  - Brookshaw's scheme: V_i S_i L_ij = V_j S_j L_ji (its pair weight is symmetric in i and j
+//    but for the partner's volume), so rows scaled by V_i S_i, with the held heads moved to the
+//    right-hand side, are a symmetric M-matrix. That form is solved by conjugate gradients with
+//    an incomplete Cholesky preconditioner (natural ordering: fewer iterations and half the
+//    time of AMD's on the 4.2 sample), factored again only when the operator's values change
+//    (permeability after breaks) or dt leaves its power of two. Whether the form is symmetric
+//    is checked on the assembled matrix when the solver is built, not assumed; a permeability
+//    that changes later keeps it (kappa_ij is a pair mean). After breaks the operator is
+//    refreshed by value on its pattern.
+//  - The paper's scheme is not symmetric (two passes of corrected gradients): BiCGSTAB with a
+//    Jacobi preconditioner. Measured on the five-spot, incomplete LU cost 2.5-6 s to factor and
+//    broke down (NaN) at dt = 1 d, while Jacobi costs 2.5 ms per iteration.
 #include "ehm/seepage/seepage_model.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
@@ -42,7 +51,11 @@ public:
     [[nodiscard]] const AffineOperator<Dim> &op() const { return op_; }
     // After the model's permeability changed (coupled runs, as links break): the operator
     // again, on the same pattern.
-    void refresh() { op_ = assemble_operator(model_); }
+    void refresh();
+    // Whether the solves use the symmetric form (conjugate gradients).
+    [[nodiscard]] bool symmetric() const { return symmetric_; }
+    // Incomplete Cholesky factorisations so far (the symmetric form).
+    [[nodiscard]] long factorisations() const { return factorisations_; }
 
     // The previous state the next initial guess extrapolates from (checkpoints).
     [[nodiscard]] std::span<const double> previous() const {
@@ -56,6 +69,12 @@ public:
     }
 
 private:
+    void scale_rows(); // row_scale_ from the model's volumes and storage
+    // system_ = a I - c L on free rows, identity on held rows; rhs holds the free rows' right-
+    // hand side and the held heads, and leaves in the form that is solved.
+    void assemble_system(double a, double c, Eigen::VectorXd &rhs);
+    // assemble_system, after factoring the preconditioner again where the operator or c changed.
+    void prepare_system(double a, double c, Eigen::VectorXd &rhs);
     SolveReport solve(const Eigen::VectorXd &rhs, const Eigen::VectorXd &guess,
                       std::span<double> head);
 
@@ -63,6 +82,17 @@ private:
     AffineOperator<Dim> op_;
     double tolerance_;
     SparseMatrix system_;
+    std::vector<std::int32_t> link_entry_; // Brookshaw: each link's entry (refresh by value)
+    bool symmetric_ = false;
+    Eigen::VectorXd row_scale_; // V_i S_i over its largest value: the symmetric form's rows
+    bool analysed_ = false;     // the preconditioner knows system_'s pattern
+    bool factored_ = false;     // ... and its values, those of a I - c L:
+    double factored_a_ = 0.0, factored_c_ = 0.0;
+    long factorisations_ = 0;
+    Eigen::ConjugateGradient<
+        SparseMatrix, Eigen::Lower | Eigen::Upper,
+        Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
+        cg_;
     Eigen::VectorXd previous_; // H^{n-1}, for the initial guess
     double previous_dt_ = 0.0;
 };
