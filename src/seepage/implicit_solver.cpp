@@ -114,22 +114,31 @@ void add_paper_row(const SeepageModel<Dim> &m, const DarcyRows<Dim> &darcy, Inde
     add_velocity(i, a);
 }
 
-// One free row of the Brookshaw Laplacian, scaled by inv_s = 1/S_i: its entries go to acc,
-// its constant part (the ghosts' offsets) to shift.
-template <int Dim>
-void add_brookshaw_row(const SeepageModel<Dim> &m, Index i, double inv_s, RowAccumulator &acc,
-                       double &shift) {
-    const auto &p = m.particles();
+// The terms of one free row of the Brookshaw Laplacian, scaled by inv_s = 1/S_i, in link
+// order: term(k, c, source) adds c to the diagonal, -c sign to the source's column and
+// -c offset to the constant part. Assembly and refresh both go through here, so they sum the
+// same numbers in the same order.
+template <int Dim, class Term>
+void brookshaw_terms(const SeepageModel<Dim> &m, Index i, double inv_s, Term &&term) {
     const auto &L = m.links();
     const auto &kappa = m.permeability();
     for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
         const Index j = L.partner[k];
-        const double c = inv_s * 0.5 * (kappa[i] + kappa[j]) * m.laplacian_weight()[k];
-        const Source s = source_of(p, j);
+        term(k, inv_s * 0.5 * (kappa[i] + kappa[j]) * m.laplacian_weight()[k],
+             source_of(m.particles(), j));
+    }
+}
+
+// One free row of the Brookshaw Laplacian: its entries go to acc, its constant part (the
+// ghosts' offsets) to shift.
+template <int Dim>
+void add_brookshaw_row(const SeepageModel<Dim> &m, Index i, double inv_s, RowAccumulator &acc,
+                       double &shift) {
+    brookshaw_terms(m, i, inv_s, [&](LinkIndex, double c, const Source &s) {
         acc.add(i, c);
         acc.add(s.col, -c * s.sign);
         shift -= c * s.offset;
-    }
+    });
 }
 
 // The entry of each link's partner column in its row of the Brookshaw operator; -1 for the
@@ -154,34 +163,28 @@ std::vector<std::int32_t> link_entries(const SeepageModel<Dim> &m, const SparseM
     return entry;
 }
 
-// The Brookshaw operator's values again on its pattern: the same sums in the same order as
-// add_brookshaw_row, so the same bits as assembling it anew.
+// The Brookshaw operator's values again on its pattern: the same terms in the same order as
+// add_brookshaw_row (brookshaw_terms), so the same bits as assembling it anew.
 template <int Dim>
 void refresh_brookshaw(const SeepageModel<Dim> &m, const std::vector<std::int32_t> &entry,
                        AffineOperator<Dim> &op) {
-    const auto &p = m.particles();
-    const auto &L = m.links();
-    const auto &kappa = m.permeability();
     const auto *start = op.matrix.outerIndexPtr();
     const auto *col = op.matrix.innerIndexPtr();
     double *val = op.matrix.valuePtr();
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < p.owned; ++i) {
+    for (Index i = 0; i < m.particles().owned; ++i) {
         std::fill(val + start[i], val + start[i + 1], 0.0);
         double shift = 0.0;
         if (!m.fixed()[i]) {
             const auto diag =
                 std::lower_bound(col + start[i], col + start[i + 1], static_cast<std::int32_t>(i)) -
                 col;
-            const double inv_s = 1.0 / m.storage()[i];
-            for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
-                const Index j = L.partner[k];
-                const double c = inv_s * 0.5 * (kappa[i] + kappa[j]) * m.laplacian_weight()[k];
-                const Source s = source_of(p, j);
-                val[diag] += c;
-                val[entry[k]] += -c * s.sign;
-                shift -= c * s.offset;
-            }
+            brookshaw_terms(m, i, 1.0 / m.storage()[i],
+                            [&](LinkIndex k, double c, const Source &s) {
+                                val[diag] += c;
+                                val[entry[k]] += -c * s.sign;
+                                shift -= c * s.offset;
+                            });
         }
         op.shift[i] = shift;
     }
