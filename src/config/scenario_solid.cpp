@@ -167,6 +167,10 @@ void read_platens(Scenario &sc, const toml::table &pl) {
         sc.platens.bottom = si(*b);
     sc.platens.lateral_fixed = text_of(pl, "loading.platens.lateral") == "fixed";
     sc.platens.ramp = number_of(pl, "loading.platens.ramp");
+    sc.platens.contact = text_of(pl, "loading.platens.interface") == "contact";
+    sc.platens.friction_angle = number_of(pl, "loading.platens.friction_angle");
+    if (const auto *phi = pl.get("friction_angle"); phi && sc.platens.friction_angle >= 1.5707963)
+        throw InputError(place_of(*phi), "key 'loading.platens.friction_angle': must be below 90 deg");
     if (!sc.platens.any())
         return;
     // A platen that is named without a velocity does not exist; one without the other is held.
@@ -174,6 +178,11 @@ void read_platens(Scenario &sc, const toml::table &pl) {
         sc.platens.top = 0.0;
     if (!sc.platens.bottom)
         sc.platens.bottom = 0.0;
+    // A contact only pushes: platens that move apart would leave the sample unloaded.
+    if (sc.platens.contact && *sc.platens.top > *sc.platens.bottom)
+        throw InputError(place_of(*pl.get("interface")),
+                         "key 'loading.platens.interface': \"contact\" only pushes, and these "
+                         "platens move apart (top faster upwards than bottom); use \"bonded\"");
     release_platens_under_tractions(sc, pl);
 }
 

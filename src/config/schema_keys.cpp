@@ -179,6 +179,15 @@ constexpr KeySpec keys[] = {
     {"loading.platens.lateral", K::String, "", "\"free\"",
      "free: platens slide sideways with the sample (frictionless); fixed: no lateral motion.",
      false, R::Any, "free|fixed"},
+    {"loading.platens.interface", K::String, "", "\"bonded\"",
+     "bonded: the platen rows share links with the rock (they can pull; the rows bonded to a "
+     "platen are compliant, docs/validation.md); contact: the rock's end rows are free "
+     "surfaces that the platen presses through compression-only contacts with Coulomb "
+     "friction (platens that move apart are refused).",
+     false, R::Any, "bonded|contact"},
+    {"loading.platens.friction_angle", K::Quantity, "rad", "0",
+     "Friction angle of the platen contacts (interface = \"contact\"); 0 = lubricated ends.",
+     false, R::NonNegative},
 
     {"flaws", K::TableArray, "", "",
      "Pre-existing flaws: inclined slots (paper 2.3, 4.2) or circular holes."},

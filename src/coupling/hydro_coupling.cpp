@@ -102,7 +102,7 @@ template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
     const Index n = model_->particles.owned;
     if (damage_stale_) {
         link_damage(solid_.particles, solid_.links, std::span<double>(solid_.damage),
-                    solid_.damage_length);
+                    solid_.damage_length, solid_.body);
         for (Index i = 0; i < n; ++i)
             damage_[i] = solid_of_[i] < 0 ? flaw_damage_[i]
                                           : std::max(flaw_damage_[i], solid_.damage[solid_of_[i]]);

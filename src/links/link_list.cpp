@@ -126,12 +126,15 @@ template <int Dim> Index correct_gradients(const Particles<Dim> &p, LinkList<Dim
 
 template <int Dim>
 void link_damage(const Particles<Dim> &p, const LinkList<Dim> &links, std::span<double> damage,
-                 double max_length) {
+                 double max_length, std::span<const std::uint8_t> body) {
+    const bool bodies = !body.empty();
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < p.owned; ++i) {
         double all = 0.0, intact = 0.0;
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             if (links.r0[k].squaredNorm() > max_length * max_length)
+                continue;
+            if (bodies && links.partner[k] < p.owned && body[links.partner[k]] != body[i])
                 continue;
             const double v = p.volume[links.partner[k]];
             all += v;
@@ -144,10 +147,12 @@ void link_damage(const Particles<Dim> &p, const LinkList<Dim> &links, std::span<
 template LinkList<2> build_links(const Particles<2> &, double, const std::vector<Slot<2>> &,
                                  const Box<2> &);
 template Index correct_gradients(const Particles<2> &, LinkList<2> &);
-template void link_damage(const Particles<2> &, const LinkList<2> &, std::span<double>, double);
+template void link_damage(const Particles<2> &, const LinkList<2> &, std::span<double>, double,
+                          std::span<const std::uint8_t>);
 template LinkList<3> build_links(const Particles<3> &, double, const std::vector<Slot<3>> &,
                                  const Box<3> &);
 template Index correct_gradients(const Particles<3> &, LinkList<3> &);
-template void link_damage(const Particles<3> &, const LinkList<3> &, std::span<double>, double);
+template void link_damage(const Particles<3> &, const LinkList<3> &, std::span<double>, double,
+                          std::span<const std::uint8_t>);
 
 } // namespace ehm

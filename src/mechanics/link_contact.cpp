@@ -48,12 +48,21 @@ void LinkContact<Dim>::enable(LinkIndex k, const Vec<Dim> &normal, std::span<con
         x.empty() ? 0.0 : ((x[j] - x[i]) - links_.r0[k]).dot(normal_[k]); // the same both ways
 }
 
+template <int Dim> void LinkContact<Dim>::enable_platen(LinkIndex k, const Vec<Dim> &normal) {
+    const LinkIndex back = links_.reverse[k];
+    if (back < 0)
+        return;
+    enable(k, normal);
+    if (active_[k])
+        active_[k] = active_[back] = 2;
+}
+
 template <int Dim>
 void LinkContact<Dim>::add_forces(std::span<const Vec<Dim>> x, std::span<const Vec<Dim>> v,
                                   double dt, std::span<Vec<Dim>> force) {
     const auto &L = links_;
     const auto &vol = particles_.volume;
-    const double beta = params_.shear_ratio, mu = params_.friction;
+    const double beta = params_.shear_ratio;
     double stored = 0.0, dissipated = 0.0;
     LinkIndex closed = 0, sliding = 0;
 #pragma omp parallel for schedule(static) reduction(+ : stored, dissipated, closed, sliding)
@@ -78,7 +87,8 @@ void LinkContact<Dim>::add_forces(std::span<const Vec<Dim>> x, std::span<const V
             const Vec<Dim> dv = dt * (v[j] - v[i]);
             s += dv - dv.dot(m) * m;
             const double k_t = beta * k_n;
-            const double trial = k_t * s.norm(), cap = mu * normal;
+            const double trial = k_t * s.norm(), cap =
+                (active_[k] == 2 ? params_.platen_friction : params_.friction) * normal;
             if (trial > cap) { // sliding: the spring shrinks to the cap
                 const double kept = cap / trial;
                 // the friction's work on the slip |s| - |s_cap|, half per direction

@@ -45,16 +45,18 @@ std::unique_ptr<LinkFracture<Dim>> make_fracture(const Scenario &sc, SolidSetup<
 
 // The contact of broken links: every rock particle is eligible; the links cut only by closed
 // (zero-width) flaws are contacts from the start. Made when fracture can break links or a
-// closed flaw cuts some.
+// closed flaw cuts some, and for contact platens (whose particles are then eligible too: their
+// links to the rock are the platen contacts, and links to a platen never break).
 template <int Dim> void make_contact(const Scenario &sc, SolidSetup<Dim> &s) {
-    if (!sc.damage.contact)
+    const bool platens = !s.platen_cuts.empty();
+    if (!sc.damage.contact && !platens)
         return;
     const Index n = s.particles.owned;
     std::vector<std::uint8_t> eligible(n, 0);
     for (Index i = 0; i < n; ++i)
-        eligible[i] = s.kind[i] == SolidKind::Rock;
+        eligible[i] = platens || s.kind[i] == SolidKind::Rock;
     std::vector<std::pair<LinkIndex, Vec<Dim>>> closed_cuts; // with the flaw's normal
-    for (Index i = 0; i < n; ++i)
+    for (Index i = 0; i < (sc.damage.contact ? n : 0); ++i)
         for (LinkIndex k = s.links.offset[i]; k < s.links.offset[i + 1]; ++k) {
             const Index j = s.links.partner[k];
             if (j >= n || s.links.factor[k] != 0.0)
@@ -69,18 +71,23 @@ template <int Dim> void make_contact(const Scenario &sc, SolidSetup<Dim> &s) {
             if (cut && !open)
                 closed_cuts.emplace_back(k, cut->axes.col(1));
         }
-    if (!sc.damage.enabled && closed_cuts.empty())
+    if (!sc.damage.enabled && closed_cuts.empty() && !platens)
         return;
     const auto &law = s.solid->parameters().law;
     ContactParameters params;
     params.shear_ratio = sc.damage.contact_shear_ratio;
     params.friction = std::tan(sc.damage.contact_friction.value_or(sc.material.friction_angle));
+    params.platen_friction = std::tan(sc.platens.friction_angle);
+    params.cracks = sc.damage.contact;
     params.kappa = contact_kappa<Dim>(s.particles, s.links, eligible,
                                       sc.damage.contact_modulus.value_or(law.p_wave_modulus()),
                                       SolidSetup<Dim>::up());
     s.contact = std::make_unique<LinkContact<Dim>>(s.particles, s.links, std::move(eligible), params);
     for (const auto &[k, normal] : closed_cuts)
         s.contact->enable(k, normal);
+    const Vec<Dim> face = Vec<Dim>::Unit(SolidSetup<Dim>::up());
+    for (LinkIndex k : s.platen_cuts)
+        s.contact->enable_platen(k, face);
     s.solid->set_contact(s.contact.get());
 }
 
@@ -150,9 +157,6 @@ template <int Dim> void make_links_and_kinds(const Scenario &sc, SolidSetup<Dim>
             if (s.links.r0[k].norm() > s.damage_length)
                 s.links.factor[k] = 0.0;
     }
-    s.damage.assign(s.particles.owned, 0.0);
-    link_damage(s.particles, s.links, std::span<double>(s.damage), s.damage_length);
-
     s.kind.assign(s.particles.owned, SolidKind::Rock);
     for (Index i = 0; i < s.particles.owned; ++i) {
         const double z = s.particles.position[i][up];
@@ -163,6 +167,24 @@ template <int Dim> void make_links_and_kinds(const Scenario &sc, SolidSetup<Dim>
         else
             ++s.rock_particles;
     }
+    if (sc.platens.contact && sc.platens.any()) {
+        // Contact platens: the mechanical rock-platen links leave the TLSPH sums (the rock's end
+        // rows become free surfaces, the platen rows move rigidly, F = I) and press as contacts.
+        s.body.assign(s.particles.owned, 0);
+        for (Index i = 0; i < s.particles.owned; ++i)
+            s.body[i] = s.kind[i] != SolidKind::Rock;
+        for (Index i = 0; i < s.particles.owned; ++i)
+            for (LinkIndex k = s.links.offset[i]; k < s.links.offset[i + 1]; ++k) {
+                const Index j = s.links.partner[k];
+                if (j >= s.particles.owned || s.body[j] == s.body[i] || s.links.factor[k] == 0.0)
+                    continue;
+                s.links.factor[k] = 0.0;
+                s.platen_cuts.push_back(k);
+            }
+    }
+    s.damage.assign(s.particles.owned, 0.0);
+    link_damage(s.particles, s.links, std::span<double>(s.damage), s.damage_length,
+                std::span<const std::uint8_t>(s.body));
     if (s.rock_particles == 0)
         throw InputError(sc.flaws.empty() ? SourcePlace{sc.source, 1, 1} : sc.flaws.front().place,
                          "the flaws leave no particle in the sample (empty domain)");

@@ -44,7 +44,7 @@ EdgeTractions<Dim>::EdgeTractions(const Scenario &sc, const SolidSetup<Dim> &sol
 // off; with contact it still presses on its neighbours, so the load stays (a confined sample
 // stays confined after it fails).
 template <int Dim> void EdgeTractions<Dim>::links_changed(const SolidModel<Dim> &solid) {
-    if (solid.contact())
+    if (solid.contact() && solid.contact()->parameters().cracks)
         return;
     for (const auto &row : loaded_)
         for (Index i : row)

@@ -88,7 +88,8 @@ template <int Dim> void FractureStage<Dim>::fracture(StepWindow &w, LinkBreaks &
     midpoints_.clear();
     std::string rows;
     for (const auto &e : events_) {
-        if (setup_.contact) { // a contact across the failure plane from the next evaluation
+        if (setup_.contact && setup_.contact->parameters().cracks) {
+            // a contact across the failure plane from the next evaluation
             const Mat<Dim> link_stress = 0.5 * (solid.cauchy()[e.i] + solid.cauchy()[e.j]);
             setup_.contact->enable(e.link, failure_plane_normal<Dim>(
                                                link_stress, e.mode,
@@ -127,7 +128,7 @@ void FractureStage<Dim>::links_changed(const StepWindow &w, const LinkBreaks &) 
 
 template <int Dim> void FractureStage<Dim>::frame(long step, double time) {
     link_damage(setup_.particles, setup_.links, std::span<double>(setup_.damage),
-                setup_.damage_length);
+                setup_.damage_length, setup_.body);
     if (sc_.output.images)
         write_mode_map(step, time);
 }

@@ -296,6 +296,8 @@ template <int Dim> void SolidStage<Dim>::summary(nlohmann::json &j) const {
         j["contact"] = {{"stiffness_kappa", contact->parameters().kappa},
                         {"shear_ratio", contact->parameters().shear_ratio},
                         {"friction", contact->parameters().friction},
+                        {"platen_links", setup_.platen_cuts.size() / 2},
+                        {"platen_friction", contact->parameters().platen_friction},
                         {"stable_dt_s", contact->stable_step(sc_.material.density)},
                         {"closed", contact->closed()},
                         {"sliding", contact->sliding()},

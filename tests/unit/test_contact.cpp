@@ -9,8 +9,11 @@
 #include "ehm/mechanics/elastic_law.hpp"
 #include "ehm/mechanics/link_contact.hpp"
 #include "ehm/setup/slot_setup.hpp"
+#include "ehm/setup/solid_setup.hpp"
+#include "scenario_text.hpp"
 
 #include <cmath>
+#include <string>
 #include <gtest/gtest.h>
 
 using namespace ehm;
@@ -177,4 +180,60 @@ TEST(FailurePlane, TensionOpensNormalToSmaxAndShearAlongTheMohrCoulombPlane) {
     EXPECT_NEAR(std::abs(m.y()), std::cos(M_PI / 3), 1e-12);
     EXPECT_NEAR(std::abs(m.x()), std::sin(M_PI / 3), 1e-12);
     EXPECT_GT(std::abs(m.dot(Vec<2>(1, 1))), std::abs(Vec<2>(m.x(), -m.y()).dot(Vec<2>(1, 1))));
+}
+
+// Contact platens (loading.platens.interface = "contact"): every mechanical rock-platen link
+// leaves the TLSPH sums and becomes a platen contact normal to the loading face; the rock's
+// end rows count no damage for it; with "bonded" nothing changes. The contacts carry the
+// platen's own friction: a platen pressed and slid across the rock pushes sideways with
+// tan(phi_platen) of its normal force, whatever the cracks' friction angle.
+TEST(PlatenContact, ReplacesTheRockPlatenLinksAndSlidesWithItsOwnFriction) {
+    const auto setup = [](const std::string &platens) {
+        return build_solid<2>(ehm::testing::scenario_from(
+            "name = \"p\"\n[domain]\nbox = [[0, 0], [0.016, 0.032]]\nspacing = 0.001\n"
+            "[material]\ndensity = 2500\nyoung_modulus = 1e10\npoisson_ratio = 0.2\n"
+            "friction_angle = \"45 deg\"\n[loading]\nplatens = { top = -0.05, bottom = 0.05" +
+            platens + " }\n[time]\nsteps = 1\n"));
+    };
+    const auto bonded = setup("");
+    EXPECT_EQ(bonded->contact, nullptr);
+    EXPECT_TRUE(std::all_of(bonded->links.factor.begin(), bonded->links.factor.end(),
+                            [](double f) { return f == 1.0; }));
+    const auto s = setup(", interface = \"contact\", friction_angle = \"10 deg\"");
+    ASSERT_NE(s->contact, nullptr);
+    const Index n = s->particles.owned;
+    const auto rock = [&](Index i) { return s->kind[i] == SolidKind::Rock; };
+    LinkIndex platen_links = 0;
+    for (Index i = 0; i < n; ++i)
+        for (LinkIndex k = s->links.offset[i]; k < s->links.offset[i + 1]; ++k) {
+            const Index j = s->links.partner[k];
+            if (j >= n)
+                continue;
+            const bool across = rock(i) != rock(j);
+            platen_links += across;
+            EXPECT_EQ(s->links.factor[k], across ? 0.0 : 1.0);
+            EXPECT_EQ(s->contact->enabled(k), across);
+        }
+    EXPECT_EQ(platen_links, static_cast<LinkIndex>(s->platen_cuts.size()));
+    EXPECT_GT(platen_links, 0);
+    for (Index i = 0; i < n; ++i)
+        if (rock(i))
+            EXPECT_EQ(s->damage[i], 0.0) << i;
+    // The top platen pressed 1 um into the rock and slid 0.5 mm sideways in one step.
+    std::vector<Vec<2>> x(s->particles.position.begin(), s->particles.position.begin() + n),
+        v(n, Vec<2>::Zero()), f(n, Vec<2>::Zero());
+    for (Index i = 0; i < n; ++i)
+        if (s->kind[i] == SolidKind::TopPlaten) {
+            v[i] = Vec<2>(5e-4, -1e-6);
+            x[i] += v[i];
+        }
+    s->contact->add_forces(x, v, 1.0, f);
+    Vec<2> on_platen = Vec<2>::Zero();
+    for (Index i = 0; i < n; ++i)
+        if (s->kind[i] == SolidKind::TopPlaten)
+            on_platen += s->particles.volume[i] * f[i];
+    EXPECT_GT(on_platen.y(), 0.0); // pushed back up
+    EXPECT_LT(on_platen.x(), 0.0); // friction against the slide
+    EXPECT_NEAR(-on_platen.x() / on_platen.y(), std::tan(10.0 * M_PI / 180.0), 1e-9);
+    EXPECT_EQ(s->contact->sliding(), s->contact->closed());
 }

@@ -50,6 +50,18 @@ TEST(Scenario, ErrorsNameFileLineColumnAndKey) {
     EXPECT_NE(e.find("outside the sample"), std::string::npos) << e;
 }
 
+// A contact platen only pushes: platens moving apart with it are refused at the key.
+TEST(Scenario, ContactPlatensThatMoveApartAreRefused) {
+    const auto base = box_scenario(4, 4) + "[material]\ndensity = 2500\nyoung_modulus = 1e10\n"
+                                           "poisson_ratio = 0.2\n[loading]\n";
+    auto e = error_of(base + "platens = { top = 0.05, interface = \"contact\" }\n");
+    EXPECT_NE(e.find("key 'loading.platens.interface'"), std::string::npos) << e;
+    EXPECT_NE(e.find("move apart"), std::string::npos) << e;
+    EXPECT_EQ(error_of(base + "platens = { top = -0.05, interface = \"contact\" }\n"), "");
+    e = error_of(base + "platens = { top = -0.05, interface = \"glued\" }\n");
+    EXPECT_NE(e.find("loading.platens.interface"), std::string::npos) << e;
+}
+
 TEST(Scenario, OverridesReachArraysAndUnitStrings) {
     auto doc =
         parse_document(box_scenario(4, 4) + "[[flaws]]\ncenter = [2, 2]\nlength = 1\n", "t.toml");

@@ -10,6 +10,7 @@
 #include "scenario_text.hpp"
 
 #include <filesystem>
+#include <fmt/format.h>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <sstream>
@@ -32,14 +33,14 @@ double last_row_field(const std::filesystem::path &csv, int k) {
     return std::stod(cell);
 }
 
-} // namespace
-
-TEST(SolidRun, PlatenCompressionEndToEnd) {
-    const auto sc = ehm::testing::scenario_from(R"(
-name = "small-block"
+// A 16 x 32 mm block between platens closing at 0.05 m/s each, slowly (damped), with a probe
+// in the middle.
+std::string small_block(const std::string &name, const char *spacing, const char *interface) {
+    return fmt::format(R"(
+name = "{}"
 [domain]
 box = [["0 mm", "0 mm"], ["16 mm", "32 mm"]]
-spacing = "1 mm"
+spacing = "{}"
 [material]
 density = "2260 kg/m3"
 young_modulus = "10 GPa"
@@ -47,14 +48,21 @@ poisson_ratio = 0.2
 [mechanics]
 damping = "2e4 1/s"
 [loading]
-platens = { top = "-0.05 m/s", bottom = "0.05 m/s" }
+platens = {{ top = "-0.05 m/s", bottom = "0.05 m/s", interface = "{}" }}
 [time]
 end_time = "3.2e-4 s"
 [output]
 every = 400
 images = false
-probes = [{ name = "middle", at = ["8 mm", "16 mm"] }]
-)");
+probes = [{{ name = "middle", at = ["8 mm", "16 mm"] }}]
+)",
+                       name, spacing, interface);
+}
+
+} // namespace
+
+TEST(SolidRun, PlatenCompressionEndToEnd) {
+    const auto sc = ehm::testing::scenario_from(small_block("small-block", "1 mm", "bonded"));
     nlohmann::json summary;
     const auto out = run_quietly(sc, &summary);
     const double want = 10e9 / (1 - 0.04);
@@ -78,6 +86,34 @@ probes = [{ name = "middle", at = ["8 mm", "16 mm"] }]
                           "scenario.resolved.toml"})
         EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
     std::filesystem::remove_all(out);
+}
+
+// Contact platens (loading.platens.interface = "contact"): the rock's end rows are free
+// surfaces that the platens press, so the ends are not the compliant bonded rows above. The
+// nominal modulus against E / (1 - nu^2) at 2, 1 and 0.5 mm spacing: the error is what is
+// left of the free surfaces' boundary layer (about 0.7 spacings, as under edge tractions,
+// docs/model.md) and must fall with the spacing; bonded platens at 1 mm beside it. Measured:
+// contact -6.2 / -2.4 / -1.0 %, bonded -7.6 % at 1 mm.
+TEST(SolidRun, ContactPlatensDoNotSoftenTheEnds) {
+    const double want = 10e9 / (1 - 0.04);
+    const auto error = [&](const char *spacing, const char *interface) {
+        nlohmann::json summary;
+        const auto out = run_quietly(
+            ehm::testing::scenario_from(small_block("contact-platens", spacing, interface)),
+            &summary);
+        std::filesystem::remove_all(out);
+        const double e = summary["elastic_modulus_Pa"].get<double>() / want - 1;
+        std::printf("%s platens at %s: nominal modulus %+.2f %%\n", interface, spacing, 100 * e);
+        return e;
+    };
+    const double coarse = error("2 mm", "contact"), mid = error("1 mm", "contact"),
+                 fine = error("0.5 mm", "contact"), bonded = error("1 mm", "bonded");
+    EXPECT_LT(std::abs(fine), 0.015);
+    EXPECT_LT(std::abs(mid), 0.03);
+    EXPECT_LT(std::abs(mid), 0.5 * std::abs(bonded)); // the bonded rows: -7.6 %
+    // First order: each halving of the spacing at least 1.8 times smaller (measured 2.6, 2.4).
+    EXPECT_GT(std::abs(coarse), 1.8 * std::abs(mid));
+    EXPECT_GT(std::abs(mid), 1.8 * std::abs(fine));
 }
 
 // A column standing on a fixed base under its own weight (body force b per unit volume,

@@ -152,6 +152,10 @@ struct Scenario {
         std::optional<double> top, bottom; // velocity along the loading axis; unset = no platen
         bool lateral_fixed{};
         double ramp{}; // s; the velocities rise smoothly from 0 over this time
+        // "contact": the rock's end rows are free surfaces pressed by the platen through
+        // contacts (compression only); "bonded": platen and rock share links.
+        bool contact{};
+        double friction_angle{}; // rad; of the platen contacts
         [[nodiscard]] bool any() const { return top.has_value() || bottom.has_value(); }
     } platens;
 

@@ -46,10 +46,12 @@ template <int Dim> Index correct_gradients(const Particles<Dim> &particles, Link
 
 // D_i = 1 - sum_j f_ij V_j / sum_j V_j (guide, Eq 6): the volume-weighted broken fraction,
 // over the links no longer than max_length (the mechanical links when they are limited to the
-// nearest ring).
+// nearest ring). With `body` (per particle), links between particles of different bodies (rock
+// and a contact platen: not bonded, so not broken either) are not counted.
 template <int Dim>
 void link_damage(const Particles<Dim> &particles, const LinkList<Dim> &links,
                  std::span<double> damage,
-                 double max_length = std::numeric_limits<double>::infinity());
+                 double max_length = std::numeric_limits<double>::infinity(),
+                 std::span<const std::uint8_t> body = {});
 
 } // namespace ehm

@@ -29,6 +29,12 @@
 // the result does not depend on the thread count, and momentum is conserved. Point particles
 // carry no rotation: a closed pair that turns rigidly stores tangential spring force (a known
 // limit of point-particle contact, small in compression tests).
+//
+// A contact platen (loading.platens.interface = "contact") is the same contact on the links
+// between the rock and the platen rows, normal to the loading face, closed at the reference
+// distance and with a friction of its own: the rock's end rows are free surfaces that the
+// platen presses, instead of rows bonded to a rigid layer (which are compliant,
+// docs/validation.md).
 #include "ehm/geom/particles.hpp"
 #include "ehm/links/link_list.hpp"
 
@@ -42,6 +48,8 @@ struct ContactParameters {
     double kappa = 0.0;       // pair stiffness constant, k_ij = kappa V_i V_j / L (Pa / m^Dim)
     double shear_ratio = 0.5; // beta = k_t / k_n
     double friction = 0.0;    // tan(phi_r)
+    double platen_friction = 0.0; // tan of loading.platens.friction_angle
+    bool cracks = true;           // broken links become contacts (damage.broken_links)
 };
 
 // The kappa for which a closed lattice of contacts normal to `axis` (every link of an interior
@@ -64,6 +72,9 @@ public:
     // touch where the pair stands at positions x (a break: the contact starts without a jump
     // of force); empty x: at the reference distance (a closed flaw).
     void enable(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x = {});
+    // Link k (and its reverse) between the rock and a platen: a contact across the loading
+    // face (normal `normal`), closed at the reference distance, with the platen friction.
+    void enable_platen(LinkIndex k, const Vec<Dim> &normal);
     [[nodiscard]] bool enabled(LinkIndex k) const { return active_[k] != 0; }
 
     // Adds the contact force per unit volume at positions x to `force`, after advancing the
@@ -94,7 +105,7 @@ private:
     const LinkList<Dim> &links_;
     std::vector<std::uint8_t> eligible_; // per owned particle
     ContactParameters params_;
-    std::vector<std::uint8_t> active_; // per link
+    std::vector<std::uint8_t> active_; // per link: 0 none, 1 crack or flaw, 2 platen
     std::vector<Vec<Dim>> shear_;      // per link: s of j relative to i, in the plane
     std::vector<Vec<Dim>> normal_;     // per link: m, oriented from i to j
     std::vector<double> touch_;        // per link: u.m where the faces touch

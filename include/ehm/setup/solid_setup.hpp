@@ -29,8 +29,11 @@ template <int Dim> struct SolidSetup {
     std::unique_ptr<SolidModel<Dim>> solid;
     std::unique_ptr<LinkFracture<Dim>> fracture; // null: elastic, unbreakable
     // Contact of broken links and of links cut by closed flaws (damage.broken_links =
-    // "contact", with [damage] or a closed flaw); null: none.
+    // "contact", with [damage] or a closed flaw) and of the rock with contact platens
+    // (loading.platens.interface = "contact"); null: none.
     std::unique_ptr<LinkContact<Dim>> contact;
+    std::vector<LinkIndex> platen_cuts; // rock-platen links replaced by contacts
+    std::vector<std::uint8_t> body;     // with contact platens: 0 rock, 1 platen; else empty
     double damage_length = 0.0;                  // links longer than this are not counted in D
     LinkIndex cut_links = 0;                     // cut by flaws
     int platen_layers = 0;                       // rows of each platen
