@@ -170,7 +170,8 @@ void read_platens(Scenario &sc, const toml::table &pl) {
     sc.platens.contact = text_of(pl, "loading.platens.interface") == "contact";
     sc.platens.friction_angle = number_of(pl, "loading.platens.friction_angle");
     if (const auto *phi = pl.get("friction_angle"); phi && sc.platens.friction_angle >= 1.5707963)
-        throw InputError(place_of(*phi), "key 'loading.platens.friction_angle': must be below 90 deg");
+        throw InputError(place_of(*phi),
+                         "key 'loading.platens.friction_angle': must be below 90 deg");
     if (!sc.platens.any())
         return;
     // A platen that is named without a velocity does not exist; one without the other is held.

@@ -14,7 +14,7 @@ void kernel_average(const Particles<Dim> &p, const LinkList<Dim> &links, double 
         Vec<Dim> sum = weight * value[i];
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
-            const double w = p.volume[j] * links.w[k];
+            const double w = p.volume[j] * links.kernel_value(p, i, k);
             weight += w;
             sum += w * value[j];
         }
@@ -55,7 +55,7 @@ void seepage_force(const Particles<Dim> &p, const LinkList<Dim> &links, double w
                 const Index j = links.partner[k];
                 if (j >= p.owned || !(permeability[j] > 0))
                     continue;
-                const double w = p.volume[j] * links.w[k];
+                const double w = p.volume[j] * links.kernel_value(p, i, k);
                 weight += w;
                 sum += w * skeleton[j] / permeability[j];
             }
@@ -75,7 +75,7 @@ std::vector<Index> near_water(const Particles<Dim> &p, const LinkList<Dim> &link
             continue;
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
-            if (j < p.owned && water[j] && links.r0[k].norm() <= distance) {
+            if (j < p.owned && water[j] && reference_vector(p, links, i, k).norm() <= distance) {
                 near.push_back(i);
                 break;
             }

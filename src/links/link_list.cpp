@@ -6,6 +6,9 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <fmt/format.h>
+#include <limits>
+#include <stdexcept>
 
 namespace ehm {
 namespace {
@@ -41,7 +44,8 @@ bool link_is_cut(const std::vector<Slot<Dim>> &slots, const Vec<Dim> &a, const V
 
 template <int Dim>
 LinkList<Dim> build_links(const Particles<Dim> &p, double radius,
-                          const std::vector<Slot<Dim>> &slots, const Box<Dim> &walls) {
+                          const std::vector<Slot<Dim>> &slots, const Box<Dim> &walls,
+                          bool kernel_values) {
     const CellList<Dim> cells(p.position, radius);
     const CubicSpline<Dim> kernel(radius);
     LinkList<Dim> links;
@@ -57,13 +61,18 @@ LinkList<Dim> build_links(const Particles<Dim> &p, double radius,
     for (Index i = 0; i < p.owned; ++i)
         links.offset[i + 1] = links.offset[i] + count[i];
     const auto total = static_cast<std::size_t>(links.offset[p.owned]);
+    if (total > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()) ||
+        p.size() > std::numeric_limits<std::int32_t>::max())
+        throw std::length_error(fmt::format(
+            "{} links among {} particles: more than 2^31 - 1 on one rank (32-bit link indices)",
+            total, p.size()));
     links.partner.resize(total);
     links.reverse.assign(total, -1);
-    links.r0.resize(total);
-    links.w.resize(total);
-    links.dwdr.resize(total);
+    if (kernel_values)
+        links.w.resize(total);
     links.grad.resize(total);
-    links.factor.assign(total, 1.0);
+    links.factor.assign(total, 1);
+    links.radius = radius;
 #pragma omp parallel for schedule(dynamic, 256)
     for (Index i = 0; i < p.owned; ++i) {
         LinkIndex k = links.offset[i];
@@ -71,12 +80,11 @@ LinkList<Dim> build_links(const Particles<Dim> &p, double radius,
             if (j == i)
                 return;
             links.partner[k] = static_cast<std::int32_t>(j);
-            links.r0[k] = p.position[j] - p.position[i];
-            links.w[k] = kernel.value(r);
-            links.dwdr[k] = kernel.derivative(r);
+            if (kernel_values)
+                links.w[k] = kernel.value(r);
             const std::uint8_t flip = j >= p.owned ? p.ghost[j - p.owned].flip : 0;
             if (!slots.empty() && link_is_cut(slots, p.position[i], p.position[j], flip, walls))
-                links.factor[k] = 0.0;
+                links.factor[k] = 0;
             ++k;
         });
     }
@@ -90,7 +98,7 @@ LinkList<Dim> build_links(const Particles<Dim> &p, double radius,
             const auto first = links.partner.begin() + links.offset[j];
             const auto last = links.partner.begin() + links.offset[j + 1];
             const auto it = std::lower_bound(first, last, static_cast<std::int32_t>(i));
-            links.reverse[k] = it - links.partner.begin();
+            links.reverse[k] = static_cast<std::int32_t>(it - links.partner.begin());
         }
     }
     return links;
@@ -102,9 +110,10 @@ template <int Dim> Index correct_gradients(const Particles<Dim> &p, LinkList<Dim
     for (Index i = 0; i < p.owned; ++i) {
         Mat<Dim> m = Mat<Dim>::Zero();
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-            const double r = links.r0[k].norm();
-            const Vec<Dim> g = -links.dwdr[k] / r * links.r0[k]; // grad_i W(X_i - X_j)
-            m += p.volume[links.partner[k]] * g * links.r0[k].transpose();
+            const Vec<Dim> r0 = reference_vector(p, links, i, k);
+            const double r = r0.norm();
+            const Vec<Dim> g = -links.kernel_slope(r) / r * r0; // grad_i W(X_i - X_j)
+            m += p.volume[links.partner[k]] * g * r0.transpose();
         }
         Eigen::JacobiSVD<Mat<Dim>> svd(m);
         const auto sv = svd.singularValues();
@@ -117,8 +126,9 @@ template <int Dim> Index correct_gradients(const Particles<Dim> &p, LinkList<Dim
             b = tr > 0 ? Mat<Dim>(Mat<Dim>::Identity() * (Dim / tr)) : Mat<Dim>(Mat<Dim>::Zero());
         }
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-            const double r = links.r0[k].norm();
-            links.grad[k] = b * (-links.dwdr[k] / r * links.r0[k]);
+            const Vec<Dim> r0 = reference_vector(p, links, i, k);
+            const double r = r0.norm();
+            links.grad[k] = b * (-links.kernel_slope(r) / r * r0);
         }
     }
     return singular;
@@ -132,7 +142,7 @@ void link_damage(const Particles<Dim> &p, const LinkList<Dim> &links, std::span<
     for (Index i = 0; i < p.owned; ++i) {
         double all = 0.0, intact = 0.0;
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-            if (links.r0[k].squaredNorm() > max_length * max_length)
+            if (reference_vector(p, links, i, k).squaredNorm() > max_length * max_length)
                 continue;
             if (bodies && links.partner[k] < p.owned && body[links.partner[k]] != body[i])
                 continue;
@@ -145,12 +155,12 @@ void link_damage(const Particles<Dim> &p, const LinkList<Dim> &links, std::span<
 }
 
 template LinkList<2> build_links(const Particles<2> &, double, const std::vector<Slot<2>> &,
-                                 const Box<2> &);
+                                 const Box<2> &, bool);
 template Index correct_gradients(const Particles<2> &, LinkList<2> &);
 template void link_damage(const Particles<2> &, const LinkList<2> &, std::span<double>, double,
                           std::span<const std::uint8_t>);
 template LinkList<3> build_links(const Particles<3> &, double, const std::vector<Slot<3>> &,
-                                 const Box<3> &);
+                                 const Box<3> &, bool);
 template Index correct_gradients(const Particles<3> &, LinkList<3> &);
 template void link_damage(const Particles<3> &, const LinkList<3> &, std::span<double>, double,
                           std::span<const std::uint8_t>);

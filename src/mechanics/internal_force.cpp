@@ -19,6 +19,7 @@ void link_forces(const Particles<Dim> &p, const LinkList<Dim> &links,
     const Vec<Dim> *x = in.position.data();
     const Vec<Dim> *v = in.velocity.data();
     const double *weight = in.hourglass_weight.data();
+    const Vec<Dim> *X = p.position.data(); // reference positions
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < p.owned; ++i) {
         Vec<Dim> f = Vec<Dim>::Zero();
@@ -49,7 +50,7 @@ void link_forces(const Particles<Dim> &p, const LinkList<Dim> &links,
                 const Vec<Dim> xij = x[j] - x[i];
                 const double inv_len = 1.0 / xij.norm();
                 const double deviation =
-                    ((deformation[i] + deformation[j]) * links.r0[k] - 2.0 * xij).dot(xij) *
+                    ((deformation[i] + deformation[j]) * (X[j] - X[i]) - 2.0 * xij).dot(xij) *
                     inv_len;
                 f -= weight[k] * deviation * inv_len * xij;
             }

@@ -13,8 +13,9 @@ bool mechanical_gradient_of(const Particles<Dim> &p, const LinkList<Dim> &links,
         const Index j = links.partner[k];
         if (j >= p.owned || links.factor[k] == 0.0)
             continue;
-        const Vec<Dim> g = -links.dwdr[k] / links.r0[k].norm() * links.r0[k]; // grad_i W
-        m += links.factor[k] * p.volume[j] * g * links.r0[k].transpose();
+        const Vec<Dim> r0 = reference_vector(p, links, i, k);
+        const Vec<Dim> g = -links.kernel_slope(r0.norm()) / r0.norm() * r0; // grad_i W
+        m += links.factor[k] * p.volume[j] * g * r0.transpose();
     }
     // Guard: a particle left with links on one side only (a fragment, a particle that lost
     // most links) has a nearly singular matrix whose inverse would give huge gradients.
@@ -24,7 +25,8 @@ bool mechanical_gradient_of(const Particles<Dim> &p, const LinkList<Dim> &links,
     for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
         const Index j = links.partner[k];
         const bool active = j < p.owned && links.factor[k] != 0.0;
-        gradient[k] = active ? Vec<Dim>(b * (-links.dwdr[k] / links.r0[k].norm() * links.r0[k]))
+        const Vec<Dim> r0 = reference_vector(p, links, i, k);
+        gradient[k] = active ? Vec<Dim>(b * (-links.kernel_slope(r0.norm()) / r0.norm() * r0))
                              : Vec<Dim>(Vec<Dim>::Zero());
     }
     return regular;

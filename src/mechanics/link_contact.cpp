@@ -18,8 +18,8 @@ double contact_kappa(const Particles<Dim> &p, const LinkList<Dim> &links,
             const Index j = links.partner[k];
             if (j >= p.owned || !eligible[j])
                 continue;
-            const double length = links.r0[k].norm();
-            sum += p.volume[j] * links.r0[k][axis] * links.r0[k][axis] / length;
+            const Vec<Dim> r0 = reference_vector(p, links, i, k);
+            sum += p.volume[j] * r0[axis] * r0[axis] / r0.norm();
         }
         fullest = std::max(fullest, sum);
     }
@@ -40,12 +40,13 @@ void LinkContact<Dim>::enable(LinkIndex k, const Vec<Dim> &normal, std::span<con
     if (back < 0 || j >= particles_.owned || !eligible_[j] || !eligible_[links_.partner[back]])
         return;
     active_[k] = active_[back] = 1;
-    const Vec<Dim> m = normal.normalized();
-    normal_[k] = links_.r0[k].dot(m) >= 0.0 ? m : Vec<Dim>(-m);
-    normal_[back] = -normal_[k];
     const Index i = links_.partner[back];
+    const Vec<Dim> r0 = reference_vector(particles_, links_, i, k);
+    const Vec<Dim> m = normal.normalized();
+    normal_[k] = r0.dot(m) >= 0.0 ? m : Vec<Dim>(-m);
+    normal_[back] = -normal_[k];
     touch_[k] = touch_[back] =
-        x.empty() ? 0.0 : ((x[j] - x[i]) - links_.r0[k]).dot(normal_[k]); // the same both ways
+        x.empty() ? 0.0 : ((x[j] - x[i]) - r0).dot(normal_[k]); // the same both ways
 }
 
 template <int Dim> void LinkContact<Dim>::enable_platen(LinkIndex k, const Vec<Dim> &normal) {
@@ -73,22 +74,24 @@ void LinkContact<Dim>::add_forces(std::span<const Vec<Dim>> x, std::span<const V
                 continue;
             const Index j = L.partner[k];
             const Vec<Dim> &m = normal_[k];
-            const Vec<Dim> u = (x[j] - x[i]) - L.r0[k]; // relative displacement of j
+            const Vec<Dim> r0 = particles_.position[j] - particles_.position[i]; // X_j - X_i
+            const Vec<Dim> u = (x[j] - x[i]) - r0; // relative displacement of j
             const double overlap = touch_[k] - u.dot(m);
             Vec<Dim> &s = shear_[k];
             // Open, or slid past each other by more than their distance: no force, no spring.
-            if (overlap <= 0.0 || (u - u.dot(m) * m).squaredNorm() > L.r0[k].squaredNorm()) {
+            if (overlap <= 0.0 || (u - u.dot(m) * m).squaredNorm() > r0.squaredNorm()) {
                 s.setZero();
                 continue;
             }
-            const double k_n = params_.kappa * vol[i] * vol[j] / L.r0[k].norm();
+            const double k_n = params_.kappa * vol[i] * vol[j] / r0.norm();
             const double normal = k_n * overlap;
             // Cundall-Strack: the spring plus this step's relative motion, in the plane.
             const Vec<Dim> dv = dt * (v[j] - v[i]);
             s += dv - dv.dot(m) * m;
             const double k_t = beta * k_n;
-            const double trial = k_t * s.norm(), cap =
-                (active_[k] == 2 ? params_.platen_friction : params_.friction) * normal;
+            const double trial = k_t * s.norm(),
+                         cap = (active_[k] == 2 ? params_.platen_friction : params_.friction) *
+                               normal;
             if (trial > cap) { // sliding: the spring shrinks to the cap
                 const double kept = cap / trial;
                 // the friction's work on the slip |s| - |s_cap|, half per direction
@@ -117,7 +120,8 @@ template <int Dim> double LinkContact<Dim>::stable_step(double density) const {
         for (LinkIndex k = links_.offset[i]; k < links_.offset[i + 1]; ++k) {
             const Index j = links_.partner[k];
             if (j < particles_.owned && eligible_[j])
-                sum += params_.kappa * particles_.volume[j] / links_.r0[k].norm();
+                sum += params_.kappa * particles_.volume[j] /
+                       reference_vector(particles_, links_, i, k).norm();
         }
         omega2 = std::max(omega2, 2.0 * std::max(1.0, params_.shear_ratio) * sum / density);
     }

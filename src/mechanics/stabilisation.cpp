@@ -1,5 +1,7 @@
 #include "ehm/mechanics/stabilisation.hpp"
 
+#include <cmath>
+
 namespace ehm {
 
 template <int Dim>
@@ -9,9 +11,10 @@ void hourglass_weights(const Particles<Dim> &p, const LinkList<Dim> &links, doub
     for (Index i = 0; i < p.owned; ++i)
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
+            const double r2 = reference_vector(p, links, i, k).squaredNorm();
             weight[k] = j >= p.owned ? 0.0
                                      : 0.5 * coefficient * links.factor[k] * p.volume[j] *
-                                           (links.w[k] / w0) * young / links.r0[k].squaredNorm();
+                                           (links.kernel_value(p, i, k) / w0) * young / r2;
         }
 }
 

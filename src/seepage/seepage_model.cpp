@@ -23,8 +23,10 @@ SeepageModel<Dim>::SeepageModel(const Particles<Dim> &p, const LinkList<Dim> &li
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < p.owned; ++i) {
         double moment = 0.0;
-        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k)
-            moment += p.volume[links.partner[k]] * links.r0[k].norm() * -links.dwdr[k];
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const double r = reference_vector(p, links, i, k).norm();
+            moment += p.volume[links.partner[k]] * r * -links.kernel_slope(r);
+        }
         n[i] = moment > 0 ? Dim / moment : 1.0;
     }
     update_ghost_scalars(p, std::span<double>(n));
@@ -33,8 +35,9 @@ SeepageModel<Dim>::SeepageModel(const Particles<Dim> &p, const LinkList<Dim> &li
     for (Index i = 0; i < p.owned; ++i)
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
+            const double r = reference_vector(p, links, i, k).norm();
             laplacian_weight_[k] =
-                2.0 * 0.5 * (n[i] + n[j]) * p.volume[j] * links.dwdr[k] / links.r0[k].norm();
+                2.0 * 0.5 * (n[i] + n[j]) * p.volume[j] * links.kernel_slope(r) / r;
         }
 }
 

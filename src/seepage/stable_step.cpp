@@ -57,8 +57,9 @@ double gershgorin_rate(const SeepageModel<Dim> &m, const Particles<Dim> &particl
             continue;
         double sum = 0.0;
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const double r = reference_vector(particles, links, i, k).norm();
             const double w = brookshaw ? std::abs(weight[k])
-                                       : std::abs(links.dwdr[k]) / links.r0[k].norm() *
+                                       : std::abs(links.kernel_slope(r)) / r *
                                              particles.volume[links.partner[k]];
             sum += 0.5 * (kappa[i] + kappa[links.partner[k]]) * w;
         }

@@ -148,14 +148,15 @@ template <int Dim> void make_lattice_and_slots(const Scenario &sc, SolidSetup<Di
 template <int Dim> void make_links_and_kinds(const Scenario &sc, SolidSetup<Dim> &s) {
     constexpr int up = SolidSetup<Dim>::up();
     const double radius = sc.horizon * sc.spacing;
-    s.links = build_links(s.particles, radius, s.slots, s.lattice.box);
+    s.links = build_links(s.particles, radius, s.slots, s.lattice.box, false);
     s.cut_links = std::count(s.links.factor.begin(), s.links.factor.end(), 0.0);
     s.damage_length = std::numeric_limits<double>::infinity();
     if (sc.damage.enabled && sc.damage.nearest) {
         s.damage_length = 1.5 * sc.spacing;
-        for (LinkIndex k = 0; k < s.links.size(); ++k)
-            if (s.links.r0[k].norm() > s.damage_length)
-                s.links.factor[k] = 0.0;
+        for (Index i = 0; i < s.particles.owned; ++i)
+            for (LinkIndex k = s.links.offset[i]; k < s.links.offset[i + 1]; ++k)
+                if (reference_vector(s.particles, s.links, i, k).norm() > s.damage_length)
+                    s.links.factor[k] = 0;
     }
     s.kind.assign(s.particles.owned, SolidKind::Rock);
     for (Index i = 0; i < s.particles.owned; ++i) {

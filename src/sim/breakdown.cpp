@@ -35,7 +35,7 @@ WallBreakdown<Dim>::WallBreakdown(const std::vector<Slot<Dim>> &slots,
                 continue;
             bool near = slot.surface_distance(particles.position[i]) <= spacing * (1.0 + 1e-9);
             for (LinkIndex k = links.offset[i]; k < links.offset[i + 1] && !near; ++k)
-                near = links.r0[k].norm() < nearest &&
+                near = reference_vector(particles, links, i, k).norm() < nearest &&
                        slot.crosses(particles.position[i], particles.position[links.partner[k]]);
             wall[i] = near;
             count += near;

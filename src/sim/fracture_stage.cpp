@@ -91,10 +91,12 @@ template <int Dim> void FractureStage<Dim>::fracture(StepWindow &w, LinkBreaks &
         if (setup_.contact && setup_.contact->parameters().cracks) {
             // a contact across the failure plane from the next evaluation
             const Mat<Dim> link_stress = 0.5 * (solid.cauchy()[e.i] + solid.cauchy()[e.j]);
-            setup_.contact->enable(e.link, failure_plane_normal<Dim>(
-                                               link_stress, e.mode,
-                                               fracture_.criteria().sin_phi, setup_.links.r0[e.link]),
-                                    solid.position());
+            setup_.contact->enable(
+                e.link,
+                failure_plane_normal<Dim>(
+                    link_stress, e.mode, fracture_.criteria().sin_phi,
+                    reference_vector(setup_.particles, setup_.links, e.i, e.link)),
+                solid.position());
         }
         breaks.touched.push_back(e.i);
         breaks.touched.push_back(e.j);

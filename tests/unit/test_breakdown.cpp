@@ -88,7 +88,7 @@ TEST(Breakdown, WallParticlesAreThoseWithinOneSpacingOfTheHoleOrWithACutNearestL
         const double d = b.slots[0].surface_distance(b.particles.position[i]);
         bool cut = false;
         for (LinkIndex k = b.links.offset[i]; k < b.links.offset[i + 1]; ++k)
-            cut = cut || (b.links.r0[k].norm() < 1.5 &&
+            cut = cut || (reference_vector(b.particles, b.links, i, k).norm() < 1.5 &&
                           b.slots[0].crosses(b.particles.position[i],
                                              b.particles.position[b.links.partner[k]]));
         EXPECT_EQ(bd.is_wall(0, i), d <= 1.0 || cut) << "particle " << i << " at distance " << d;

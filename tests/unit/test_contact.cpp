@@ -13,8 +13,8 @@
 #include "scenario_text.hpp"
 
 #include <cmath>
-#include <string>
 #include <gtest/gtest.h>
+#include <string>
 
 using namespace ehm;
 

@@ -288,7 +288,7 @@ TEST(LinkFracture, DetachedParticleFeelsNoHourglassForceUnderAffineMotion) {
     const Index i = 210;
     std::vector<Index> touched{i};
     for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-        const auto &r = links.r0[k];
+        const Vec<2> r = reference_vector(s->particles, links, i, k);
         if (std::abs(r.y()) < 1e-12 && r.x() > 0)
             continue;
         links.factor[k] = links.factor[links.reverse[k]] = 0.0;

@@ -55,7 +55,8 @@ TEST(Links, InteriorParticleHasEveryLatticeNeighbourWithinTheHorizon) {
                 continue;
             ASSERT_GE(L.reverse[k], 0);
             EXPECT_EQ(L.partner[L.reverse[k]], i);
-            EXPECT_EQ(L.r0[L.reverse[k]], -L.r0[k]);
+            EXPECT_EQ(reference_vector(m->particles, L, L.partner[k], L.reverse[k]),
+                      -reference_vector(m->particles, L, i, k));
         }
     }
 }

@@ -2,12 +2,16 @@
 // The virtual links: every pair of particles closer than the horizon in the reference
 // configuration, built once and never rebuilt (total Lagrangian). Stored as CSR over owned
 // particles: links of i are [offset[i], offset[i+1]). Per link: the partner (owned or ghost),
-// the reverse link j->i (or -1 for a ghost partner), the reference vector X_j - X_i, the
-// kernel value and derivative, the corrected gradient B_i grad_i W_ij, and the interaction
-// factor f_ij (1 intact, 0 cut or broken; paper Eq 27). Seepage, mechanics and damage share
-// these arrays.
+// the reverse link j->i (or -1 for a ghost partner), the corrected gradient B_i grad_i W_ij,
+// the interaction factor f_ij (1 intact, 0 cut or broken; paper Eq 27), one byte, and, when
+// asked for (the kernel averages of a coupled run's every step), the kernel value: 25 bytes
+// in 2D (33 with the value), 33 in 3D. Not stored: the reference vector X_j - X_i, recomputed
+// from the reference positions (`reference_vector`), and the kernel's slope, needed only where
+// gradients are made (`kernel_slope`). Seepage, mechanics and damage share these arrays.
+// Partner and reverse are 32-bit: a rank holds fewer than 2^31 links.
 #include "ehm/geom/flaw.hpp"
 #include "ehm/geom/particles.hpp"
+#include "ehm/links/kernel.hpp"
 
 #include <cstdint>
 #include <limits>
@@ -21,22 +25,41 @@ using LinkIndex = std::int64_t;
 template <int Dim> struct LinkList {
     std::vector<LinkIndex> offset; // size owned + 1
     std::vector<std::int32_t> partner;
-    std::vector<LinkIndex> reverse; // -1 when the partner is a ghost
-    std::vector<Vec<Dim>> r0;       // X_j - X_i
-    std::vector<double> w;          // W(|r0|)
-    std::vector<double> dwdr;       // W'(|r0|)
-    std::vector<Vec<Dim>> grad;     // corrected reference gradient, seepage (all links)
-    std::vector<double> factor;     // f_ij
+    std::vector<std::int32_t> reverse; // -1 when the partner is a ghost
+    std::vector<double> w;             // W(|X_j - X_i|), or empty (`kernel_value`)
+    std::vector<Vec<Dim>> grad;        // corrected reference gradient, seepage (all links)
+    std::vector<std::uint8_t> factor;  // f_ij: 1 or 0
+    double radius = 0.0;               // the kernel's support radius
 
     [[nodiscard]] LinkIndex size() const { return static_cast<LinkIndex>(partner.size()); }
+    // W of link k of particle i: the stored value, or the kernel's (the same bits).
+    [[nodiscard]] double kernel_value(const Particles<Dim> &p, Index i, LinkIndex k) const {
+        return w.empty()
+                   ? CubicSpline<Dim>(radius).value((p.position[partner[k]] - p.position[i]).norm())
+                   : w[k];
+    }
+    // W'(r) of a link of length r.
+    [[nodiscard]] double kernel_slope(double r) const {
+        return CubicSpline<Dim>(radius).derivative(r);
+    }
 };
 
-// Finds the links with a cell list and fills kernel values. Links whose segment crosses a
-// slot are cut (f_ij = 0), except links between two particles of the same water-filled slot;
-// a link to a ghost is tested against the slots mirrored like the ghost.
+// X_j - X_i of link k of particle i, from the reference positions (total Lagrangian: they
+// never move).
+template <int Dim>
+[[nodiscard]] inline Vec<Dim> reference_vector(const Particles<Dim> &p, const LinkList<Dim> &links,
+                                               Index i, LinkIndex k) {
+    return p.position[links.partner[k]] - p.position[i];
+}
+
+// Finds the links with a cell list, and stores the kernel values if `kernel_values`. Links
+// whose segment crosses a slot are cut (f_ij = 0), except links between two particles of the
+// same water-filled slot; a link to a ghost is tested against the slots mirrored like the
+// ghost.
 template <int Dim>
 LinkList<Dim> build_links(const Particles<Dim> &particles, double horizon_radius,
-                          const std::vector<Slot<Dim>> &slots, const Box<Dim> &walls);
+                          const std::vector<Slot<Dim>> &slots, const Box<Dim> &walls,
+                          bool kernel_values = true);
 
 // Bonet-Lok correction: grad = B_i grad W with B_i = [sum_j V_j grad W_ij (x) (X_j - X_i)]^-1
 // over all links, so that sum_j V_j (phi_j - phi_i) grad_ij is exact for linear phi, at free
