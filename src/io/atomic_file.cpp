@@ -56,6 +56,11 @@ private:
 } // namespace
 
 void write_file_atomic(const std::filesystem::path &path, std::string_view bytes) {
+    write_file_atomic(path, [bytes](const ByteSink &sink) { sink(bytes); });
+}
+
+void write_file_atomic(const std::filesystem::path &path,
+                       const std::function<void(const ByteSink &)> &produce) {
     // The pid keeps two runs writing the same output folder from clobbering each other's
     // temporaries; the same folder keeps the final rename on one file system.
     std::filesystem::path tmp = path;
@@ -66,9 +71,11 @@ void write_file_atomic(const std::filesystem::path &path, std::string_view bytes
     if (temp.file() == nullptr)
         fail(path, "open", errno);
 
-    if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), temp.file()) != bytes.size()) {
-        fail(path, "write", errno != 0 ? errno : EIO);
-    }
+    produce([&](std::string_view bytes) {
+        if (!bytes.empty() &&
+            std::fwrite(bytes.data(), 1, bytes.size(), temp.file()) != bytes.size())
+            fail(path, "write", errno != 0 ? errno : EIO);
+    });
     if (std::fflush(temp.file()) != 0)
         fail(path, "flush", errno);
     // fsync before rename: otherwise a crash after the rename could leave an empty file

@@ -8,6 +8,8 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <functional>
+#include <algorithm>
 #include <stdexcept>
 #include <string_view>
 #include <type_traits>
@@ -70,20 +72,45 @@ std::string xml_escape(std::string_view text) {
     return out;
 }
 
-// Collects the appended block while the XML header is written, so each DataArray's offset is
-// the position its block will have.
+// Plans the appended block while the XML header is written, so each DataArray's offset is the
+// position its bytes will have; the bytes are then streamed from the arrays themselves (in
+// pieces of a few hundred kilobytes), not copied into one block.
 class AppendedBlock {
 public:
     template <typename T> std::uint64_t add(const T *values, std::size_t count) {
-        const std::uint64_t offset = data_.size();
-        append_le(data_, static_cast<std::uint64_t>(count * sizeof(T)));
-        append_le(data_, values, count);
+        return add_generated<T>(count, [values](std::size_t k) { return values[k]; });
+    }
+    // An array whose k-th value is value_of(k).
+    template <typename T, class ValueOf>
+    std::uint64_t add_generated(std::size_t count, ValueOf value_of) {
+        const std::uint64_t offset = size_;
+        size_ += sizeof(std::uint64_t) + count * sizeof(T);
+        parts_.push_back([count, value_of](const ByteSink &sink) {
+            std::string piece;
+            append_le(piece, static_cast<std::uint64_t>(count * sizeof(T)));
+            sink(piece);
+            constexpr std::size_t chunk = (1u << 18) / sizeof(T);
+            std::vector<T> values;
+            for (std::size_t first = 0; first < count; first += chunk) {
+                const std::size_t n = std::min(chunk, count - first);
+                values.resize(n);
+                for (std::size_t k = 0; k < n; ++k)
+                    values[k] = value_of(first + k);
+                piece.clear();
+                append_le(piece, values.data(), n);
+                sink(piece);
+            }
+        });
         return offset;
     }
-    [[nodiscard]] const std::string &bytes() const { return data_; }
+    void write(const ByteSink &sink) const {
+        for (const auto &part : parts_)
+            part(sink);
+    }
 
 private:
-    std::string data_;
+    std::uint64_t size_ = 0;
+    std::vector<std::function<void(const ByteSink &)>> parts_;
 };
 
 void data_array(std::string &xml, std::string_view type, std::string_view name, int components,
@@ -130,27 +157,25 @@ void write_vtu(const std::filesystem::path &path, std::span<const std::array<dou
     xml += "      </Points>\n";
 
     // One VTK_VERTEX per particle, so ParaView draws the points without a Glyph filter.
-    std::vector<std::int64_t> connectivity(n);
-    std::vector<std::int64_t> offsets(n);
-    for (std::size_t k = 0; k < n; ++k) {
-        connectivity[k] = static_cast<std::int64_t>(k);
-        offsets[k] = static_cast<std::int64_t>(k + 1);
-    }
-    const std::vector<std::uint8_t> types(n, std::uint8_t{1});
     xml += "      <Cells>\n";
-    data_array(xml, "Int64", "connectivity", 0, block.add(connectivity.data(), n));
-    data_array(xml, "Int64", "offsets", 0, block.add(offsets.data(), n));
-    data_array(xml, "UInt8", "types", 0, block.add(types.data(), n));
+    data_array(xml, "Int64", "connectivity", 0, block.add_generated<std::int64_t>(n, [](std::size_t k) {
+                   return static_cast<std::int64_t>(k);
+               }));
+    data_array(xml, "Int64", "offsets", 0, block.add_generated<std::int64_t>(n, [](std::size_t k) {
+                   return static_cast<std::int64_t>(k + 1);
+               }));
+    data_array(xml, "UInt8", "types", 0,
+               block.add_generated<std::uint8_t>(n, [](std::size_t) { return std::uint8_t{1}; }));
     xml += "      </Cells>\n";
 
     xml += "    </Piece>\n";
     xml += "  </UnstructuredGrid>\n";
     xml += "  <AppendedData encoding=\"raw\">\n   _";
-    xml += block.bytes();
-    xml += "\n  </AppendedData>\n";
-    xml += "</VTKFile>\n";
-
-    write_file_atomic(path, xml);
+    write_file_atomic(path, [&](const ByteSink &sink) {
+        sink(xml);
+        block.write(sink);
+        sink("\n  </AppendedData>\n</VTKFile>\n");
+    });
 }
 
 void write_pvd(const std::filesystem::path &path, std::span<const PvdEntry> entries) {

@@ -63,26 +63,31 @@ void SolidModel<Dim>::prescribe(Index i, std::uint8_t mask, const Vec<Dim> &valu
             v_[i][d] = value[d];
 }
 
+template <int Dim>
+void SolidModel<Dim>::stress_of(const Mat<Dim> &f, Mat<Dim> &sigma, Mat<Dim> &piola,
+                                Mat<Dim> &cofactor) const {
+    // A particle without a gradient (all links broken) carries no stress.
+    const double j = f.determinant();
+    if (j <= 0.0) {
+        sigma.setZero();
+        piola.setZero();
+        cofactor.setZero();
+        return;
+    }
+    const Mat<Dim> f_inv = f.inverse();
+    const Mat<Dim> e = f_inv.transpose() * green_lagrange<Dim>(f) * f_inv; // Eq 12
+    sigma = params_.law.cauchy<Dim>(e, 0.0); // Eq 13 (p = 0 until coupling)
+    cofactor = j * f_inv.transpose();
+    piola = sigma * cofactor; // Eq 14: J sigma F^-T
+}
+
 template <int Dim> void SolidModel<Dim>::evaluate_forces(double dt) {
     const Index n = particles_.owned;
     deformation_gradient(particles_, links_, std::span<const Vec<Dim>>(grad_),
                          std::span<const Vec<Dim>>(x_), std::span<Mat<Dim>>(f_));
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-        // A particle without a gradient (all links broken) carries no stress.
-        const double j = f_[i].determinant();
-        if (j <= 0.0) {
-            sigma_[i].setZero();
-            piola_[i].setZero();
-            cofactor_[i].setZero();
-            continue;
-        }
-        const Mat<Dim> f_inv = f_[i].inverse();
-        const Mat<Dim> e = f_inv.transpose() * green_lagrange<Dim>(f_[i]) * f_inv; // Eq 12
-        sigma_[i] = params_.law.cauchy<Dim>(e, 0.0); // Eq 13 (p = 0 until coupling)
-        cofactor_[i] = j * f_inv.transpose();
-        piola_[i] = sigma_[i] * cofactor_[i]; // Eq 14: J sigma F^-T
-    }
+    for (Index i = 0; i < n; ++i)
+        stress_of(f_[i], sigma_[i], piola_[i], cofactor_[i]);
     LinkForceInputs<Dim> in;
     in.gradient = grad_;
     in.reverse_gradient = reverse_grad_;
@@ -144,12 +149,21 @@ template <int Dim> void SolidModel<Dim>::step(double dt) {
 }
 
 template <int Dim> double SolidModel<Dim>::stable_step(int iterations) const {
-    // Linearised stiffness by evaluating the elastic force at a tiny displacement.
-    SolidModel probe(particles_, links_, params_);
-    probe.params_.viscosity.alpha = probe.params_.viscosity.beta = 0.0;
-    probe.params_.damping = 0.0;
+    // Linearised stiffness by evaluating the elastic force (with the hourglass term, without
+    // viscosity, damping or contact) at a tiny displacement, in arrays of its own: a copy of the
+    // model would hold every per-link array twice.
     const Index n = particles_.owned;
-    std::vector<Vec<Dim>> u(n);
+    std::vector<Vec<Dim>> u(n), x(n), force(n);
+    std::vector<Mat<Dim>> f(n), sigma(n), piola(n), cofactor(n);
+    LinkForceInputs<Dim> in;
+    in.gradient = grad_;
+    in.reverse_gradient = reverse_grad_;
+    in.piola = piola;
+    if (params_.hourglass != 0.0) {
+        in.hourglass_weight = hourglass_weight_;
+        in.deformation = f;
+        in.position = x;
+    }
     for (Index i = 0; i < n; ++i)
         for (int d = 0; d < Dim; ++d) {
             const auto h = (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) ^
@@ -164,11 +178,16 @@ template <int Dim> double SolidModel<Dim>::stable_step(int iterations) const {
             norm += ui.squaredNorm();
         norm = std::sqrt(norm);
         for (Index i = 0; i < n; ++i)
-            probe.x_[i] = particles_.position[i] + amplitude * u[i] / norm;
-        probe.evaluate_forces();
+            x[i] = particles_.position[i] + amplitude * u[i] / norm;
+        deformation_gradient(particles_, links_, std::span<const Vec<Dim>>(grad_),
+                             std::span<const Vec<Dim>>(x), std::span<Mat<Dim>>(f));
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i)
+            stress_of(f[i], sigma[i], piola[i], cofactor[i]);
+        link_forces(particles_, links_, in, std::span<Vec<Dim>>(force));
         double out = 0.0;
         for (Index i = 0; i < n; ++i) {
-            u[i] = -probe.force_[i] / (params_.density * amplitude);
+            u[i] = -force[i] / (params_.density * amplitude);
             out += u[i].squaredNorm();
         }
         omega2 = std::sqrt(out);

@@ -109,6 +109,8 @@ public:
     [[nodiscard]] double load_power() const;
 
 private:
+    // Eqs 12-14 at one particle: sigma, P = J sigma F^-T and J F^-T from F (zero when J <= 0).
+    void stress_of(const Mat<Dim> &f, Mat<Dim> &sigma, Mat<Dim> &piola, Mat<Dim> &cofactor) const;
     void apply_prescribed();
 
     const Particles<Dim> &particles_;
