@@ -5,11 +5,11 @@
 
 #include "ehm/io/atomic_file.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstring>
 #include <functional>
-#include <algorithm>
 #include <stdexcept>
 #include <string_view>
 #include <type_traits>
@@ -158,12 +158,12 @@ void write_vtu(const std::filesystem::path &path, std::span<const std::array<dou
 
     // One VTK_VERTEX per particle, so ParaView draws the points without a Glyph filter.
     xml += "      <Cells>\n";
-    data_array(xml, "Int64", "connectivity", 0, block.add_generated<std::int64_t>(n, [](std::size_t k) {
-                   return static_cast<std::int64_t>(k);
-               }));
+    data_array(xml, "Int64", "connectivity", 0,
+               block.add_generated<std::int64_t>(
+                   n, [](std::size_t k) { return static_cast<std::int64_t>(k); }));
     data_array(xml, "Int64", "offsets", 0, block.add_generated<std::int64_t>(n, [](std::size_t k) {
-                   return static_cast<std::int64_t>(k + 1);
-               }));
+        return static_cast<std::int64_t>(k + 1);
+    }));
     data_array(xml, "UInt8", "types", 0,
                block.add_generated<std::uint8_t>(n, [](std::size_t) { return std::uint8_t{1}; }));
     xml += "      </Cells>\n";
