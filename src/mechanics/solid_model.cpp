@@ -81,6 +81,22 @@ void SolidModel<Dim>::stress_of(const Mat<Dim> &f, Mat<Dim> &sigma, Mat<Dim> &pi
     piola = sigma * cofactor; // Eq 14: J sigma F^-T
 }
 
+template <int Dim>
+LinkForceInputs<Dim> SolidModel<Dim>::elastic_inputs(std::span<const Mat<Dim>> piola,
+                                                     std::span<const Mat<Dim>> deformation,
+                                                     std::span<const Vec<Dim>> x) const {
+    LinkForceInputs<Dim> in;
+    in.gradient = grad_;
+    in.reverse_gradient = reverse_grad_;
+    in.piola = piola;
+    if (params_.hourglass != 0.0) {
+        in.hourglass_weight = hourglass_weight_;
+        in.deformation = deformation;
+        in.position = x;
+    }
+    return in;
+}
+
 template <int Dim> void SolidModel<Dim>::evaluate_forces(double dt) {
     const Index n = particles_.owned;
     deformation_gradient(particles_, links_, std::span<const Vec<Dim>>(grad_),
@@ -88,20 +104,12 @@ template <int Dim> void SolidModel<Dim>::evaluate_forces(double dt) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
         stress_of(f_[i], sigma_[i], piola_[i], cofactor_[i]);
-    LinkForceInputs<Dim> in;
-    in.gradient = grad_;
-    in.reverse_gradient = reverse_grad_;
-    in.piola = piola_;
+    LinkForceInputs<Dim> in = elastic_inputs(piola_, f_, x_);
     if (params_.viscosity.alpha != 0.0 || params_.viscosity.beta != 0.0) {
         in.viscosity = &params_.viscosity;
         in.cofactor = cofactor_;
         in.position = x_;
         in.velocity = v_;
-    }
-    if (params_.hourglass != 0.0) {
-        in.hourglass_weight = hourglass_weight_;
-        in.deformation = f_;
-        in.position = x_;
     }
     link_forces(particles_, links_, in, std::span<Vec<Dim>>(force_));
     if (contact_)
@@ -155,15 +163,7 @@ template <int Dim> double SolidModel<Dim>::stable_step(int iterations) const {
     const Index n = particles_.owned;
     std::vector<Vec<Dim>> u(n), x(n), force(n);
     std::vector<Mat<Dim>> f(n), sigma(n), piola(n), cofactor(n);
-    LinkForceInputs<Dim> in;
-    in.gradient = grad_;
-    in.reverse_gradient = reverse_grad_;
-    in.piola = piola;
-    if (params_.hourglass != 0.0) {
-        in.hourglass_weight = hourglass_weight_;
-        in.deformation = f;
-        in.position = x;
-    }
+    const LinkForceInputs<Dim> in = elastic_inputs(piola, f, x);
     for (Index i = 0; i < n; ++i)
         for (int d = 0; d < Dim; ++d) {
             const auto h = (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) ^

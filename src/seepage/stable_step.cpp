@@ -57,10 +57,13 @@ double gershgorin_rate(const SeepageModel<Dim> &m, const Particles<Dim> &particl
             continue;
         double sum = 0.0;
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-            const double r = reference_vector(particles, links, i, k).norm();
-            const double w = brookshaw ? std::abs(weight[k])
-                                       : std::abs(links.kernel_slope(r)) / r *
-                                             particles.volume[links.partner[k]];
+            double w = 0.0;
+            if (brookshaw) {
+                w = std::abs(weight[k]);
+            } else {
+                const double r = reference_vector(particles, links, i, k).norm();
+                w = std::abs(links.kernel_slope(r)) / r * particles.volume[links.partner[k]];
+            }
             sum += 0.5 * (kappa[i] + kappa[links.partner[k]]) * w;
         }
         largest = std::max(largest, sum / m.storage()[i]);

@@ -4,6 +4,7 @@
 // velocity-Verlet steps with prescribed velocity components (platens, fixed particles) and
 // optional mass-proportional damping.
 #include "ehm/mechanics/elastic_law.hpp"
+#include "ehm/mechanics/internal_force.hpp"
 #include "ehm/mechanics/link_contact.hpp"
 #include "ehm/mechanics/stabilisation.hpp"
 
@@ -111,6 +112,10 @@ public:
 private:
     // Eqs 12-14 at one particle: sigma, P = J sigma F^-T and J F^-T from F (zero when J <= 0).
     void stress_of(const Mat<Dim> &f, Mat<Dim> &sigma, Mat<Dim> &piola, Mat<Dim> &cofactor) const;
+    // The link-force inputs of the elastic part (Eq 18/27 and the hourglass term) for P, F, x.
+    [[nodiscard]] LinkForceInputs<Dim> elastic_inputs(std::span<const Mat<Dim>> piola,
+                                                      std::span<const Mat<Dim>> deformation,
+                                                      std::span<const Vec<Dim>> x) const;
     void apply_prescribed();
 
     const Particles<Dim> &particles_;
