@@ -125,7 +125,21 @@ void data_array(std::string &xml, std::string_view type, std::string_view name, 
 
 void write_vtu(const std::filesystem::path &path, std::span<const std::array<double, 3>> points,
                std::span<const PointArray> arrays) {
-    const std::size_t n = points.size();
+    // std::array<double, 3> has no padding, so the point list is already the flat xyz array.
+    static_assert(sizeof(std::array<double, 3>) == 3 * sizeof(double));
+    write_vtu(
+        path,
+        std::span<const double>(reinterpret_cast<const double *>(points.data()), 3 * points.size()),
+        3, arrays);
+}
+
+void write_vtu(const std::filesystem::path &path, std::span<const double> coordinates,
+               int dimension, std::span<const PointArray> arrays) {
+    if (dimension < 1 || dimension > 3 || coordinates.size() % dimension != 0)
+        throw std::invalid_argument(
+            fmt::format("write_vtu: {} coordinates are not points of dimension {}",
+                        coordinates.size(), dimension));
+    const std::size_t n = coordinates.size() / static_cast<std::size_t>(dimension);
     for (const PointArray &a : arrays) {
         if (a.components < 1 || a.values.size() != n * static_cast<std::size_t>(a.components)) {
             throw std::invalid_argument(fmt::format(
@@ -149,11 +163,14 @@ void write_vtu(const std::filesystem::path &path, std::span<const std::array<dou
     }
     xml += "      </PointData>\n";
 
-    // std::array<double, 3> has no padding, so the point list is already the flat xyz array.
-    static_assert(sizeof(std::array<double, 3>) == 3 * sizeof(double));
     xml += "      <Points>\n";
+    const double *xyz = coordinates.data();
+    const auto dim = static_cast<std::size_t>(dimension);
     data_array(xml, "Float64", "Points", 3,
-               block.add(reinterpret_cast<const double *>(points.data()), 3 * n));
+               block.add_generated<double>(3 * n, [xyz, dim](std::size_t k) {
+                   const std::size_t d = k % 3;
+                   return d < dim ? xyz[(k / 3) * dim + d] : 0.0;
+               }));
     xml += "      </Points>\n";
 
     // One VTK_VERTEX per particle, so ParaView draws the points without a Glyph filter.

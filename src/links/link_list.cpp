@@ -70,7 +70,6 @@ LinkList<Dim> build_links(const Particles<Dim> &p, double radius,
     links.reverse.assign(total, -1);
     if (kernel_values)
         links.w.resize(total);
-    links.grad.resize(total);
     links.factor.assign(total, 1);
     links.radius = radius;
 #pragma omp parallel for schedule(dynamic, 256)
@@ -105,6 +104,7 @@ LinkList<Dim> build_links(const Particles<Dim> &p, double radius,
 }
 
 template <int Dim> Index correct_gradients(const Particles<Dim> &p, LinkList<Dim> &links) {
+    links.grad.resize(links.partner.size()); // only the seepage's links have them
     Index singular = 0;
 #pragma omp parallel for schedule(static) reduction(+ : singular)
     for (Index i = 0; i < p.owned; ++i) {

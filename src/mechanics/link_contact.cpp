@@ -30,32 +30,46 @@ template <int Dim>
 LinkContact<Dim>::LinkContact(const Particles<Dim> &p, const LinkList<Dim> &links,
                               std::vector<std::uint8_t> eligible, ContactParameters params)
     : particles_(p), links_(links), eligible_(std::move(eligible)), params_(params),
-      active_(links.size(), 0), shear_(links.size(), Vec<Dim>::Zero()),
-      normal_(links.size(), Vec<Dim>::Zero()), touch_(links.size(), 0.0) {}
+      slot_(links.size(), -1) {}
 
 template <int Dim>
-void LinkContact<Dim>::enable(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x) {
+bool LinkContact<Dim>::add_pair(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x,
+                                std::uint8_t kind) {
     const Index j = links_.partner[k];
     const LinkIndex back = links_.reverse[k];
     if (back < 0 || j >= particles_.owned || !eligible_[j] || !eligible_[links_.partner[back]])
-        return;
-    active_[k] = active_[back] = 1;
+        return false;
     const Index i = links_.partner[back];
     const Vec<Dim> r0 = reference_vector(particles_, links_, i, k);
     const Vec<Dim> m = normal.normalized();
-    normal_[k] = r0.dot(m) >= 0.0 ? m : Vec<Dim>(-m);
-    normal_[back] = -normal_[k];
-    touch_[k] = touch_[back] =
-        x.empty() ? 0.0 : ((x[j] - x[i]) - r0).dot(normal_[k]); // the same both ways
+    const Vec<Dim> m_k = r0.dot(m) >= 0.0 ? m : Vec<Dim>(-m);
+    const double touch = x.empty() ? 0.0 : ((x[j] - x[i]) - r0).dot(m_k); // the same both ways
+    for (const LinkIndex l : {k, back}) {
+        if (slot_[l] < 0) {
+            slot_[l] = static_cast<std::int32_t>(slots_.size());
+            slots_.emplace_back();
+        }
+        auto &s = slots_[slot_[l]];
+        s.link = static_cast<std::int32_t>(l);
+        s.kind = kind;
+        s.touch = touch;
+        Eigen::Map<Vec<Dim>>(s.normal.data()) = l == k ? m_k : Vec<Dim>(-m_k);
+    }
+    return true;
+}
+
+template <int Dim>
+void LinkContact<Dim>::enable(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x) {
+    add_pair(k, normal, x, 1);
 }
 
 template <int Dim> void LinkContact<Dim>::enable_platen(LinkIndex k, const Vec<Dim> &normal) {
-    const LinkIndex back = links_.reverse[k];
-    if (back < 0)
-        return;
-    enable(k, normal);
-    if (active_[k])
-        active_[k] = active_[back] = 2;
+    add_pair(k, normal, {}, 2);
+}
+
+template <int Dim> Vec<Dim> LinkContact<Dim>::shear_of(LinkIndex k) const {
+    return slot_[k] < 0 ? Vec<Dim>(Vec<Dim>::Zero())
+                        : Vec<Dim>(Eigen::Map<const Vec<Dim>>(slots_[slot_[k]].shear.data()));
 }
 
 template <int Dim>
@@ -70,14 +84,15 @@ void LinkContact<Dim>::add_forces(std::span<const Vec<Dim>> x, std::span<const V
     for (Index i = 0; i < particles_.owned; ++i) {
         Vec<Dim> f = Vec<Dim>::Zero();
         for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
-            if (!active_[k])
+            if (slot_[k] < 0)
                 continue;
+            auto &c = slots_[slot_[k]];
             const Index j = L.partner[k];
-            const Vec<Dim> &m = normal_[k];
+            const Eigen::Map<const Vec<Dim>> m(c.normal.data());
             const Vec<Dim> r0 = particles_.position[j] - particles_.position[i]; // X_j - X_i
             const Vec<Dim> u = (x[j] - x[i]) - r0; // relative displacement of j
-            const double overlap = touch_[k] - u.dot(m);
-            Vec<Dim> &s = shear_[k];
+            const double overlap = c.touch - u.dot(m);
+            Eigen::Map<Vec<Dim>> s(c.shear.data());
             // Open, or slid past each other by more than their distance: no force, no spring.
             if (overlap <= 0.0 || (u - u.dot(m) * m).squaredNorm() > r0.squaredNorm()) {
                 s.setZero();
@@ -90,8 +105,7 @@ void LinkContact<Dim>::add_forces(std::span<const Vec<Dim>> x, std::span<const V
             s += dv - dv.dot(m) * m;
             const double k_t = beta * k_n;
             const double trial = k_t * s.norm(),
-                         cap = (active_[k] == 2 ? params_.platen_friction : params_.friction) *
-                               normal;
+                         cap = (c.kind == 2 ? params_.platen_friction : params_.friction) * normal;
             if (trial > cap) { // sliding: the spring shrinks to the cap
                 const double kept = cap / trial;
                 // the friction's work on the slip |s| - |s_cap|, half per direction

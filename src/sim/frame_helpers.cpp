@@ -29,22 +29,11 @@ void write_field_image(const std::filesystem::path &path, const Lattice<Dim> &la
     io::write_png_map(path, img);
 }
 
-template <int Dim>
-std::vector<std::array<double, 3>> vtu_points(std::span<const Vec<Dim>> x, Index count) {
-    std::vector<std::array<double, 3>> points(static_cast<std::size_t>(count));
-    for (Index i = 0; i < count; ++i)
-        for (int d = 0; d < 3; ++d)
-            points[i][d] = d < Dim ? x[i][d] : 0.0;
-    return points;
-}
-
 template void write_field_image(const std::filesystem::path &, const Lattice<2> &,
                                 const Particles<2> &, const std::string &, double,
                                 const std::function<double(Index)> &);
 template void write_field_image(const std::filesystem::path &, const Lattice<3> &,
                                 const Particles<3> &, const std::string &, double,
                                 const std::function<double(Index)> &);
-template std::vector<std::array<double, 3>> vtu_points(std::span<const Vec<2>>, Index);
-template std::vector<std::array<double, 3>> vtu_points(std::span<const Vec<3>>, Index);
 
 } // namespace ehm

@@ -40,11 +40,14 @@ template <int Dim> void FrameWriter<Dim>::frame(long step, double time) {
     const auto n_values = [&](const FrameField &f) {
         return static_cast<std::size_t>(n) * static_cast<std::size_t>(f.components);
     };
+    // Views of the store's values (its deque keeps their addresses, and nothing recomputes a
+    // field within the frame): a copy would cost the frame's whole size again (208 bytes per
+    // particle for a solid's six usual fields, bench/README.md "Memory").
     std::vector<io::PointArray> arrays;
     auto add = [&](const std::string &name) {
         const auto &f = store_.field(name);
-        arrays.push_back({f.name, f.components,
-                          std::vector<double>(f.values.begin(), f.values.begin() + n_values(f))});
+        arrays.push_back(
+            {f.name, f.components, std::span<const double>(f.values).first(n_values(f))});
     };
     for (const auto &key : options_.keys)
         for (const auto &name : store_.fields_of(key))
@@ -52,7 +55,13 @@ template <int Dim> void FrameWriter<Dim>::frame(long step, double time) {
     for (const auto &name : store_.fields_of(""))
         add(name);
     const auto file = fmt::format("fields/frame_{:06d}{}.vtu", step, suffix());
-    io::write_vtu(options_.out / file, vtu_points<Dim>(points_(), n), arrays);
+    // Vec<Dim> is Dim packed doubles (Eigen's fixed-size vectors have no padding).
+    static_assert(sizeof(Vec<Dim>) == Dim * sizeof(double));
+    const auto points = points_();
+    io::write_vtu(options_.out / file,
+                  std::span<const double>(reinterpret_cast<const double *>(points.data()),
+                                          Dim * static_cast<std::size_t>(n)),
+                  Dim, arrays);
     frames_.add(time, file, store_.steady_frame());
     if (options_.images)
         write_maps(step, time);

@@ -247,18 +247,27 @@ int InterruptWatch::signal() const {
 }
 
 double memory_bytes(const Scenario &sc, double particles, double links) {
-    // Per link: the CSR arrays (partner, reverse, r0, w, dW/dr, gradient, f_ij) and, for the
-    // solid, its gradients and hourglass weight; per particle: state and tensors. Checked
-    // against max RSS (bench/README.md): 2.3-2.6 KB per particle for 2D seepage.
+    // Per link of each link list: partner and reverse (32-bit) and f_ij (a byte); the seepage's
+    // corrected gradient (and its kernel value when coupled), the implicit operator's entries;
+    // the solid's gradients g_ij and g_ji, hourglass weight and contact slot. Per particle:
+    // state and tensors. Checked against max RSS (bench/README.md "Memory"): estimated 900 and
+    // 1,900-2,010 bytes per particle where 870 (2D explicit seepage) and 1,876-1,993 (2D solid,
+    // bonded and contact platens) were measured.
     const double vec = 8.0 * sc.dimension;
-    double per_link = 4 + 8 + 3 * vec + 3 * 8;
+    const double csr = 4 + 4 + 1;
+    double per_link = 0.0;
     double per_particle = 200;
-    if (sc.has_material)
-        per_link += 2 * vec + 8, per_particle += 8 * 8.0 * sc.dimension * sc.dimension + 6 * vec;
-    if (sc.has_hydraulics && sc.seepage.integration != Integration::Explicit)
-        per_link += (sc.seepage.scheme == SeepageScheme::Paper ? 4.0 : 1.0) * 2 * 12;
-    if (sc.coupled()) // a second link list (the seepage model's) and its per-particle arrays
-        per_link += 4 + 8 + 3 * vec + 3 * 8, per_particle += 200;
+    if (sc.has_hydraulics) {
+        per_link += csr + vec + (sc.coupled() ? 8 : 0);
+        if (sc.seepage.integration != Integration::Explicit)
+            per_link += (sc.seepage.scheme == SeepageScheme::Paper ? 4.0 : 1.0) * 2 * 12;
+    }
+    if (sc.has_material) {
+        per_link += csr + 2 * vec + 8 + (sc.damage.enabled || sc.platens.contact ? 4 : 0);
+        per_particle += 8 * 8.0 * sc.dimension * sc.dimension + 6 * vec;
+    }
+    if (sc.coupled()) // the seepage model's per-particle arrays
+        per_particle += 200;
     return particles * per_particle + links * per_link;
 }
 

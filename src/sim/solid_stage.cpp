@@ -178,10 +178,8 @@ template <int Dim> void SolidStage<Dim>::register_fields(Registry &registry) {
     register_frame_fields(f);
     auto &h = registry.history;
     if (auto *contact = setup_.contact.get()) {
-        f.keep("contact_active", contact->active());
-        f.keep<Dim, 1>("contact_shear", contact->shear());
-        f.keep<Dim, 1>("contact_normal", contact->normal());
-        f.keep("contact_touch", contact->touch());
+        f.keep("contact_slot", contact->slot());
+        f.keep_growing("contact_slots", contact->slots());
         f.keep_value("contact_dissipated", contact->dissipated_for_restore());
         h.add_column("contact_energy_J", [contact] { return contact->stored_energy(); });
         h.add_column("contact_dissipated_J", [contact] { return contact->dissipated(); });
@@ -322,10 +320,12 @@ template <int Dim> void SolidStage<Dim>::effective_stress(std::vector<double> &v
 // The skeleton's stress is the effective stress; the total stress of Eq 13 subtracts alpha p
 // (coupled runs).
 template <int Dim> void SolidStage<Dim>::total_stress(std::vector<double> &v) {
+    if (!store_.has_field("pressure_Pa")) { // dry: the same values, without a second array
+        effective_stress(v);
+        return;
+    }
     const auto &effective = store_.field("effective_stress_Pa");
     v = effective.values;
-    if (!store_.has_field("pressure_Pa"))
-        return;
     const auto &pore = store_.field("pressure_Pa");
     const double biot = sc_.hydraulics.biot_coefficient;
     for (Index i = 0; i < setup_.particles.owned; ++i) {

@@ -102,8 +102,9 @@ TEST(LinkContact, OpenCutCarriesNothingAndResetsItsSprings) {
     const auto f = c.forces_after([](const Vec<2> &x) { return Vec<2>(0, 1e-4 * (x.y() - 20)); });
     for (Index i = 0; i < c.particles.owned; ++i)
         EXPECT_EQ(f[i].norm(), 0.0) << i;
-    for (const auto &s : c.contact->shear())
-        EXPECT_EQ(s.norm(), 0.0);
+    ASSERT_FALSE(c.contact->slots().empty());
+    for (const auto &s : c.contact->slots())
+        EXPECT_EQ(Eigen::Map<const Vec<2>>(s.shear.data()).norm(), 0.0);
     EXPECT_EQ(c.contact->closed(), 0);
 }
 
@@ -165,7 +166,7 @@ TEST(LinkContact, OnePairFollowsCundallStrackWithTheCoulombCap) {
     // Open: nothing, and the spring is gone.
     f = push(0.0, -1e-2);
     EXPECT_EQ(f[upper].norm(), 0.0);
-    EXPECT_EQ(contact.shear()[0].norm(), 0.0);
+    EXPECT_EQ(contact.shear_of(0).norm(), 0.0);
 }
 
 TEST(FailurePlane, TensionOpensNormalToSmaxAndShearAlongTheMohrCoulombPlane) {

@@ -74,9 +74,10 @@ template <typename T> T read_le(const std::string &bytes, std::size_t offset) {
 TEST_F(IoTest, VtuHasHeaderArraysAndAppendedBlockOfExpectedSize) {
     const std::vector<std::array<double, 3>> points{
         {0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {0.0, 2.0, 0.0}};
+    const std::vector<double> pressure{10.0, 20.0, 30.0}, velocity{1, 2, 0, 3, 4, 0, 5, 6, 0};
     const std::vector<ehm::io::PointArray> arrays{
-        {"pressure_Pa", 1, {10.0, 20.0, 30.0}},
-        {"velocity_m_s", 3, {1, 2, 0, 3, 4, 0, 5, 6, 0}},
+        {"pressure_Pa", 1, pressure},
+        {"velocity_m_s", 3, velocity},
     };
     const fs::path path = dir() / "frame.vtu";
     ehm::io::write_vtu(path, points, arrays);
@@ -114,7 +115,8 @@ TEST_F(IoTest, VtuHasHeaderArraysAndAppendedBlockOfExpectedSize) {
 
 TEST_F(IoTest, VtuRejectsArrayOfWrongSize) {
     const std::vector<std::array<double, 3>> points{{0, 0, 0}, {1, 0, 0}};
-    const std::vector<ehm::io::PointArray> arrays{{"bad", 1, {1.0}}};
+    const std::vector<double> one{1.0};
+    const std::vector<ehm::io::PointArray> arrays{{"bad", 1, one}};
     EXPECT_THROW(ehm::io::write_vtu(dir() / "bad.vtu", points, arrays), std::invalid_argument);
     EXPECT_FALSE(fs::exists(dir() / "bad.vtu"));
 }

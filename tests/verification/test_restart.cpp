@@ -82,7 +82,12 @@ TEST(Restart, SolidFractureResumesBitIdentically) {
                                     "output.every=300", "output.checkpoint.every=1000"});
     };
     const auto whole = ehm::testing::run_quietly(scenario("restart-solid-whole", 1800));
-    const auto split = ehm::testing::run_quietly(scenario("restart-solid-split", 900));
+    nlohmann::json half;
+    const auto split = ehm::testing::run_quietly(scenario("restart-solid-split", 900), &half);
+    // The checkpoint carries contacts (their sparse slots, link_contact.hpp): closed and
+    // sliding ones, whose springs the resumed run must continue.
+    EXPECT_GT(half["contact"]["closed"].get<long>(), 100);
+    EXPECT_GT(half["contact"]["sliding"].get<long>(), 10);
     RunOptions opt;
     opt.out = split;
     opt.quiet = true;

@@ -12,12 +12,17 @@ namespace ehm::io {
 struct PointArray {
     std::string name;           // e.g. "pressure_Pa"; units in the name
     int components = 1;         // 1 or 3 (vectors are padded to 3 components for ParaView)
-    std::vector<double> values; // size = points * components
+    std::span<const double> values; // size = points * components; a view, not a copy: the
+                                    // caller's arrays are streamed into the file as they are
 };
 
 // points: size n, always 3 coordinates (z = 0 in 2D).
 void write_vtu(const std::filesystem::path &path, std::span<const std::array<double, 3>> points,
                std::span<const PointArray> arrays);
+// The same from `dimension` (2 or 3) coordinates per point, padded with z = 0 as the file is
+// streamed (no padded copy of the positions is made).
+void write_vtu(const std::filesystem::path &path, std::span<const double> coordinates,
+               int dimension, std::span<const PointArray> arrays);
 
 struct PvdEntry {
     double time = 0.0;

@@ -2,10 +2,12 @@
 // The virtual links: every pair of particles closer than the horizon in the reference
 // configuration, built once and never rebuilt (total Lagrangian). Stored as CSR over owned
 // particles: links of i are [offset[i], offset[i+1]). Per link: the partner (owned or ghost),
-// the reverse link j->i (or -1 for a ghost partner), the corrected gradient B_i grad_i W_ij,
-// the interaction factor f_ij (1 intact, 0 cut or broken; paper Eq 27), one byte, and, when
-// asked for (the kernel averages of a coupled run's every step), the kernel value: 25 bytes
-// in 2D (33 with the value), 33 in 3D. Not stored: the reference vector X_j - X_i, recomputed
+// the reverse link j->i (or -1 for a ghost partner), the interaction factor f_ij (1 intact, 0
+// cut or broken; paper Eq 27), one byte; the corrected gradient B_i grad_i W_ij once
+// `correct_gradients` made it (the seepage's links; the solid keeps its own mechanical
+// gradients, so its links would only carry zeros); and, when asked for (the kernel averages
+// of a coupled run's every step), the kernel value: 9 bytes, 25 with the gradient in 2D (33
+// with the value too), 33 in 3D. Not stored: the reference vector X_j - X_i, recomputed
 // from the reference positions (`reference_vector`), and the kernel's slope, needed only where
 // gradients are made (`kernel_slope`). Seepage, mechanics and damage share these arrays.
 // Partner and reverse are 32-bit: a rank holds fewer than 2^31 links.
@@ -27,7 +29,7 @@ template <int Dim> struct LinkList {
     std::vector<std::int32_t> partner;
     std::vector<std::int32_t> reverse; // -1 when the partner is a ghost
     std::vector<double> w;             // W(|X_j - X_i|), or empty (`kernel_value`)
-    std::vector<Vec<Dim>> grad;        // corrected reference gradient, seepage (all links)
+    std::vector<Vec<Dim>> grad;        // corrected reference gradient, or empty (seepage only)
     std::vector<std::uint8_t> factor;  // f_ij: 1 or 0
     double radius = 0.0;               // the kernel's support radius
 

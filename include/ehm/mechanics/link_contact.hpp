@@ -35,14 +35,33 @@
 // distance and with a friction of its own: the rock's end rows are free surfaces that the
 // platen presses, instead of rows bonded to a rigid layer (which are compliant,
 // docs/validation.md).
+//
+// Storage is sparse: per link only a 32-bit slot (-1: no contact), and per contact (each
+// direction of a pair) a slot of 48 bytes in 2D, appended as links become contacts. A table
+// per link would cost 41 bytes per link, a kilobyte per particle, in every run with contact
+// platens (bench/README.md "Memory"). Slots are appended in the order of the (serial) calls
+// to enable, so their order does not depend on the thread count.
 #include "ehm/geom/particles.hpp"
 #include "ehm/links/link_list.hpp"
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
 
 namespace ehm {
+
+// One direction of a contact pair. Trivially copyable and without padding (the tail bytes are
+// members): kept in checkpoints as its bytes, the same bytes in every run.
+template <int Dim> struct ContactSlot {
+    double touch = 0.0;               // u.m where the faces touch
+    std::array<double, Dim> shear{};  // s of j relative to i, in the plane
+    std::array<double, Dim> normal{}; // m, oriented from i to j
+    std::int32_t link = -1;           // k = i -> j
+    std::uint8_t kind = 0;            // 1 crack or flaw, 2 platen
+    std::array<std::uint8_t, 3> unused{};
+};
+static_assert(sizeof(ContactSlot<2>) == 48 && sizeof(ContactSlot<3>) == 64);
 
 struct ContactParameters {
     double kappa = 0.0;       // pair stiffness constant, k_ij = kappa V_i V_j / L (Pa / m^Dim)
@@ -75,7 +94,9 @@ public:
     // Link k (and its reverse) between the rock and a platen: a contact across the loading
     // face (normal `normal`), closed at the reference distance, with the platen friction.
     void enable_platen(LinkIndex k, const Vec<Dim> &normal);
-    [[nodiscard]] bool enabled(LinkIndex k) const { return active_[k] != 0; }
+    [[nodiscard]] bool enabled(LinkIndex k) const { return slot_[k] >= 0; }
+    // The shear spring of link k (zero when it is no contact).
+    [[nodiscard]] Vec<Dim> shear_of(LinkIndex k) const;
 
     // Adds the contact force per unit volume at positions x to `force`, after advancing the
     // shear springs by the relative motion dt v since the last call (dt = 0: no advance).
@@ -94,10 +115,8 @@ public:
     [[nodiscard]] const ContactParameters &parameters() const { return params_; }
 
     // Kept in checkpoints.
-    [[nodiscard]] std::vector<std::uint8_t> &active() { return active_; }
-    [[nodiscard]] std::vector<Vec<Dim>> &shear() { return shear_; }
-    [[nodiscard]] std::vector<Vec<Dim>> &normal() { return normal_; }
-    [[nodiscard]] std::vector<double> &touch() { return touch_; }
+    [[nodiscard]] std::vector<std::int32_t> &slot() { return slot_; }
+    [[nodiscard]] std::vector<ContactSlot<Dim>> &slots() { return slots_; }
     [[nodiscard]] double &dissipated_for_restore() { return dissipated_; }
 
 private:
@@ -105,10 +124,12 @@ private:
     const LinkList<Dim> &links_;
     std::vector<std::uint8_t> eligible_; // per owned particle
     ContactParameters params_;
-    std::vector<std::uint8_t> active_; // per link: 0 none, 1 crack or flaw, 2 platen
-    std::vector<Vec<Dim>> shear_;      // per link: s of j relative to i, in the plane
-    std::vector<Vec<Dim>> normal_;     // per link: m, oriented from i to j
-    std::vector<double> touch_;        // per link: u.m where the faces touch
+    // Enables link k and its reverse (k's normal oriented from i to j); false if not eligible.
+    bool add_pair(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x,
+                  std::uint8_t kind);
+
+    std::vector<std::int32_t> slot_;      // per link: its slot in slots_, or -1
+    std::vector<ContactSlot<Dim>> slots_; // per contact direction
     double stored_ = 0.0, dissipated_ = 0.0;
     LinkIndex closed_ = 0, sliding_ = 0;
 };

@@ -19,8 +19,4 @@ void write_field_image(const std::filesystem::path &path, const Lattice<Dim> &la
                        const Particles<Dim> &particles, const std::string &title, double unit_scale,
                        const std::function<double(Index)> &value);
 
-// Reference positions of the owned particles as 3-component points for VTU.
-template <int Dim>
-std::vector<std::array<double, 3>> vtu_points(std::span<const Vec<Dim>> positions, Index count);
-
 } // namespace ehm
