@@ -49,6 +49,7 @@ add_library(ehm
     src/time/history_log.cpp
     src/time/stepper.cpp
     src/sim/line_sampler.cpp
+    src/parallel/decomposition.cpp
     src/mechanics/kinematics.cpp
     src/mechanics/internal_force.cpp
     src/mechanics/stabilisation.cpp

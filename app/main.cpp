@@ -20,6 +20,7 @@ struct Arguments {
     bool quiet = false;
     bool force = false;
     std::string resume;
+    int ranks = 1;
 };
 
 void add_run_command(CLI::App &app, Arguments &args) {
@@ -42,6 +43,11 @@ void add_check_command(CLI::App &app, Arguments &args) {
         app.add_subcommand("check", "Validate a scenario and print counts, steps and memory");
     check->add_option("FILE", args.file, "Scenario file (TOML)")->required();
     check->add_option("--set", args.sets, "Override a value: key.path=value")->take_all();
+    check
+        ->add_option("--ranks", args.ranks,
+                     "Also print the decomposition into this many MPI ranks (particles, halo, "
+                     "links cut per rank)")
+        ->check(CLI::Range(1, 1 << 20));
 }
 
 void add_schema_command(CLI::App &app) {
@@ -68,7 +74,7 @@ int run_subcommand(const CLI::App &app, const Arguments &args) {
     }
     const auto sc = ehm::load_scenario(args.file, args.sets);
     if (app.got_subcommand("check")) {
-        fmt::print("{}", ehm::check_scenario(sc));
+        fmt::print("{}", ehm::check_scenario(sc, args.ranks));
         return 0;
     }
     const ehm::RunOptions opt = run_options(args, sc);

@@ -5,6 +5,7 @@ add_executable(ehm_unit_tests
     unit/test_units.cpp
     unit/test_scenario.cpp
     unit/test_links.cpp
+    unit/test_decomposition.cpp
     unit/test_seepage_operator.cpp
     unit/test_implicit_solve.cpp
     unit/test_io.cpp

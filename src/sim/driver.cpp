@@ -1,5 +1,6 @@
 #include "ehm/sim/driver.hpp"
 
+#include "ehm/parallel/decomposition.hpp"
 #include "ehm/sim/frame_writer.hpp"
 #include "ehm/sim/line_output.hpp"
 #include "ehm/sim/run_assembly.hpp"
@@ -97,7 +98,7 @@ template std::unique_ptr<RunAssembly> assemble_seepage_run<3>(const Scenario &, 
 
 namespace {
 
-template <int Dim> std::string check_seepage(const Scenario &sc) {
+template <int Dim> std::string check_seepage(const Scenario &sc, int ranks) {
     auto model = build_seepage_sample<Dim>(sc);
     SeepageStepper<Dim> run(sc, *model);
     const double mib =
@@ -125,6 +126,8 @@ template <int Dim> std::string check_seepage(const Scenario &sc) {
         out += fmt::format(
             "  note               {} particles have too few links for a gradient correction\n",
             model->singular_corrections);
+    if (ranks > 1)
+        out += decomposition_report(model->particles, model->links, ranks);
     return out;
 }
 
@@ -136,12 +139,12 @@ nlohmann::json run_scenario(const Scenario &sc, const RunOptions &opt) {
     return run.run_to_end(&watch);
 }
 
-std::string check_scenario(const Scenario &sc) {
+std::string check_scenario(const Scenario &sc, int ranks) {
     try {
         check_memory(sc, memory_estimate(sc));
         if (sc.has_material)
-            return sc.dimension == 3 ? check_solid<3>(sc) : check_solid<2>(sc);
-        return sc.dimension == 3 ? check_seepage<3>(sc) : check_seepage<2>(sc);
+            return sc.dimension == 3 ? check_solid<3>(sc, ranks) : check_solid<2>(sc, ranks);
+        return sc.dimension == 3 ? check_seepage<3>(sc, ranks) : check_seepage<2>(sc, ranks);
     } catch (const InputError &e) {
         throw locate_override_error(e, sc.source, sc.overrides);
     }

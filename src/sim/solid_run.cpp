@@ -2,6 +2,7 @@
 
 #include "ehm/coupling/hydro_coupling.hpp"
 #include "ehm/io/curve_plot.hpp"
+#include "ehm/parallel/decomposition.hpp"
 #include "ehm/sim/edge_tractions.hpp"
 #include "ehm/sim/fracture_stage.hpp"
 #include "ehm/sim/frame_writer.hpp"
@@ -149,7 +150,7 @@ std::unique_ptr<RunAssembly> assemble_solid_run(const Scenario &sc, const RunOpt
     return run;
 }
 
-template <int Dim> std::string check_solid(const Scenario &sc) {
+template <int Dim> std::string check_solid(const Scenario &sc, int ranks) {
     auto setup = build_solid<Dim>(sc);
     const auto [dt, stable] = mechanical_step(sc, *setup->solid);
     const auto &law = setup->solid->parameters().law;
@@ -217,12 +218,14 @@ template <int Dim> std::string check_solid(const Scenario &sc) {
     const double bytes = memory_bytes(sc, double(setup->particles.size()),
                                       double(setup->links.size()));
     out += fmt::format("  memory estimate    {:.1f} MiB\n", bytes / (1 << 20));
+    if (ranks > 1) // the skeleton's links (a coupled run's seepage links are its neighbours too)
+        out += decomposition_report(setup->particles, setup->links, ranks);
     return out;
 }
 
 template std::unique_ptr<RunAssembly> assemble_solid_run<2>(const Scenario &, const RunOptions &);
 template std::unique_ptr<RunAssembly> assemble_solid_run<3>(const Scenario &, const RunOptions &);
-template std::string check_solid<2>(const Scenario &);
-template std::string check_solid<3>(const Scenario &);
+template std::string check_solid<2>(const Scenario &, int);
+template std::string check_solid<3>(const Scenario &, int);
 
 } // namespace ehm

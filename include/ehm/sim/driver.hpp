@@ -20,7 +20,9 @@ struct RunOptions {
 // runs. Returns summary.json's content. Throws InputError (exit 2) or RunError (exit 1).
 nlohmann::json run_scenario(const Scenario &sc, const RunOptions &options);
 
-// `ehmsph check`: counts, stable steps and memory estimate, as printable text.
-std::string check_scenario(const Scenario &sc);
+// `ehmsph check`: counts, stable steps and memory estimate, as printable text; with ranks > 1
+// also the decomposition of the reference lattice into that many parts
+// (parallel/decomposition.hpp): particles, halo, links and links cut per rank.
+std::string check_scenario(const Scenario &sc, int ranks = 1);
 
 } // namespace ehm

@@ -5,6 +5,6 @@
 
 namespace ehm {
 
-template <int Dim> std::string check_solid(const Scenario &sc);
+template <int Dim> std::string check_solid(const Scenario &sc, int ranks);
 
 } // namespace ehm

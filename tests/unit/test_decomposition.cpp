@@ -1,0 +1,92 @@
+#include "ehm/geom/lattice.hpp"
+#include "ehm/links/link_list.hpp"
+#include "ehm/parallel/decomposition.hpp"
+
+#include <algorithm>
+#include <gtest/gtest.h>
+#include <stdexcept>
+
+using namespace ehm;
+
+namespace {
+
+// A free-standing lattice of nx x ny (x nz) particles at unit spacing (no ghosts).
+template <int Dim> Particles<Dim> lattice_of(const Vec<Dim> &sides) {
+    Box<Dim> box;
+    box.hi = sides;
+    return fill_lattice(make_lattice(box, 1.0), {});
+}
+
+template <int Dim> std::span<const Vec<Dim>> owned(const Particles<Dim> &p) {
+    return std::span<const Vec<Dim>>(p.position).first(p.owned);
+}
+
+} // namespace
+
+// Every particle in exactly one part, every part non-empty, and the parts' weights within
+// 3 % of the mean for any part count (RCB splits at the nearest prefix of weight).
+TEST(Decomposition, BisectionCoversEveryParticleWithBalancedWeights) {
+    const auto p = lattice_of<2>(Vec<2>(37, 23));
+    const auto links = build_links(p, 3.015, {}, Box<2>{});
+    const auto w = link_weights(links);
+    for (int parts = 1; parts <= 9; ++parts) {
+        const auto part = bisect<2>(owned(p), std::span<const double>(w), parts);
+        const auto stats = part_stats(p, links, std::span<const int>(part), parts);
+        Index total = 0;
+        double largest = 0.0, sum = 0.0;
+        for (const auto &s : stats) {
+            EXPECT_GT(s.particles, 0) << parts << " parts";
+            total += s.particles;
+            largest = std::max(largest, s.weight);
+            sum += s.weight;
+        }
+        EXPECT_EQ(total, p.owned);
+        EXPECT_TRUE(
+            std::all_of(part.begin(), part.end(), [&](int r) { return r >= 0 && r < parts; }));
+        EXPECT_LT(largest / (sum / parts), 1.03) << parts << " parts";
+        if (parts == 1)
+            EXPECT_EQ(stats[0].halo, 0);
+    }
+}
+
+// Two parts of a 20 x 10 lattice: the cut is across the long side at its middle (the
+// weights are symmetric), and the halo of each side is exactly the three columns beyond the
+// cut that a horizon of 3.015 spacings reaches. The links cut are counted here by brute force
+// over all pairs of positions, independently of the link list.
+TEST(Decomposition, HaloOfAStraightCutIsTheColumnsWithinTheHorizon) {
+    const auto p = lattice_of<2>(Vec<2>(20, 10));
+    const auto links = build_links(p, 3.015, {}, Box<2>{});
+    const auto w = link_weights(links);
+    const auto part = bisect<2>(owned(p), std::span<const double>(w), 2);
+    for (Index i = 0; i < p.owned; ++i)
+        EXPECT_EQ(part[i], p.position[i].x() < 10.0 ? 0 : 1) << i;
+    const auto stats = part_stats(p, links, std::span<const int>(part), 2);
+    LinkIndex crossing = 0;
+    for (Index i = 0; i < p.owned; ++i)
+        for (Index j = 0; j < p.owned; ++j)
+            if (i != j && (p.position[i] - p.position[j]).norm() < 3.015 &&
+                (p.position[i].x() < 10.0) != (p.position[j].x() < 10.0))
+                ++crossing;
+    for (int r = 0; r < 2; ++r) {
+        EXPECT_EQ(stats[r].particles, 100);
+        EXPECT_EQ(stats[r].halo, 3 * 10);
+        EXPECT_EQ(stats[r].cut, crossing / 2); // each crossing pair once from each side
+    }
+}
+
+// Four parts of a cube: the same partition from the same input (it is computed alike on
+// every rank), and fewer than one part is refused.
+TEST(Decomposition, IsAPureFunctionOfItsInput) {
+    const auto p = lattice_of<3>(Vec<3>(9, 8, 7));
+    const auto links = build_links(p, 3.015, {}, Box<3>{});
+    const auto w = link_weights(links);
+    const auto a = bisect<3>(owned(p), std::span<const double>(w), 4);
+    const auto b = bisect<3>(owned(p), std::span<const double>(w), 4);
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(std::count(a.begin(), a.end(), 0) + std::count(a.begin(), a.end(), 1) +
+                  std::count(a.begin(), a.end(), 2) + std::count(a.begin(), a.end(), 3),
+              p.owned);
+    EXPECT_THROW(bisect<3>(owned(p), std::span<const double>(w), 0), std::invalid_argument);
+    const auto report = decomposition_report(p, links, 4);
+    EXPECT_NE(report.find("4 ranks"), std::string::npos);
+}
