@@ -136,7 +136,7 @@ summary_diff() { # REF NEW
     /usr/bin/python3 - "$1" "$2" <<'EOF'
 import json, math, sys
 
-DROP = {"wall_seconds", "time_loop_seconds", "particle_steps_per_second", "threads",
+DROP = {"wall_seconds", "setup_seconds", "time_loop_seconds", "particle_steps_per_second", "threads",
         "fracture.bookkeeping_seconds", "coupling.seconds"}
 
 def timing(path, key):

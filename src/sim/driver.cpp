@@ -57,6 +57,7 @@ template <int Dim> struct SeepageRun final : RunAssembly {
 
 template <int Dim>
 std::unique_ptr<RunAssembly> assemble_seepage_run(const Scenario &sc, const RunOptions &opt) {
+    const auto t0 = std::chrono::steady_clock::now();
     auto run = std::make_unique<SeepageRun<Dim>>();
     auto &r = *run;
     r.model = build_seepage_sample<Dim>(sc);
@@ -82,10 +83,7 @@ std::unique_ptr<RunAssembly> assemble_seepage_run(const Scenario &sc, const RunO
     r.schedule = std::make_unique<TimeStops>(output_times(sc), sc.end_time, sc.steps,
                                              sc.output.every_steps, steady);
     r.stepper = std::make_unique<Stepper>(
-        StepperOptions{opt.out, "seepage", resolved_text(sc), sc.name, Dim,
-                       sc.output.checkpoint_every, sc.output.checkpoint_keep,
-                       model.particles.owned, opt.quiet, sc.document, sc.source},
-        *r.schedule, r.store);
+        stepper_options(sc, opt, "seepage", model.particles.owned, t0), *r.schedule, r.store);
     r.stepper->add(*r.seepage);
     r.stepper->add(*r.lines);
     r.stepper->add(*r.frames);

@@ -3,6 +3,7 @@
 #include "ehm/core/error.hpp"
 #include "ehm/io/atomic_file.hpp"
 #include "ehm/sim/driver.hpp"
+#include "ehm/sim/run_assembly.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -63,6 +64,25 @@ std::string resolved_text(const Scenario &sc) {
     s << "# Every value of " << sc.source << " after defaults and --set overrides, in SI units.\n"
       << sc.resolved << "\n";
     return s.str();
+}
+
+StepperOptions stepper_options(const Scenario &sc, const RunOptions &opt, std::string kind,
+                               Index particles, std::chrono::steady_clock::time_point built_from) {
+    StepperOptions o;
+    o.out = opt.out;
+    o.kind = std::move(kind);
+    o.scenario_text = resolved_text(sc);
+    o.scenario_name = sc.name;
+    o.dimension = sc.dimension;
+    o.checkpoint_every = sc.output.checkpoint_every;
+    o.checkpoint_keep = sc.output.checkpoint_keep;
+    o.particles = particles;
+    o.quiet = opt.quiet;
+    o.scenario_document = sc.document;
+    o.scenario_source = sc.source;
+    o.setup_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - built_from).count();
+    return o;
 }
 
 std::vector<std::string> scenario_differences(const std::string &before, const std::string &now) {

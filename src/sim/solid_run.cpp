@@ -12,6 +12,7 @@
 #include "ehm/sim/solid_stage.hpp"
 #include "ehm/time/stepper.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -95,6 +96,7 @@ template <int Dim> struct SolidRun final : RunAssembly {
 
 template <int Dim>
 std::unique_ptr<RunAssembly> assemble_solid_run(const Scenario &sc, const RunOptions &opt) {
+    const auto t0 = std::chrono::steady_clock::now();
     auto run = std::make_unique<SolidRun<Dim>>(sc);
     auto &r = *run;
     r.setup = build_solid<Dim>(sc);
@@ -132,11 +134,8 @@ std::unique_ptr<RunAssembly> assemble_solid_run(const Scenario &sc, const RunOpt
         r.coupling->add_maps(*r.frames);
 
     r.schedule = std::make_unique<FixedSteps>(fixed_schedule<Dim>(sc, dt));
-    r.stepper = std::make_unique<Stepper>(
-        StepperOptions{opt.out, kind, resolved_text(sc), sc.name, Dim, sc.output.checkpoint_every,
-                       sc.output.checkpoint_keep, s.particles.owned, opt.quiet,
-                       sc.document, sc.source},
-        *r.schedule, r.store);
+    r.stepper = std::make_unique<Stepper>(stepper_options(sc, opt, kind, s.particles.owned, t0),
+                                          *r.schedule, r.store);
     auto &stepper = *r.stepper;
     stepper.add(*r.solid);
     stepper.add(*r.traction_stage);

@@ -136,6 +136,7 @@ nlohmann::json Stepper::summary(const std::string &status) const {
     j["steps"] = step_;
     j["simulated_time_s"] = time_;
     j["wall_seconds"] = wall;
+    j["setup_seconds"] = options_.setup_seconds;
     j["time_loop_seconds"] = loop;
     j["particle_steps_per_second"] =
         loop > 0 ? double(options_.particles) * double(step_ - first_) / loop : 0.0;

@@ -25,7 +25,8 @@ ROOT = Path(__file__).resolve().parents[2]
 CLI = Path(os.environ.get("EHMSPH_CLI", ROOT / "build" / "release" / "ehmsph"))
 EXAMPLE = str(ROOT / "examples" / "consolidation.toml")
 SHORT = {"time.end_time": "4e-4 s", "output.every": "1e-4 s"}
-TIMINGS = {"wall_seconds", "time_loop_seconds", "particle_steps_per_second", "seconds"}
+TIMINGS = {"wall_seconds", "setup_seconds", "time_loop_seconds", "particle_steps_per_second",
+           "seconds"}
 
 
 def cli(*args, check=True):

@@ -94,6 +94,10 @@ TEST(Restart, SolidFractureResumesBitIdentically) {
     opt.resume = true;
     const auto summary = run_scenario(scenario("restart-solid-split", 1800), opt);
     EXPECT_EQ(summary["resumed_from_step"].get<long>(), 900);
+    // Building the run, and for the resumed one reading its checkpoint, is timed apart from
+    // the loop.
+    EXPECT_GT(half["setup_seconds"].get<double>(), 0.0);
+    EXPECT_GT(summary["setup_seconds"].get<double>(), 0.0);
     for (const char *f :
          {"history.csv", "cracks.csv", "probes/tip.csv", "fields/frame_001800.vtu", "fields.pvd"})
         EXPECT_EQ(slurp(whole / f), slurp(split / f)) << f;

@@ -8,10 +8,17 @@
 #include "ehm/time/schedule.hpp"
 #include "ehm/time/stepper.hpp"
 
+#include <chrono>
 #include <memory>
 #include <vector>
 
 namespace ehm {
+
+// The stepper's options for a run of `sc` into options.out: its `kind` ("seepage", "solid",
+// "coupled"), its owned `particles`, and the setup time since `built_from` (the start of its
+// assembly).
+StepperOptions stepper_options(const Scenario &sc, const RunOptions &options, std::string kind,
+                               Index particles, std::chrono::steady_clock::time_point built_from);
 
 struct RunAssembly {
     virtual ~RunAssembly() = default;

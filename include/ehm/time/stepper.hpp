@@ -33,6 +33,9 @@ struct StepperOptions {
     bool quiet = false;
     std::string scenario_document; // the scenario as loaded (Scenario::document)
     std::string scenario_source;   // its file
+    // Wall time spent building the run before its loop (links, models, stable steps, the
+    // output folder; on --resume reading the checkpoint), for summary.json's setup_seconds.
+    double setup_seconds = 0.0;
 };
 
 class Stepper {
