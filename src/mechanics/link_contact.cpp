@@ -33,12 +33,12 @@ LinkContact<Dim>::LinkContact(const Particles<Dim> &p, const LinkList<Dim> &link
       slot_(links.size(), -1) {}
 
 template <int Dim>
-bool LinkContact<Dim>::add_pair(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x,
+void LinkContact<Dim>::add_pair(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x,
                                 std::uint8_t kind) {
     const Index j = links_.partner[k];
     const LinkIndex back = links_.reverse[k];
     if (back < 0 || j >= particles_.owned || !eligible_[j] || !eligible_[links_.partner[back]])
-        return false;
+        return;
     const Index i = links_.partner[back];
     const Vec<Dim> r0 = reference_vector(particles_, links_, i, k);
     const Vec<Dim> m = normal.normalized();
@@ -55,7 +55,6 @@ bool LinkContact<Dim>::add_pair(LinkIndex k, const Vec<Dim> &normal, std::span<c
         s.touch = touch;
         Eigen::Map<Vec<Dim>>(s.normal.data()) = l == k ? m_k : Vec<Dim>(-m_k);
     }
-    return true;
 }
 
 template <int Dim>

@@ -1,7 +1,6 @@
 #include "ehm/parallel/decomposition.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <fmt/format.h>
 #include <numeric>
 #include <stdexcept>

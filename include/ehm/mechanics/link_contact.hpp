@@ -124,8 +124,8 @@ private:
     const LinkList<Dim> &links_;
     std::vector<std::uint8_t> eligible_; // per owned particle
     ContactParameters params_;
-    // Enables link k and its reverse (k's normal oriented from i to j); false if not eligible.
-    bool add_pair(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x,
+    // Enables link k and its reverse (k's normal oriented from i to j), if both are eligible.
+    void add_pair(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x,
                   std::uint8_t kind);
 
     std::vector<std::int32_t> slot_;      // per link: its slot in slots_, or -1
