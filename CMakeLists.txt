@@ -33,6 +33,7 @@ add_library(ehm
     src/geom/flaw.cpp
     src/links/cell_list.cpp
     src/links/link_list.cpp
+    src/links/link_stencil.cpp
     src/boundary/ghosts.cpp
     src/seepage/seepage_model.cpp
     src/seepage/stable_step.cpp

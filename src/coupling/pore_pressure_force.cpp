@@ -12,11 +12,12 @@ void pore_pressure_force(const Particles<Dim> &p, const LinkList<Dim> &links, do
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
             const LinkIndex back = links.reverse[k];
-            const Vec<Dim> g_ji = back >= 0 ? links.grad[back] : Vec<Dim>(-links.grad[k]);
+            const Vec<Dim> &g_ij = links.grad(i, k);
+            const Vec<Dim> g_ji = back >= 0 ? links.grad(j, back) : Vec<Dim>(-g_ij);
             if (water[j])
-                f += p.volume[j] * pressure[j] * (links.grad[k] - g_ji); // the water's traction
+                f += p.volume[j] * pressure[j] * (g_ij - g_ji); // the water's traction
             else
-                f += p.volume[j] * biot * (pressure[i] * links.grad[k] - pressure[j] * g_ji);
+                f += p.volume[j] * biot * (pressure[i] * g_ij - pressure[j] * g_ji);
         }
         force[i] = -f; // Eq 13: -div(alpha p I), and -p_w n on flaw faces
     }

@@ -34,7 +34,7 @@ void seepage_force(const Particles<Dim> &p, const LinkList<Dim> &links, double w
     for (Index i = 0; i < p.owned; ++i) {
         Vec<Dim> g = Vec<Dim>::Zero();
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k)
-            g += p.volume[links.partner[k]] * (head[i] - head[links.partner[k]]) * links.grad[k];
+            g += p.volume[links.partner[k]] * (head[i] - head[links.partner[k]]) * links.grad(i, k);
         minus_grad[i] = g;
     }
     update_ghost_vectors(p, std::span<Vec<Dim>>(minus_grad));

@@ -6,9 +6,11 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 #include <limits>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace ehm {
 namespace {
@@ -38,6 +40,64 @@ bool link_is_cut(const std::vector<Slot<Dim>> &slots, const Vec<Dim> &a, const V
         }
     }
     return false;
+}
+
+// Particle i's corrected gradients, one per link, into out; false when its matrix is
+// near-singular (and the scaled uncorrected gradient was used).
+template <int Dim>
+bool corrected_row(const Particles<Dim> &p, const LinkList<Dim> &links, Index i, Vec<Dim> *out) {
+    Mat<Dim> m = Mat<Dim>::Zero();
+    for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+        const Vec<Dim> r0 = reference_vector(p, links, i, k);
+        const double r = r0.norm();
+        const Vec<Dim> g = -links.kernel_slope(r) / r * r0; // grad_i W(X_i - X_j)
+        m += p.volume[links.partner[k]] * g * r0.transpose();
+    }
+    Eigen::JacobiSVD<Mat<Dim>> svd(m);
+    const auto sv = svd.singularValues();
+    Mat<Dim> b;
+    const bool regular = sv[0] > 0 && sv[Dim - 1] > 1e-6 * sv[0];
+    if (regular) {
+        b = m.inverse();
+    } else {
+        const double tr = m.trace();
+        b = tr > 0 ? Mat<Dim>(Mat<Dim>::Identity() * (Dim / tr)) : Mat<Dim>(Mat<Dim>::Zero());
+    }
+    for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+        const Vec<Dim> r0 = reference_vector(p, links, i, k);
+        const double r = r0.norm();
+        out[k - links.offset[i]] = b * (-links.kernel_slope(r) / r * r0);
+    }
+    return regular;
+}
+
+template <int Dim> double largest_component(const Vec<Dim> *row, LinkIndex n) {
+    double m = 0.0;
+    for (LinkIndex k = 0; k < n; ++k)
+        m = std::max(m, row[k].cwiseAbs().maxCoeff());
+    return m;
+}
+
+// A hash of the link count and the components rounded to 1e-9 of the largest: rows that agree
+// to round-off almost always share it (one that does not just keeps its own row).
+template <int Dim> std::uint64_t row_key(const Vec<Dim> *row, LinkIndex n) {
+    const double unit = 1e-9 * largest_component(row, n);
+    std::uint64_t h = 1469598103934665603ull ^ static_cast<std::uint64_t>(n);
+    for (LinkIndex k = 0; k < n; ++k)
+        for (int d = 0; d < Dim; ++d) {
+            const auto q = unit > 0 ? std::llround(row[k][d] / unit) : 0ll;
+            h = (h ^ static_cast<std::uint64_t>(q)) * 1099511628211ull;
+        }
+    return h;
+}
+
+template <int Dim>
+bool rows_agree(const Vec<Dim> *a, const Vec<Dim> *b, LinkIndex n, double tolerance) {
+    const double limit = tolerance * largest_component(b, n);
+    for (LinkIndex k = 0; k < n; ++k)
+        if ((a[k] - b[k]).cwiseAbs().maxCoeff() > limit)
+            return false;
+    return true;
 }
 
 } // namespace
@@ -103,34 +163,75 @@ LinkList<Dim> build_links(const Particles<Dim> &p, double radius,
     return links;
 }
 
-template <int Dim> Index correct_gradients(const Particles<Dim> &p, LinkList<Dim> &links) {
-    links.grad.resize(links.partner.size()); // only the seepage's links have them
+template <int Dim>
+Index correct_gradients(const Particles<Dim> &p, LinkList<Dim> &links, double share_tolerance) {
+    const Index n = p.owned;
+    const auto count = [&](Index i) { return links.offset[i + 1] - links.offset[i]; };
+    // First pass: every particle's row, kept only as a key (its rounded components).
+    std::vector<std::uint64_t> key(static_cast<std::size_t>(n));
     Index singular = 0;
-#pragma omp parallel for schedule(static) reduction(+ : singular)
-    for (Index i = 0; i < p.owned; ++i) {
-        Mat<Dim> m = Mat<Dim>::Zero();
-        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-            const Vec<Dim> r0 = reference_vector(p, links, i, k);
-            const double r = r0.norm();
-            const Vec<Dim> g = -links.kernel_slope(r) / r * r0; // grad_i W(X_i - X_j)
-            m += p.volume[links.partner[k]] * g * r0.transpose();
-        }
-        Eigen::JacobiSVD<Mat<Dim>> svd(m);
-        const auto sv = svd.singularValues();
-        Mat<Dim> b;
-        if (sv[0] > 0 && sv[Dim - 1] > 1e-6 * sv[0]) {
-            b = m.inverse();
-        } else {
-            ++singular;
-            const double tr = m.trace();
-            b = tr > 0 ? Mat<Dim>(Mat<Dim>::Identity() * (Dim / tr)) : Mat<Dim>(Mat<Dim>::Zero());
-        }
-        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-            const Vec<Dim> r0 = reference_vector(p, links, i, k);
-            const double r = r0.norm();
-            links.grad[k] = b * (-links.kernel_slope(r) / r * r0);
+#pragma omp parallel reduction(+ : singular)
+    {
+        std::vector<Vec<Dim>> row;
+#pragma omp for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            row.resize(static_cast<std::size_t>(count(i)));
+            singular += corrected_row(p, links, i, row.data()) ? 0 : 1;
+            key[i] = row_key(row.data(), count(i));
         }
     }
+    // The first particle of each key owns a row of the pool; the others share it if their row
+    // agrees, else get one of their own.
+    std::vector<Index> owner(static_cast<std::size_t>(n));
+    {
+        std::unordered_map<std::uint64_t, Index> first;
+        first.reserve(1024);
+        for (Index i = 0; i < n; ++i)
+            owner[i] = first.emplace(key[i], i).first->second;
+    }
+    key = {};
+    auto &g = links.grad;
+    g.shift.assign(static_cast<std::size_t>(n), 0);
+    LinkIndex pool = 0;
+    const auto allocate = [&](Index i) {
+        g.shift[i] = pool - links.offset[i];
+        pool += count(i);
+    };
+    for (Index i = 0; i < n; ++i)
+        if (owner[i] == i)
+            allocate(i);
+    g.pool.resize(static_cast<std::size_t>(pool));
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+        if (owner[i] == i)
+            corrected_row(p, links, i, g.pool.data() + g.shift[i] + links.offset[i]);
+    std::vector<std::uint8_t> own(static_cast<std::size_t>(n), 0);
+#pragma omp parallel
+    {
+        std::vector<Vec<Dim>> row;
+#pragma omp for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            const Index o = owner[i];
+            if (o == i)
+                continue;
+            row.resize(static_cast<std::size_t>(count(i)));
+            corrected_row(p, links, i, row.data());
+            if (count(o) == count(i) &&
+                rows_agree(row.data(), g.row(o) + links.offset[o], count(i), share_tolerance))
+                g.shift[i] = g.shift[o] + links.offset[o] - links.offset[i];
+            else
+                own[i] = 1;
+        }
+    }
+    for (Index i = 0; i < n; ++i)
+        if (own[i])
+            allocate(i);
+    g.pool.resize(static_cast<std::size_t>(pool));
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+        if (own[i])
+            corrected_row(p, links, i, g.pool.data() + g.shift[i] + links.offset[i]);
+    g.pool.shrink_to_fit();
     return singular;
 }
 
@@ -156,12 +257,12 @@ void link_damage(const Particles<Dim> &p, const LinkList<Dim> &links, std::span<
 
 template LinkList<2> build_links(const Particles<2> &, double, const std::vector<Slot<2>> &,
                                  const Box<2> &, bool);
-template Index correct_gradients(const Particles<2> &, LinkList<2> &);
+template Index correct_gradients(const Particles<2> &, LinkList<2> &, double);
 template void link_damage(const Particles<2> &, const LinkList<2> &, std::span<double>, double,
                           std::span<const std::uint8_t>);
 template LinkList<3> build_links(const Particles<3> &, double, const std::vector<Slot<3>> &,
                                  const Box<3> &, bool);
-template Index correct_gradients(const Particles<3> &, LinkList<3> &);
+template Index correct_gradients(const Particles<3> &, LinkList<3> &, double);
 template void link_damage(const Particles<3> &, const LinkList<3> &, std::span<double>, double,
                           std::span<const std::uint8_t>);
 

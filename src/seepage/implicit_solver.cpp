@@ -70,7 +70,7 @@ template <int Dim> DarcyRows<Dim> darcy_rows(const SeepageModel<Dim> &m) {
         Vec<Dim> self = Vec<Dim>::Zero();
         for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
             const Index j = L.partner[k];
-            const Vec<Dim> c = 0.5 * (kappa[i] + kappa[j]) * p.volume[j] * L.grad[k];
+            const Vec<Dim> c = 0.5 * (kappa[i] + kappa[j]) * p.volume[j] * L.grad(i, k);
             const Source s = source_of(p, j);
             self += c;
             d.col[out] = s.col;
@@ -106,7 +106,7 @@ void add_paper_row(const SeepageModel<Dim> &m, const DarcyRows<Dim> &darcy, Inde
     Vec<Dim> a = Vec<Dim>::Zero();
     for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
         const Index j = L.partner[k];
-        const Vec<Dim> g = p.volume[j] * L.grad[k];
+        const Vec<Dim> g = p.volume[j] * L.grad(i, k);
         a += g;
         const Source s = source_of(p, j);
         add_velocity(s.col, -s.sign * reflect<Dim>(g, s.flip));

@@ -2,6 +2,8 @@
 
 #include "ehm/boundary/ghosts.hpp"
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -17,6 +19,9 @@ SeepageModel<Dim>::SeepageModel(const Particles<Dim> &p, const LinkList<Dim> &li
                                 SeepageScheme scheme)
     : particles_(p), links_(links), scheme_(scheme), permeability_(p.size(), 0.0),
       storage_(p.owned, 1.0), fixed_(p.owned, 0), fixed_head_(p.owned, 0.0) {
+    stencil_ = find_stencil(links, p.owned, std::span<const double>(p.volume));
+    if (!stencil_.runs.empty())
+        darcy_soa_.resize(static_cast<std::size_t>(Dim * p.owned));
     if (scheme != SeepageScheme::Brookshaw)
         return;
     std::vector<double> n(p.size(), 1.0);
@@ -75,21 +80,72 @@ void SeepageModel<Dim>::refresh_ghost_heads(std::span<double> head, bool homogen
     }
 }
 
+// The stencil runs are swept in blocks of this many particles: the block's sums stay in
+// registers while the stencil's links go by, and each link's partners are contiguous loads.
+constexpr Index stencil_block = 8;
+using Block = Eigen::Array<double, stencil_block, 1>;
+
+// In one parallel region: block(a) for each whole block [a, a + stencil_block) of every run,
+// and one(i) for the particles left at a run's end and for every particle off the stencil.
+template <int Dim, class BlockFn, class OneFn>
+void sweep(const LinkStencil<Dim> &st, const BlockFn &block, const OneFn &one) {
+#pragma omp parallel
+    {
+#pragma omp for schedule(static) nowait
+        for (std::size_t r = 0; r < st.runs.size(); ++r) {
+            Index a = st.runs[r].first;
+            for (; a + stencil_block <= st.runs[r].last; a += stencil_block)
+                block(a);
+            for (; a < st.runs[r].last; ++a)
+                one(a);
+        }
+#pragma omp for schedule(static)
+        for (std::size_t q = 0; q < st.others.size(); ++q)
+            one(st.others[q]);
+    }
+}
+
 template <int Dim>
 void SeepageModel<Dim>::darcy_pass(std::span<const double> head, std::span<Vec<Dim>> darcy) const {
     const auto &L = links_;
     const auto &V = particles_.volume;
     const auto &kappa = permeability_;
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < particles_.owned; ++i) {
+    const auto &st = stencil_;
+    const Index owned = particles_.owned;
+    double *soa = darcy_soa_.data();
+    const auto one = [&](Index i) {
+        const Vec<Dim> *grad = L.grad.row(i);
         Vec<Dim> v = Vec<Dim>::Zero();
         for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
             const Index j = L.partner[k];
-            const double kappa_ij = 0.5 * (kappa[i] + kappa[j]);    // Eq 8, inside the sum (guide)
-            v += kappa_ij * V[j] * (head[i] - head[j]) * L.grad[k]; // Eq 4 first line
+            const double kappa_ij = 0.5 * (kappa[i] + kappa[j]);  // Eq 8, inside the sum (guide)
+            v += kappa_ij * V[j] * (head[i] - head[j]) * grad[k]; // Eq 4 first line
         }
         darcy[i] = v;
-    }
+        if (soa)
+            for (int c = 0; c < Dim; ++c)
+                soa[c * owned + i] = v[c];
+    };
+    // The runs: the same terms summed in the same order as `one` (link_stencil.hpp).
+    const auto block = [&](Index a) {
+        const Block ki = Block::Map(kappa.data() + a), hi = Block::Map(head.data() + a);
+        Block v[Dim];
+        for (int c = 0; c < Dim; ++c)
+            v[c].setZero();
+        for (Index s = 0; s < st.size(); ++s) {
+            const Index d = st.delta[s];
+            const Block w = 0.5 * (ki + Block::Map(kappa.data() + a + d)) * st.volume *
+                            (hi - Block::Map(head.data() + a + d));
+            for (int c = 0; c < Dim; ++c)
+                v[c] += w * st.grad[s][c];
+        }
+        for (int c = 0; c < Dim; ++c) {
+            Block::Map(soa + c * owned + a) = v[c];
+            for (Index b = 0; b < stencil_block; ++b)
+                darcy[a + b][c] = v[c][b];
+        }
+    };
+    sweep(st, block, one);
     update_ghost_vectors(particles_, darcy);
 }
 
@@ -100,24 +156,52 @@ void SeepageModel<Dim>::darcy_velocity(std::span<double> head, std::span<Vec<Dim
 }
 
 template <int Dim>
+void SeepageModel<Dim>::divergence_pass(std::span<const Vec<Dim>> darcy,
+                                        std::span<double> rate) const {
+    const auto &L = links_;
+    const auto &V = particles_.volume;
+    const auto &st = stencil_;
+    const Index owned = particles_.owned;
+    const double *soa = darcy_soa_.data();
+    const auto one = [&](Index i) {
+        const Vec<Dim> *grad = L.grad.row(i);
+        double sum = 0.0;
+        for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+            const Index j = L.partner[k];
+            sum += V[j] * (darcy[i] - darcy[j]).dot(grad[k]); // Eq 4 second line
+        }
+        rate[i] = fixed_[i] ? 0.0 : sum / storage_[i];
+    };
+    const auto block = [&](Index a) {
+        Block vi[Dim];
+        for (int c = 0; c < Dim; ++c)
+            vi[c] = Block::Map(soa + c * owned + a);
+        Block sum = Block::Zero();
+        for (Index s = 0; s < st.size(); ++s) {
+            const double *vj = soa + a + st.delta[s];
+            const Vec<Dim> g = st.grad[s];
+            // (v_i - v_j) . g, summed as Eigen's dot sums it.
+            Block dot = (vi[0] - Block::Map(vj)) * g[0];
+            for (int c = 1; c < Dim; ++c)
+                dot += (vi[c] - Block::Map(vj + c * owned)) * g[c];
+            sum += st.volume * dot;
+        }
+        for (Index b = 0; b < stencil_block; ++b)
+            rate[a + b] = fixed_[a + b] ? 0.0 : sum[b] / storage_[a + b];
+    };
+    sweep(st, block, one);
+}
+
+template <int Dim>
 void SeepageModel<Dim>::head_rate(std::span<double> head, std::span<Vec<Dim>> darcy,
                                   std::span<double> rate, bool homogeneous) const {
     const auto &L = links_;
-    const auto &V = particles_.volume;
     const auto &kappa = permeability_;
     const auto &weight = laplacian_weight_;
     refresh_ghost_heads(head, homogeneous);
     if (scheme_ == SeepageScheme::Paper) {
         darcy_pass(head, darcy);
-#pragma omp parallel for schedule(static)
-        for (Index i = 0; i < particles_.owned; ++i) {
-            double sum = 0.0;
-            for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
-                const Index j = L.partner[k];
-                sum += V[j] * (darcy[i] - darcy[j]).dot(L.grad[k]); // Eq 4 second line
-            }
-            rate[i] = fixed_[i] ? 0.0 : sum / storage_[i];
-        }
+        divergence_pass(darcy, rate);
         return;
     }
 #pragma omp parallel for schedule(static)

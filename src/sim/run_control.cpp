@@ -268,17 +268,20 @@ int InterruptWatch::signal() const {
 
 double memory_bytes(const Scenario &sc, double particles, double links) {
     // Per link of each link list: partner and reverse (32-bit) and f_ij (a byte); the seepage's
-    // corrected gradient (and its kernel value when coupled), the implicit operator's entries;
-    // the solid's gradients g_ij and g_ji, hourglass weight and contact slot. Per particle:
-    // state and tensors. Checked against max RSS (bench/README.md "Memory"): estimated 900 and
-    // 1,900-2,010 bytes per particle where 870 (2D explicit seepage) and 1,876-1,993 (2D solid,
-    // bonded and contact platens) were measured.
+    // kernel value when coupled, the implicit operator's entries; the solid's gradients g_ij
+    // and g_ji, hourglass weight and contact slot. Per particle: state and tensors; the
+    // seepage's gradient row shift and component-wise Darcy velocity (its corrected gradients
+    // are stored once per distinct row: on a regular lattice a few thousand vectors, left
+    // out). Checked against max RSS (bench/README.md "Memory"): estimated 479 and 1,900-2,010
+    // bytes per particle where 429 (2D explicit seepage, paper scheme) and 1,876-1,993 (2D
+    // solid, bonded and contact platens) were measured.
     const double vec = 8.0 * sc.dimension;
     const double csr = 4 + 4 + 1;
     double per_link = 0.0;
     double per_particle = 200;
     if (sc.has_hydraulics) {
-        per_link += csr + vec + (sc.coupled() ? 8 : 0);
+        per_link += csr + (sc.coupled() ? 8 : 0);
+        per_particle += 8 + vec;
         if (sc.seepage.integration != Integration::Explicit)
             per_link += (sc.seepage.scheme == SeepageScheme::Paper ? 4.0 : 1.0) * 2 * 12;
     }

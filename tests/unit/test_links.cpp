@@ -70,7 +70,7 @@ TEST(Links, CorrectedGradientsAreExactForLinearFieldsAtFreeEdgesAndCorners) {
         Vec<2> grad = Vec<2>::Zero();
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
-            grad += p.volume[j] * (a.dot(p.position[j]) - a.dot(p.position[i])) * links.grad[k];
+            grad += p.volume[j] * (a.dot(p.position[j]) - a.dot(p.position[i])) * links.grad(i, k);
         }
         EXPECT_NEAR((grad - a).norm(), 0.0, 1e-12) << "particle " << i;
     }
@@ -85,10 +85,35 @@ TEST(Links, CorrectedGradientsAreExactIn3D) {
         Vec<3> grad = Vec<3>::Zero();
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
-            grad += p.volume[j] * (a.dot(p.position[j]) - a.dot(p.position[i])) * links.grad[k];
+            grad += p.volume[j] * (a.dot(p.position[j]) - a.dot(p.position[i])) * links.grad(i, k);
         }
         EXPECT_NEAR((grad - a).norm(), 0.0, 1e-12);
     }
+}
+
+// Shared gradient rows (LinkGradients): at a spacing with no exact binary form the interior
+// particles' rows differ in their last bits; with the default tolerance they share one row, and
+// every shared value stays within 1e-12 (relative) of the particle's own, which a tolerance of
+// 0 keeps (only bit-equal rows share).
+TEST(Links, InteriorGradientRowsAreStoredOnceAndAgreeWithEachParticlesOwn) {
+    Box<2> box;
+    box.hi = Vec<2>::Constant(40 * 0.37);
+    const auto p = fill_lattice(make_lattice(box, 0.37), {});
+    auto shared = build_links(p, 3.015 * 0.37, {}, box);
+    auto own = shared;
+    correct_gradients(p, shared);
+    correct_gradients(p, own, 0.0);
+    // 40 x 40 particles: the 34 x 34 interior ones share one row; the rest are near the edges.
+    EXPECT_LT(shared.grad.pool.size(), 0.2 * static_cast<double>(shared.size()));
+    EXPECT_LT(shared.grad.pool.size(), own.grad.pool.size());
+    double worst = 0.0, largest = 0.0;
+    for (Index i = 0; i < p.owned; ++i)
+        for (LinkIndex k = shared.offset[i]; k < shared.offset[i + 1]; ++k) {
+            worst = std::max(worst, (shared.grad(i, k) - own.grad(i, k)).cwiseAbs().maxCoeff());
+            largest = std::max(largest, own.grad(i, k).cwiseAbs().maxCoeff());
+        }
+    EXPECT_GT(worst, 0.0); // the rows did differ in their last bits
+    EXPECT_LT(worst, 1e-12 * largest);
 }
 
 TEST(Links, ACutLineCutsExactlyTheLinksThatCrossItAndRaisesDamageNextToIt) {

@@ -1,3 +1,4 @@
+#include "ehm/boundary/ghosts.hpp"
 #include "ehm/links/kernel.hpp"
 #include "ehm/seepage/implicit_solver.hpp"
 #include "ehm/seepage/stable_step.hpp"
@@ -202,4 +203,88 @@ TEST(Seepage, StableStepAgreesWithFourierAnalysisAndTheGuide) {
     EXPECT_NEAR(step.lambda_max, lambda_fourier, 0.03 * lambda_fourier);
     // Guide: about 4 dx^2 S / kappa for the two-pass scheme.
     EXPECT_NEAR(step.dt / (1e-5 / 1e-6), 4.0, 0.2);
+}
+
+namespace {
+
+// The paper scheme's rates from a plain gather over every particle's links (Eq 4 as written
+// in seepage_model.hpp), for comparison with the model's stencil sweeps.
+template <int Dim>
+std::vector<double> gathered_rates(const SeepageSample<Dim> &m, std::vector<double> head) {
+    const auto &p = m.particles;
+    const auto &L = m.links;
+    const auto &kappa = m.seepage->permeability();
+    const auto &s = *m.seepage;
+    std::vector<Vec<Dim>> darcy(p.size(), Vec<Dim>::Zero());
+    std::vector<double> rate(p.owned), scratch(p.owned);
+    std::vector<Vec<Dim>> unused(p.size());
+    s.head_rate(head, unused, scratch); // refreshes the ghost heads in `head`
+    for (Index i = 0; i < p.owned; ++i) {
+        Vec<Dim> v = Vec<Dim>::Zero();
+        for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+            const Index j = L.partner[k];
+            const double kappa_ij = 0.5 * (kappa[i] + kappa[j]);
+            v += kappa_ij * p.volume[j] * (head[i] - head[j]) * L.grad(i, k);
+        }
+        darcy[i] = v;
+    }
+    update_ghost_vectors(p, std::span<Vec<Dim>>(darcy));
+    for (Index i = 0; i < p.owned; ++i) {
+        double sum = 0.0;
+        for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+            const Index j = L.partner[k];
+            sum += p.volume[j] * (darcy[i] - darcy[j]).dot(L.grad(i, k));
+        }
+        rate[i] = s.fixed()[i] ? 0.0 : sum / s.storage()[i];
+    }
+    return rate;
+}
+
+template <int Dim> void expect_stencil_matches_gather(const std::string &text) {
+    auto m = build_seepage_sample<Dim>(scenario_from(text));
+    const Index n = m->particles.owned;
+    const auto &st = m->seepage->stencil();
+    // The runs must carry most particles, and the gather the rest, for the test to see both.
+    EXPECT_GT(st.on_stencil(), n / 5);
+    EXPECT_GT(static_cast<Index>(st.others.size()), n / 20);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(0.5, 1.5);
+    std::vector<double> kappa(n), head(m->particles.size());
+    for (Index i = 0; i < n; ++i) {
+        kappa[i] = 1e-6 * u(rng);
+        head[i] = 100.0 * u(rng);
+    }
+    m->seepage->set_permeability(kappa);
+    std::vector<Vec<Dim>> darcy(m->particles.size());
+    std::vector<double> rate(n);
+    auto h = head;
+    m->seepage->head_rate(h, darcy, rate);
+    const auto expected = gathered_rates(*m, head);
+    Index differ = 0;
+    for (Index i = 0; i < n; ++i)
+        differ += rate[i] != expected[i]; // bit for bit
+    EXPECT_EQ(differ, 0);
+}
+
+std::string off_binary_spacing(std::string text, const std::string &box) {
+    text.replace(text.find("spacing = 1.0"), 13, "spacing = 0.37");
+    const auto at = text.find("box = ");
+    text.replace(at, text.find('\n', at) - at, "box = " + box);
+    return with_scheme(text, SeepageScheme::Paper);
+}
+
+} // namespace
+
+// The sweeps along the stencil's runs (link_stencil.hpp) add the same terms in the same order
+// as the link-by-link gather, so they give the same bits: on a lattice at a spacing with no
+// exact binary form (the gradients shared to round-off), around an empty slot, with a held
+// edge, mirror ghosts and random permeabilities and heads.
+TEST(Seepage, StencilRunsGiveTheGatherBitForBit) {
+    const std::string bc = "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\n"
+                           "pressure = 1e5\n";
+    expect_stencil_matches_gather<2>(
+        off_binary_spacing(box_scenario(10, 10, 0, bc), "[[0, 0], [22.2, 14.8]]") +
+        "[[flaws]]\ncenter = [11, 7]\nlength = 4\nwidth = 1\nangle = \"30 deg\"\n");
+    expect_stencil_matches_gather<3>(
+        off_binary_spacing(box_scenario(4, 4, 4, bc), "[[0, 0, 0], [5.92, 5.92, 5.92]]"));
 }

@@ -5,11 +5,11 @@
 // the reverse link j->i (or -1 for a ghost partner), the interaction factor f_ij (1 intact, 0
 // cut or broken; paper Eq 27), one byte; the corrected gradient B_i grad_i W_ij once
 // `correct_gradients` made it (the seepage's links; the solid keeps its own mechanical
-// gradients, so its links would only carry zeros); and, when asked for (the kernel averages
-// of a coupled run's every step), the kernel value: 9 bytes, 25 with the gradient in 2D (33
-// with the value too), 33 in 3D. Not stored: the reference vector X_j - X_i, recomputed
-// from the reference positions (`reference_vector`), and the kernel's slope, needed only where
-// gradients are made (`kernel_slope`). Seepage, mechanics and damage share these arrays.
+// gradients), shared between particles whose rows agree (`LinkGradients`); and, when asked
+// for (the kernel averages of a coupled run's every step), the kernel value: 9 bytes per link
+// (17 with the value), and the gradients' rows. Not stored: the reference vector X_j - X_i,
+// recomputed from the reference positions (`reference_vector`), and the kernel's slope, needed only
+// where gradients are made (`kernel_slope`). Seepage, mechanics and damage share these arrays.
 // Partner and reverse are 32-bit: a rank holds fewer than 2^31 links.
 #include "ehm/geom/flaw.hpp"
 #include "ehm/geom/particles.hpp"
@@ -24,12 +24,29 @@ namespace ehm {
 
 using LinkIndex = std::int64_t;
 
+// The corrected gradients of the links (the seepage's), stored once per distinct row: link k
+// of particle i has pool[shift[i] + k]. Particles whose rows agree to round-off share one row
+// (the interior of a regular lattice, where one stencil serves every particle), so the
+// interior costs a shift per particle instead of a vector per link; particles near edges,
+// flaws and ghosts keep rows of their own.
+template <int Dim> struct LinkGradients {
+    std::vector<LinkIndex> shift; // per owned particle
+    std::vector<Vec<Dim>> pool;
+
+    [[nodiscard]] bool empty() const { return shift.empty(); }
+    [[nodiscard]] const Vec<Dim> &operator()(Index i, LinkIndex k) const {
+        return pool[static_cast<std::size_t>(shift[i] + k)];
+    }
+    // Particle i's row, indexed by the link index k: row(i)[k].
+    [[nodiscard]] const Vec<Dim> *row(Index i) const { return pool.data() + shift[i]; }
+};
+
 template <int Dim> struct LinkList {
     std::vector<LinkIndex> offset; // size owned + 1
     std::vector<std::int32_t> partner;
     std::vector<std::int32_t> reverse; // -1 when the partner is a ghost
     std::vector<double> w;             // W(|X_j - X_i|), or empty (`kernel_value`)
-    std::vector<Vec<Dim>> grad;        // corrected reference gradient, or empty (seepage only)
+    LinkGradients<Dim> grad;           // corrected reference gradients, or empty (seepage only)
     std::vector<std::uint8_t> factor;  // f_ij: 1 or 0
     double radius = 0.0;               // the kernel's support radius
 
@@ -67,7 +84,12 @@ LinkList<Dim> build_links(const Particles<Dim> &particles, double horizon_radius
 // over all links, so that sum_j V_j (phi_j - phi_i) grad_ij is exact for linear phi, at free
 // edges too. A particle with a near-singular matrix (fewer than Dim independent links) keeps
 // the uncorrected gradient scaled by Dim / trace. Returns the number of such particles.
-template <int Dim> Index correct_gradients(const Particles<Dim> &particles, LinkList<Dim> &links);
+// Rows that agree with an earlier particle's to `share_tolerance` (relative to the row's
+// largest component; round-off between lattice positions) are stored once, as that
+// particle's; 0 shares only rows equal bit for bit.
+template <int Dim>
+Index correct_gradients(const Particles<Dim> &particles, LinkList<Dim> &links,
+                        double share_tolerance = 1e-12);
 
 // D_i = 1 - sum_j f_ij V_j / sum_j V_j (guide, Eq 6): the volume-weighted broken fraction,
 // over the links no longer than max_length (the mechanical links when they are limited to the

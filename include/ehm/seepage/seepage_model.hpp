@@ -16,9 +16,10 @@
 // Fixed-head particles (reservoirs) have dH/dt = 0; with Brookshaw's scheme a held patch acts
 // at its geometric edge (hold_at_crossing). The seepage sums run over every link,
 // broken or not (guide): f_ij enters only through the damage, and so the permeability.
-#include "ehm/seepage/seepage_scheme.hpp"
 #include "ehm/geom/particles.hpp"
 #include "ehm/links/link_list.hpp"
+#include "ehm/links/link_stencil.hpp"
+#include "ehm/seepage/seepage_scheme.hpp"
 
 #include <span>
 #include <vector>
@@ -65,10 +66,13 @@ public:
     [[nodiscard]] const std::vector<double> &laplacian_weight() const { return laplacian_weight_; }
     [[nodiscard]] const Particles<Dim> &particles() const { return particles_; }
     [[nodiscard]] const LinkList<Dim> &links() const { return links_; }
+    // The runs of the Darcy and divergence passes (link_stencil.hpp).
+    [[nodiscard]] const LinkStencil<Dim> &stencil() const { return stencil_; }
 
 private:
     void refresh_ghost_heads(std::span<double> head, bool homogeneous) const;
     void darcy_pass(std::span<const double> head, std::span<Vec<Dim>> darcy) const;
+    void divergence_pass(std::span<const Vec<Dim>> darcy, std::span<double> rate) const;
 
     const Particles<Dim> &particles_;
     const LinkList<Dim> &links_;
@@ -78,6 +82,10 @@ private:
     std::vector<unsigned char> fixed_;     // owned
     std::vector<double> fixed_head_;       // owned
     std::vector<double> laplacian_weight_; // per link, Brookshaw scheme only
+    LinkStencil<Dim> stencil_;             // the Darcy passes' regular runs
+    // The Darcy velocity of the owned particles component by component (x of all, then y ...),
+    // for the divergence pass's sweeps along the runs; scratch, rewritten by every Darcy pass.
+    mutable std::vector<double> darcy_soa_;
 };
 
 } // namespace ehm
