@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <stdexcept>
 
 namespace ehm {
 
@@ -46,6 +47,11 @@ template <int Dim> void FrameWriter<Dim>::frame(long step, double time) {
     std::vector<io::PointArray> arrays;
     auto add = [&](const std::string &name) {
         const auto &f = store_.field(name);
+        if (f.values.size() < n_values(f))
+            throw std::logic_error(fmt::format("frame: field '{}' holds {} values, fewer than the "
+                                               "{} of {} particles x {} components",
+                                               f.name, f.values.size(), n_values(f), n,
+                                               f.components));
         arrays.push_back(
             {f.name, f.components, std::span<const double>(f.values).first(n_values(f))});
     };

@@ -1,11 +1,14 @@
 // Output writers: VTU/PVD structure, PNG maps read back with libpng, the bitmap font, and the
 // atomic file writer.
 #include "ehm/core/error.hpp"
+#include "ehm/core/field_store.hpp"
+#include "ehm/geom/lattice.hpp"
 #include "ehm/io/atomic_file.hpp"
 #include "ehm/io/checkpoint.hpp"
 #include "ehm/io/csv_log.hpp"
 #include "ehm/io/png_writer.hpp"
 #include "ehm/io/vtu_writer.hpp"
+#include "ehm/sim/frame_writer.hpp"
 
 #include <gtest/gtest.h>
 #include <png.h>
@@ -331,4 +334,35 @@ TEST(Checkpoint, RoundTripsValuesAndDetectsDamage) {
     write_bytes(version);
     EXPECT_NE(message().find("format version 9"), std::string::npos);
     std::filesystem::remove(path);
+}
+
+// A frame field that fills fewer values than particles x components is a stage's bug: the
+// frame refuses it by name instead of reading past the field's end, and writes no file.
+TEST(Frames, AFieldShorterThanItsParticlesIsRefusedByName) {
+    using namespace ehm;
+    Box<2> box;
+    box.hi = Vec<2>(4.0, 3.0);
+    const auto lattice = make_lattice(box, 1.0);
+    const auto particles = fill_lattice(lattice, {});
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("ehm-frames-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir / "fields");
+    FieldStore store;
+    store.add_frame_field("", "short_field", 2, [&](std::vector<double> &v) {
+        v.assign(static_cast<std::size_t>(particles.owned), 1.0); // one component, not two
+    });
+    FrameWriterOptions options;
+    options.out = dir;
+    FrameWriter<2> writer(options, store, lattice, particles, [&] {
+        return std::span<const Vec<2>>(particles.position).first(particles.owned);
+    });
+    store.next_frame();
+    try {
+        writer.frame(0, 0.0);
+        ADD_FAILURE() << "the short field was written";
+    } catch (const std::logic_error &e) {
+        EXPECT_NE(std::string(e.what()).find("'short_field'"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(std::filesystem::is_empty(dir / "fields"));
+    std::filesystem::remove_all(dir);
 }
