@@ -86,6 +86,7 @@ std::vector<PartStats> part_stats(const Particles<Dim> &p, const LinkList<Dim> &
     for (Index i = 0; i < p.owned; ++i)
         members[part[i]].push_back(i);
     std::vector<int> seen(static_cast<std::size_t>(p.owned), -1); // last part that counted it
+    std::vector<int> met(static_cast<std::size_t>(parts), -1);    // last part that met it
     for (int r = 0; r < parts; ++r) {
         auto &s = stats[r];
         s.particles = static_cast<Index>(members[r].size());
@@ -101,6 +102,10 @@ std::vector<PartStats> part_stats(const Particles<Dim> &p, const LinkList<Dim> &
                 if (seen[owner] != r) {
                     seen[owner] = r;
                     ++s.halo;
+                }
+                if (met[part[owner]] != r) {
+                    met[part[owner]] = r;
+                    ++s.neighbours;
                 }
             }
         }
@@ -121,10 +126,11 @@ std::string decomposition_report(const Particles<Dim> &p, const LinkList<Dim> &l
         "  decomposition      {} ranks, recursive coordinate bisection weighted by links "
         "(largest / mean weight {:.3f})\n",
         parts, total > 0.0 ? largest / (total / parts) : 1.0);
-    out += "    rank  particles       halo        links    links cut\n";
+    out += "    rank  particles       halo        links    links cut  neighbours\n";
     for (int r = 0; r < parts; ++r)
-        out += fmt::format("    {:>4}  {:>9}  {:>9}  {:>11}  {:>11}\n", r, stats[r].particles,
-                           stats[r].halo, stats[r].links, stats[r].cut);
+        out +=
+            fmt::format("    {:>4}  {:>9}  {:>9}  {:>11}  {:>11}  {:>10}\n", r, stats[r].particles,
+                        stats[r].halo, stats[r].links, stats[r].cut, stats[r].neighbours);
     return out;
 }
 

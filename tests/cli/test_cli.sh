@@ -259,7 +259,7 @@ check "check --set domain.spacing=0.5 gives 400 particles" \
 ehm check "$TINY" --ranks 4
 check "check --ranks 4 prints the decomposition: 4 rows whose particles add up to 100" \
     "$([[ $RC -eq 0 && $OUT == *"decomposition      4 ranks"* ]] &&
-        [[ $(printf '%s\n' "$OUT" | awk '$1 ~ /^[0-3]$/ && NF == 5 { n += $2; rows++ }
+        [[ $(printf '%s\n' "$OUT" | awk '$1 ~ /^[0-3]$/ && NF == 6 { n += $2; rows++ }
             END { print rows, n }') == "4 100" ]]; echo $?)" "$(last)"
 ehm check "$TINY" --ranks 0
 check "check --ranks 0 is refused (exit 2)" "$([[ $RC -eq 2 ]]; echo $?)" "$(last)"

@@ -71,7 +71,19 @@ TEST(Decomposition, HaloOfAStraightCutIsTheColumnsWithinTheHorizon) {
         EXPECT_EQ(stats[r].particles, 100);
         EXPECT_EQ(stats[r].halo, 3 * 10);
         EXPECT_EQ(stats[r].cut, crossing / 2); // each crossing pair once from each side
+        EXPECT_EQ(stats[r].neighbours, 1);
     }
+    // Four strips across the long side (a 40 x 5 lattice): the end strips exchange with one
+    // neighbour, the middle ones with two.
+    const auto q = lattice_of<2>(Vec<2>(40, 5));
+    const auto strip_links = build_links(q, 3.015, {}, Box<2>{});
+    const auto ws = link_weights(strip_links);
+    const auto strips = bisect<2>(owned(q), std::span<const double>(ws), 4);
+    const auto ss = part_stats(q, strip_links, std::span<const int>(strips), 4);
+    std::vector<int> neighbours;
+    for (const auto &s : ss)
+        neighbours.push_back(s.neighbours);
+    EXPECT_EQ(neighbours, (std::vector<int>{1, 2, 2, 1}));
 }
 
 // Four parts of a cube: the same partition from the same input (it is computed alike on

@@ -36,6 +36,7 @@ struct PartStats {
     Index halo = 0;      // distinct particles of other parts that its particles link to
     LinkIndex links = 0; // links of its particles
     LinkIndex cut = 0;   // of those, links whose partner another part owns
+    int neighbours = 0;  // other parts that own some of its halo (the messages of an exchange)
     double weight = 0.0;
 };
 
@@ -43,7 +44,8 @@ template <int Dim>
 std::vector<PartStats> part_stats(const Particles<Dim> &particles, const LinkList<Dim> &links,
                                   std::span<const int> part, int parts);
 
-// The table `ehmsph check --ranks N` prints: particles, halo, links and links cut per part,
+// The table `ehmsph check --ranks N` prints: particles, halo, links, links cut and neighbours
+// per part,
 // and the weight imbalance (largest part over the mean).
 template <int Dim>
 std::string decomposition_report(const Particles<Dim> &particles, const LinkList<Dim> &links,
