@@ -7,6 +7,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fmt/format.h>
 #include <limits>
 #include <stdexcept>
@@ -42,13 +43,29 @@ bool link_is_cut(const std::vector<Slot<Dim>> &slots, const Vec<Dim> &a, const V
     return false;
 }
 
+// X_j - X_i of link k for the gradients: the lattice offset (c_j - c_i) dx for an owned
+// partner when dx > 0, computed alike wherever the offset recurs (the positions' own
+// difference varies in its last bits along the lattice); X_j - X_i otherwise (ghosts).
+template <int Dim>
+Vec<Dim> gradient_offset(const Particles<Dim> &p, const LinkList<Dim> &links, double dx, Index i,
+                         LinkIndex k) {
+    const Index j = links.partner[k];
+    if (!(dx > 0.0) || j >= p.owned)
+        return reference_vector(p, links, i, k);
+    Vec<Dim> r;
+    for (int d = 0; d < Dim; ++d)
+        r[d] = static_cast<double>(p.cell[j][d] - p.cell[i][d]) * dx;
+    return r;
+}
+
 // Particle i's corrected gradients, one per link, into out; false when its matrix is
 // near-singular (and the scaled uncorrected gradient was used).
 template <int Dim>
-bool corrected_row(const Particles<Dim> &p, const LinkList<Dim> &links, Index i, Vec<Dim> *out) {
+bool corrected_row(const Particles<Dim> &p, const LinkList<Dim> &links, double dx, Index i,
+                   Vec<Dim> *out) {
     Mat<Dim> m = Mat<Dim>::Zero();
     for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-        const Vec<Dim> r0 = reference_vector(p, links, i, k);
+        const Vec<Dim> r0 = gradient_offset(p, links, dx, i, k);
         const double r = r0.norm();
         const Vec<Dim> g = -links.kernel_slope(r) / r * r0; // grad_i W(X_i - X_j)
         m += p.volume[links.partner[k]] * g * r0.transpose();
@@ -64,38 +81,28 @@ bool corrected_row(const Particles<Dim> &p, const LinkList<Dim> &links, Index i,
         b = tr > 0 ? Mat<Dim>(Mat<Dim>::Identity() * (Dim / tr)) : Mat<Dim>(Mat<Dim>::Zero());
     }
     for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
-        const Vec<Dim> r0 = reference_vector(p, links, i, k);
+        const Vec<Dim> r0 = gradient_offset(p, links, dx, i, k);
         const double r = r0.norm();
         out[k - links.offset[i]] = b * (-links.kernel_slope(r) / r * r0);
     }
     return regular;
 }
 
-template <int Dim> double largest_component(const Vec<Dim> *row, LinkIndex n) {
-    double m = 0.0;
-    for (LinkIndex k = 0; k < n; ++k)
-        m = std::max(m, row[k].cwiseAbs().maxCoeff());
-    return m;
-}
-
-// A hash of the link count and the components rounded to 1e-9 of the largest: rows that agree
-// to round-off almost always share it (one that does not just keeps its own row).
+// A hash of the link count and the components' bits.
 template <int Dim> std::uint64_t row_key(const Vec<Dim> *row, LinkIndex n) {
-    const double unit = 1e-9 * largest_component(row, n);
     std::uint64_t h = 1469598103934665603ull ^ static_cast<std::uint64_t>(n);
     for (LinkIndex k = 0; k < n; ++k)
         for (int d = 0; d < Dim; ++d) {
-            const auto q = unit > 0 ? std::llround(row[k][d] / unit) : 0ll;
-            h = (h ^ static_cast<std::uint64_t>(q)) * 1099511628211ull;
+            std::uint64_t bits = 0;
+            std::memcpy(&bits, &row[k][d], sizeof bits);
+            h = (h ^ bits) * 1099511628211ull;
         }
     return h;
 }
 
-template <int Dim>
-bool rows_agree(const Vec<Dim> *a, const Vec<Dim> *b, LinkIndex n, double tolerance) {
-    const double limit = tolerance * largest_component(b, n);
+template <int Dim> bool rows_equal(const Vec<Dim> *a, const Vec<Dim> *b, LinkIndex n) {
     for (LinkIndex k = 0; k < n; ++k)
-        if ((a[k] - b[k]).cwiseAbs().maxCoeff() > limit)
+        if (a[k] != b[k])
             return false;
     return true;
 }
@@ -164,10 +171,13 @@ LinkList<Dim> build_links(const Particles<Dim> &p, double radius,
 }
 
 template <int Dim>
-Index correct_gradients(const Particles<Dim> &p, LinkList<Dim> &links, double share_tolerance) {
+Index correct_gradients(const Particles<Dim> &p, LinkList<Dim> &links, double spacing) {
     const Index n = p.owned;
     const auto count = [&](Index i) { return links.offset[i + 1] - links.offset[i]; };
-    // First pass: every particle's row, kept only as a key (its rounded components).
+    const auto row_of = [&](Index i, Vec<Dim> *out) {
+        return corrected_row(p, links, spacing, i, out);
+    };
+    // First pass: every particle's row, kept only as a key.
     std::vector<std::uint64_t> key(static_cast<std::size_t>(n));
     Index singular = 0;
 #pragma omp parallel reduction(+ : singular)
@@ -176,12 +186,12 @@ Index correct_gradients(const Particles<Dim> &p, LinkList<Dim> &links, double sh
 #pragma omp for schedule(static)
         for (Index i = 0; i < n; ++i) {
             row.resize(static_cast<std::size_t>(count(i)));
-            singular += corrected_row(p, links, i, row.data()) ? 0 : 1;
+            singular += row_of(i, row.data()) ? 0 : 1;
             key[i] = row_key(row.data(), count(i));
         }
     }
-    // The first particle of each key owns a row of the pool; the others share it if their row
-    // agrees, else get one of their own.
+    // The first particle of each key stores its row in the pool; the others with the same key
+    // share it when their rows are equal (a hash collision keeps a row of its own).
     std::vector<Index> owner(static_cast<std::size_t>(n));
     {
         std::unordered_map<std::uint64_t, Index> first;
@@ -204,7 +214,7 @@ Index correct_gradients(const Particles<Dim> &p, LinkList<Dim> &links, double sh
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
         if (owner[i] == i)
-            corrected_row(p, links, i, g.pool.data() + g.shift[i] + links.offset[i]);
+            row_of(i, g.pool.data() + g.shift[i] + links.offset[i]);
     std::vector<std::uint8_t> own(static_cast<std::size_t>(n), 0);
 #pragma omp parallel
     {
@@ -215,9 +225,9 @@ Index correct_gradients(const Particles<Dim> &p, LinkList<Dim> &links, double sh
             if (o == i)
                 continue;
             row.resize(static_cast<std::size_t>(count(i)));
-            corrected_row(p, links, i, row.data());
+            row_of(i, row.data());
             if (count(o) == count(i) &&
-                rows_agree(row.data(), g.row(o) + links.offset[o], count(i), share_tolerance))
+                rows_equal(row.data(), g.row(o) + links.offset[o], count(i)))
                 g.shift[i] = g.shift[o] + links.offset[o] - links.offset[i];
             else
                 own[i] = 1;
@@ -230,7 +240,7 @@ Index correct_gradients(const Particles<Dim> &p, LinkList<Dim> &links, double sh
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
         if (own[i])
-            corrected_row(p, links, i, g.pool.data() + g.shift[i] + links.offset[i]);
+            row_of(i, g.pool.data() + g.shift[i] + links.offset[i]);
     g.pool.shrink_to_fit();
     return singular;
 }

@@ -200,7 +200,7 @@ template <int Dim> std::unique_ptr<SeepageSample<Dim>> build_seepage_sample(cons
 
     // The kernel values only where a coupled run averages with them every step.
     m.links = build_links(m.particles, radius, m.slots, m.lattice.box, sc.coupled());
-    m.singular_corrections = correct_gradients(m.particles, m.links);
+    m.singular_corrections = correct_gradients(m.particles, m.links, m.lattice.spacing);
     m.damage.assign(m.particles.owned, 0.0);
     link_damage(m.particles, m.links, std::span<double>(m.damage));
 

@@ -91,18 +91,18 @@ TEST(Links, CorrectedGradientsAreExactIn3D) {
     }
 }
 
-// Shared gradient rows (LinkGradients): at a spacing with no exact binary form the interior
-// particles' rows differ in their last bits; with the default tolerance they share one row, and
-// every shared value stays within 1e-12 (relative) of the particle's own, which a tolerance of
-// 0 keeps (only bit-equal rows share).
-TEST(Links, InteriorGradientRowsAreStoredOnceAndAgreeWithEachParticlesOwn) {
+// Shared gradient rows (LinkGradients): at a spacing with no exact binary form, X_j - X_i
+// varies in its last bits along the lattice; built from the lattice offsets instead, the rows
+// of the interior particles are equal and stored once, and every value stays within 1e-13
+// (relative) of the row made from the positions.
+TEST(Links, InteriorGradientRowsAreStoredOnceAndAgreeWithThePositionsRows) {
     Box<2> box;
     box.hi = Vec<2>::Constant(40 * 0.37);
     const auto p = fill_lattice(make_lattice(box, 0.37), {});
     auto shared = build_links(p, 3.015 * 0.37, {}, box);
     auto own = shared;
-    correct_gradients(p, shared);
-    correct_gradients(p, own, 0.0);
+    correct_gradients(p, shared, 0.37);
+    correct_gradients(p, own);
     // 40 x 40 particles: the 34 x 34 interior ones share one row; the rest are near the edges.
     EXPECT_LT(shared.grad.pool.size(), 0.2 * static_cast<double>(shared.size()));
     EXPECT_LT(shared.grad.pool.size(), own.grad.pool.size());
@@ -112,8 +112,38 @@ TEST(Links, InteriorGradientRowsAreStoredOnceAndAgreeWithEachParticlesOwn) {
             worst = std::max(worst, (shared.grad(i, k) - own.grad(i, k)).cwiseAbs().maxCoeff());
             largest = std::max(largest, own.grad(i, k).cwiseAbs().maxCoeff());
         }
-    EXPECT_GT(worst, 0.0); // the rows did differ in their last bits
-    EXPECT_LT(worst, 1e-12 * largest);
+    EXPECT_GT(worst, 0.0); // the positions' rows did differ in their last bits
+    EXPECT_LT(worst, 1e-13 * largest);
+}
+
+// A particle's gradients are a function of its own neighbourhood, not of where the lattice
+// starts or which other particles it holds (as a rank's part of a larger sample): the same
+// place in a 30 x 30 lattice from 0 and in a 40 x 40 one from -3.7 (10 spacings of 0.37) has
+// the same row bit for bit, where the rows made from the positions differ in their last bits.
+TEST(Links, AGradientRowDependsOnTheNeighbourhoodAlone) {
+    std::vector<std::vector<Vec<2>>> rows, from_positions;
+    for (const int n : {30, 40}) {
+        Box<2> box;
+        box.lo = Vec<2>::Constant(-(n - 30) * 0.37);
+        box.hi = box.lo + Vec<2>::Constant(n * 0.37);
+        const auto p = fill_lattice(make_lattice(box, 0.37), {});
+        auto links = build_links(p, 3.015 * 0.37, {}, box);
+        auto plain = links;
+        correct_gradients(p, links, 0.37);
+        correct_gradients(p, plain);
+        const int c = 15 + (n - 30);
+        const Index i = static_cast<Index>(c) * n + c;
+        ASSERT_EQ(p.cell[i][0], c);
+        ASSERT_EQ(p.cell[i][1], c);
+        rows.emplace_back();
+        from_positions.emplace_back();
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            rows.back().push_back(links.grad(i, k));
+            from_positions.back().push_back(plain.grad(i, k));
+        }
+    }
+    EXPECT_EQ(rows[0], rows[1]);
+    EXPECT_NE(from_positions[0], from_positions[1]); // what the offsets guard against
 }
 
 TEST(Links, ACutLineCutsExactlyTheLinksThatCrossItAndRaisesDamageNextToIt) {

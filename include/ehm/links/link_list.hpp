@@ -25,10 +25,10 @@ namespace ehm {
 using LinkIndex = std::int64_t;
 
 // The corrected gradients of the links (the seepage's), stored once per distinct row: link k
-// of particle i has pool[shift[i] + k]. Particles whose rows agree to round-off share one row
-// (the interior of a regular lattice, where one stencil serves every particle), so the
-// interior costs a shift per particle instead of a vector per link; particles near edges,
-// flaws and ghosts keep rows of their own.
+// of particle i has pool[shift[i] + k]. Particles with equal rows share one (the interior of
+// a regular lattice, where one stencil serves every particle), so the interior costs a shift
+// per particle instead of a vector per link; particles near edges, flaws and ghosts keep rows
+// of their own.
 template <int Dim> struct LinkGradients {
     std::vector<LinkIndex> shift; // per owned particle
     std::vector<Vec<Dim>> pool;
@@ -84,12 +84,14 @@ LinkList<Dim> build_links(const Particles<Dim> &particles, double horizon_radius
 // over all links, so that sum_j V_j (phi_j - phi_i) grad_ij is exact for linear phi, at free
 // edges too. A particle with a near-singular matrix (fewer than Dim independent links) keeps
 // the uncorrected gradient scaled by Dim / trace. Returns the number of such particles.
-// Rows that agree with an earlier particle's to `share_tolerance` (relative to the row's
-// largest component; round-off between lattice positions) are stored once, as that
-// particle's; 0 shares only rows equal bit for bit.
+// With the lattice `spacing` (> 0), the vector to an owned partner is the lattice offset
+// (c_j - c_i) dx, computed alike wherever it recurs, so particles with the same neighbourhood
+// get the same row bit for bit (X_j - X_i varies in its last bits along the lattice) and it is
+// stored once; a row is a function of the particle's own neighbourhood alone, whichever other
+// particles a rank or thread holds. 0: X_j - X_i for every link (rows shared only when equal).
 template <int Dim>
 Index correct_gradients(const Particles<Dim> &particles, LinkList<Dim> &links,
-                        double share_tolerance = 1e-12);
+                        double spacing = 0.0);
 
 // D_i = 1 - sum_j f_ij V_j / sum_j V_j (guide, Eq 6): the volume-weighted broken fraction,
 // over the links no longer than max_length (the mechanical links when they are limited to the
