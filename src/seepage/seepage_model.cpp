@@ -80,6 +80,8 @@ void SeepageModel<Dim>::refresh_ghost_heads(std::span<double> head, bool homogen
     }
 }
 
+namespace {
+
 // The stencil runs are swept in blocks of this many particles: the block's sums stay in
 // registers while the stencil's links go by, and each link's partners are contiguous loads.
 constexpr Index stencil_block = 8;
@@ -104,6 +106,8 @@ void sweep(const LinkStencil<Dim> &st, const BlockFn &block, const OneFn &one) {
             one(st.others[q]);
     }
 }
+
+} // namespace
 
 template <int Dim>
 void SeepageModel<Dim>::darcy_pass(std::span<const double> head, std::span<Vec<Dim>> darcy) const {
