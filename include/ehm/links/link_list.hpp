@@ -5,7 +5,7 @@
 // the reverse link j->i (or -1 for a ghost partner), the interaction factor f_ij (1 intact, 0
 // cut or broken; paper Eq 27), one byte; the corrected gradient B_i grad_i W_ij once
 // `correct_gradients` made it (the seepage's links; the solid keeps its own mechanical
-// gradients), shared between particles whose rows agree (`LinkGradients`); and, when asked
+// gradients), stored once for particles with equal rows (`LinkGradients`); and, when asked
 // for (the kernel averages of a coupled run's every step), the kernel value: 9 bytes per link
 // (17 with the value), and the gradients' rows. Not stored: the reference vector X_j - X_i,
 // recomputed from the reference positions (`reference_vector`), and the kernel's slope, needed only
