@@ -1,6 +1,5 @@
 #include "ehm/links/link_stencil.hpp"
 
-#include <algorithm>
 #include <unordered_map>
 
 namespace ehm {
@@ -88,7 +87,6 @@ LinkStencil<Dim> find_stencil(const LinkList<Dim> &links, Index owned,
             ++j;
         if (j - i >= min_run) {
             st.runs.push_back({i, j});
-            st.longest = std::max(st.longest, j - i);
         } else {
             for (Index k = i; k < j; ++k)
                 st.others.push_back(k);

@@ -271,7 +271,7 @@ double memory_bytes(const Scenario &sc, double particles, double links) {
     // kernel value when coupled, the implicit operator's entries; the solid's gradients g_ij
     // and g_ji, hourglass weight and contact slot. Per particle: state and tensors; the
     // seepage's gradient row shift and component-wise Darcy velocity (its corrected gradients
-    // are stored once per distinct row: on a regular lattice a few thousand vectors, left
+    // are stored once per distinct row: 13,692 vectors for 28 M links at 1M particles, left
     // out). Checked against max RSS (bench/README.md "Memory"): estimated 479 and 1,900-2,010
     // bytes per particle where 429 (2D explicit seepage, paper scheme) and 1,876-1,993 (2D
     // solid, bonded and contact platens) were measured.

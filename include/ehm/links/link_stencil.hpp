@@ -23,7 +23,6 @@ template <int Dim> struct LinkStencil {
     double volume = 0.0;        // V_j, the same for every partner of a run's particle
     std::vector<IndexRun> runs; // consecutive particles on the stencil
     std::vector<Index> others;  // the owned particles in no run, ascending
-    Index longest = 0;          // the longest run
 
     [[nodiscard]] Index size() const { return static_cast<Index>(delta.size()); }
     [[nodiscard]] Index on_stencil() const;
