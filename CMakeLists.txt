@@ -53,7 +53,6 @@ add_library(ehm
     src/parallel/decomposition.cpp
     src/mechanics/kinematics.cpp
     src/mechanics/internal_force.cpp
-    src/mechanics/stabilisation.cpp
     src/mechanics/solid_model.cpp
     src/mechanics/link_contact.cpp
     src/fracture/weibull.cpp

@@ -274,8 +274,7 @@ template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
                 pore_of_solid_[j] = p[seepage_of_[j]];
         solid_pore_force_.resize(load_.size());
         const auto &solid = *solid_.solid;
-        pore_pressure_link_force(solid_.particles, solid_.links, solid.gradients(),
-                                 solid.reverse_gradients(), biot_,
+        pore_pressure_link_force(solid_.particles, solid_.links, solid.rows(), biot_,
                                  std::span<const double>(pore_of_solid_),
                                  std::span<Vec<Dim>>(solid_pore_force_));
     }

@@ -25,29 +25,30 @@ void pore_pressure_force(const Particles<Dim> &p, const LinkList<Dim> &links, do
 
 template <int Dim>
 void pore_pressure_link_force(const Particles<Dim> &p, const LinkList<Dim> &links,
-                              std::span<const Vec<Dim>> gradient,
-                              std::span<const Vec<Dim>> reverse_gradient, double biot,
+                              const MechanicalRows<Dim> &rows, double biot,
                               std::span<const double> pressure, std::span<Vec<Dim>> force) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < p.owned; ++i) {
+        const MechanicalLink<Dim> *row = rows.row(i);
         Vec<Dim> f = Vec<Dim>::Zero();
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
             if (j >= p.owned || links.factor[k] == 0.0)
                 continue;
             f += links.factor[k] * p.volume[j] *
-                 (pressure[i] * gradient[k] - pressure[j] * reverse_gradient[k]);
+                 (pressure[i] * row[k].gradient -
+                  pressure[j] * rows.row(j)[links.reverse[k]].gradient);
         }
         force[i] = -biot * f; // Eq 13 in Eq 27: the -alpha p I part of the total stress
     }
 }
 
 template void pore_pressure_link_force(const Particles<2> &, const LinkList<2> &,
-                                       std::span<const Vec<2>>, std::span<const Vec<2>>, double,
-                                       std::span<const double>, std::span<Vec<2>>);
+                                       const MechanicalRows<2> &, double, std::span<const double>,
+                                       std::span<Vec<2>>);
 template void pore_pressure_link_force(const Particles<3> &, const LinkList<3> &,
-                                       std::span<const Vec<3>>, std::span<const Vec<3>>, double,
-                                       std::span<const double>, std::span<Vec<3>>);
+                                       const MechanicalRows<3> &, double, std::span<const double>,
+                                       std::span<Vec<3>>);
 template void pore_pressure_force(const Particles<2> &, const LinkList<2> &, double,
                                   std::span<const double>, std::span<const std::uint8_t>,
                                   std::span<Vec<2>>);

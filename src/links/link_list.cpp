@@ -2,16 +2,15 @@
 
 #include "ehm/links/cell_list.hpp"
 #include "ehm/links/kernel.hpp"
+#include "ehm/links/link_rows.hpp"
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <fmt/format.h>
 #include <limits>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace ehm {
 namespace {
@@ -43,21 +42,6 @@ bool link_is_cut(const std::vector<Slot<Dim>> &slots, const Vec<Dim> &a, const V
     return false;
 }
 
-// X_j - X_i of link k for the gradients: the lattice offset (c_j - c_i) dx for an owned
-// partner when dx > 0, computed alike wherever the offset recurs (the positions' own
-// difference varies in its last bits along the lattice); X_j - X_i otherwise (ghosts).
-template <int Dim>
-Vec<Dim> gradient_offset(const Particles<Dim> &p, const LinkList<Dim> &links, double dx, Index i,
-                         LinkIndex k) {
-    const Index j = links.partner[k];
-    if (!(dx > 0.0) || j >= p.owned)
-        return reference_vector(p, links, i, k);
-    Vec<Dim> r;
-    for (int d = 0; d < Dim; ++d)
-        r[d] = static_cast<double>(p.cell[j][d] - p.cell[i][d]) * dx;
-    return r;
-}
-
 // Particle i's corrected gradients, one per link, into out; false when its matrix is
 // near-singular (and the scaled uncorrected gradient was used).
 template <int Dim>
@@ -86,25 +70,6 @@ bool corrected_row(const Particles<Dim> &p, const LinkList<Dim> &links, double d
         out[k - links.offset[i]] = b * (-links.kernel_slope(r) / r * r0);
     }
     return regular;
-}
-
-// A hash of the link count and the components' bits.
-template <int Dim> std::uint64_t row_key(const Vec<Dim> *row, LinkIndex n) {
-    std::uint64_t h = 1469598103934665603ull ^ static_cast<std::uint64_t>(n);
-    for (LinkIndex k = 0; k < n; ++k)
-        for (int d = 0; d < Dim; ++d) {
-            std::uint64_t bits = 0;
-            std::memcpy(&bits, &row[k][d], sizeof bits);
-            h = (h ^ bits) * 1099511628211ull;
-        }
-    return h;
-}
-
-template <int Dim> bool rows_equal(const Vec<Dim> *a, const Vec<Dim> *b, LinkIndex n) {
-    for (LinkIndex k = 0; k < n; ++k)
-        if (a[k] != b[k])
-            return false;
-    return true;
 }
 
 } // namespace
@@ -172,77 +137,10 @@ LinkList<Dim> build_links(const Particles<Dim> &p, double radius,
 
 template <int Dim>
 Index correct_gradients(const Particles<Dim> &p, LinkList<Dim> &links, double spacing) {
-    const Index n = p.owned;
-    const auto count = [&](Index i) { return links.offset[i + 1] - links.offset[i]; };
-    const auto row_of = [&](Index i, Vec<Dim> *out) {
-        return corrected_row(p, links, spacing, i, out);
-    };
-    // First pass: every particle's row, kept only as a key.
-    std::vector<std::uint64_t> key(static_cast<std::size_t>(n));
-    Index singular = 0;
-#pragma omp parallel reduction(+ : singular)
-    {
-        std::vector<Vec<Dim>> row;
-#pragma omp for schedule(static)
-        for (Index i = 0; i < n; ++i) {
-            row.resize(static_cast<std::size_t>(count(i)));
-            singular += row_of(i, row.data()) ? 0 : 1;
-            key[i] = row_key(row.data(), count(i));
-        }
-    }
-    // The first particle of each key stores its row in the pool; the others with the same key
-    // share it when their rows are equal (a hash collision keeps a row of its own).
-    std::vector<Index> owner(static_cast<std::size_t>(n));
-    {
-        std::unordered_map<std::uint64_t, Index> first;
-        first.reserve(1024);
-        for (Index i = 0; i < n; ++i)
-            owner[i] = first.emplace(key[i], i).first->second;
-    }
-    key = {};
-    auto &g = links.grad;
-    g.shift.assign(static_cast<std::size_t>(n), 0);
-    LinkIndex pool = 0;
-    const auto allocate = [&](Index i) {
-        g.shift[i] = pool - links.offset[i];
-        pool += count(i);
-    };
-    for (Index i = 0; i < n; ++i)
-        if (owner[i] == i)
-            allocate(i);
-    g.pool.resize(static_cast<std::size_t>(pool));
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i)
-        if (owner[i] == i)
-            row_of(i, g.pool.data() + g.shift[i] + links.offset[i]);
-    std::vector<std::uint8_t> own(static_cast<std::size_t>(n), 0);
-#pragma omp parallel
-    {
-        std::vector<Vec<Dim>> row;
-#pragma omp for schedule(static)
-        for (Index i = 0; i < n; ++i) {
-            const Index o = owner[i];
-            if (o == i)
-                continue;
-            row.resize(static_cast<std::size_t>(count(i)));
-            row_of(i, row.data());
-            if (count(o) == count(i) &&
-                rows_equal(row.data(), g.row(o) + links.offset[o], count(i)))
-                g.shift[i] = g.shift[o] + links.offset[o] - links.offset[i];
-            else
-                own[i] = 1;
-        }
-    }
-    for (Index i = 0; i < n; ++i)
-        if (own[i])
-            allocate(i);
-    g.pool.resize(static_cast<std::size_t>(pool));
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i)
-        if (own[i])
-            row_of(i, g.pool.data() + g.shift[i] + links.offset[i]);
-    g.pool.shrink_to_fit();
-    return singular;
+    return share_rows(
+        links, p.owned,
+        [&](Index i, Vec<Dim> *out) { return corrected_row(p, links, spacing, i, out); },
+        links.grad);
 }
 
 template <int Dim>

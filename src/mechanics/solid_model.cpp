@@ -4,6 +4,7 @@
 #include "ehm/mechanics/kinematics.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 namespace ehm {
@@ -11,47 +12,41 @@ namespace ehm {
 template <int Dim>
 SolidModel<Dim>::SolidModel(const Particles<Dim> &p, const LinkList<Dim> &links,
                             SolidParameters params)
-    : particles_(p), links_(links), params_(params), grad_(links.size()),
+    : particles_(p), links_(links), params_(params), row_alone_(p.owned, 0),
       x_(p.position.begin(), p.position.begin() + p.owned), v_(p.owned, Vec<Dim>::Zero()),
       force_(p.owned, Vec<Dim>::Zero()), f_(p.owned, Mat<Dim>::Identity()),
       sigma_(p.owned, Mat<Dim>::Zero()), piola_(p.owned, Mat<Dim>::Zero()),
       cofactor_(p.owned, Mat<Dim>::Identity()), held_(p.owned, 0),
       held_value_(p.owned, Vec<Dim>::Zero()) {
-    mechanical_gradients(p, links, std::span<Vec<Dim>>(grad_));
-    reverse_grad_.resize(links.size());
-    gather_reverse_gradients(links, std::span<const Vec<Dim>>(grad_),
-                             std::span<Vec<Dim>>(reverse_grad_));
-    hourglass_weight_.resize(links.size());
-    hourglass_weights(p, links, params_.hourglass, params_.young, params_.kernel_at_zero,
-                      std::span<double>(hourglass_weight_));
+    mechanical_rows(p, links, row_inputs(), rows_);
+    runs_ = solid_runs(p, links, rows_);
+}
+
+template <int Dim> MechanicalRowInputs SolidModel<Dim>::row_inputs() const {
+    MechanicalRowInputs in;
+    in.spacing = params_.lattice_spacing;
+    in.hourglass = {params_.hourglass, params_.young, params_.kernel_at_zero};
+    return in;
 }
 
 template <int Dim> bool SolidModel<Dim>::detached(Index i) const {
+    const MechanicalLink<Dim> *row = rows_.row(i);
     for (LinkIndex k = links_.offset[i]; k < links_.offset[i + 1]; ++k)
-        if (links_.factor[k] != 0.0 && !grad_[k].isZero(0.0))
+        if (links_.factor[k] != 0.0 && !row[k].gradient.isZero(0.0))
             return false;
     return true;
 }
 
 template <int Dim> Index SolidModel<Dim>::links_changed(std::span<const Index> touched) {
-    const auto &L = links_;
-    const auto m = static_cast<Index>(touched.size());
-    Index detached = 0;
-#pragma omp parallel for schedule(static) reduction(+ : detached)
-    for (Index t = 0; t < m; ++t)
-        detached += !mechanical_gradient_of(particles_, L, touched[t], std::span<Vec<Dim>>(grad_));
-        // Each entry below is written by exactly one touched particle (its own link's reverse).
-#pragma omp parallel for schedule(static)
-    for (Index t = 0; t < m; ++t) {
-        const Index i = touched[t];
-        for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
-            if (L.reverse[k] >= 0)
-                reverse_grad_[L.reverse[k]] = grad_[k];
-            if (L.factor[k] == 0.0)
-                hourglass_weight_[k] = 0.0; // the weight is proportional to f_ij
-        }
-    }
-    return detached;
+    if (!runs_.empty())
+        leave_stencil(runs_.stencil, links_, touched, true);
+    return renew_mechanical_rows(particles_, links_, row_inputs(), touched, rows_, row_alone_);
+}
+
+template <int Dim> void SolidModel<Dim>::links_restored() {
+    mechanical_rows(particles_, links_, row_inputs(), rows_);
+    std::fill(row_alone_.begin(), row_alone_.end(), std::uint8_t{0});
+    runs_ = solid_runs(particles_, links_, rows_);
 }
 
 template <int Dim>
@@ -86,11 +81,11 @@ LinkForceInputs<Dim> SolidModel<Dim>::elastic_inputs(std::span<const Mat<Dim>> p
                                                      std::span<const Mat<Dim>> deformation,
                                                      std::span<const Vec<Dim>> x) const {
     LinkForceInputs<Dim> in;
-    in.gradient = grad_;
-    in.reverse_gradient = reverse_grad_;
+    in.rows = &rows_;
+    in.runs = runs_.empty() ? nullptr : &runs_;
     in.piola = piola;
     if (params_.hourglass != 0.0) {
-        in.hourglass_weight = hourglass_weight_;
+        in.hourglass = true;
         in.deformation = deformation;
         in.position = x;
     }
@@ -99,8 +94,8 @@ LinkForceInputs<Dim> SolidModel<Dim>::elastic_inputs(std::span<const Mat<Dim>> p
 
 template <int Dim> void SolidModel<Dim>::evaluate_forces(double dt) {
     const Index n = particles_.owned;
-    deformation_gradient(particles_, links_, std::span<const Vec<Dim>>(grad_),
-                         std::span<const Vec<Dim>>(x_), std::span<Mat<Dim>>(f_));
+    deformation_gradient(particles_, links_, rows_, std::span<const Vec<Dim>>(x_),
+                         std::span<Mat<Dim>>(f_));
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
         stress_of(f_[i], sigma_[i], piola_[i], cofactor_[i]);
@@ -179,8 +174,8 @@ template <int Dim> double SolidModel<Dim>::stable_step(int iterations) const {
         norm = std::sqrt(norm);
         for (Index i = 0; i < n; ++i)
             x[i] = particles_.position[i] + amplitude * u[i] / norm;
-        deformation_gradient(particles_, links_, std::span<const Vec<Dim>>(grad_),
-                             std::span<const Vec<Dim>>(x), std::span<Mat<Dim>>(f));
+        deformation_gradient(particles_, links_, rows_, std::span<const Vec<Dim>>(x),
+                             std::span<Mat<Dim>>(f));
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i)
             stress_of(f[i], sigma[i], piola[i], cofactor[i]);

@@ -81,32 +81,7 @@ void SeepageModel<Dim>::refresh_ghost_heads(std::span<double> head, bool homogen
 }
 
 namespace {
-
-// The stencil runs are swept in blocks of this many particles: the block's sums stay in
-// registers while the stencil's links go by, and each link's partners are contiguous loads.
-constexpr Index stencil_block = 8;
-using Block = Eigen::Array<double, stencil_block, 1>;
-
-// In one parallel region: block(a) for each whole block [a, a + stencil_block) of every run,
-// and one(i) for the particles left at a run's end and for every particle off the stencil.
-template <int Dim, class BlockFn, class OneFn>
-void sweep(const LinkStencil<Dim> &st, const BlockFn &block, const OneFn &one) {
-#pragma omp parallel
-    {
-#pragma omp for schedule(static) nowait
-        for (std::size_t r = 0; r < st.runs.size(); ++r) {
-            Index a = st.runs[r].first;
-            for (; a + stencil_block <= st.runs[r].last; a += stencil_block)
-                block(a);
-            for (; a < st.runs[r].last; ++a)
-                one(a);
-        }
-#pragma omp for schedule(static)
-        for (std::size_t q = 0; q < st.others.size(); ++q)
-            one(st.others[q]);
-    }
-}
-
+using Block = StencilBlock;
 } // namespace
 
 template <int Dim>
@@ -149,7 +124,7 @@ void SeepageModel<Dim>::darcy_pass(std::span<const double> head, std::span<Vec<D
                 darcy[a + b][c] = v[c][b];
         }
     };
-    sweep(st, block, one);
+    sweep_stencil(st, block, one);
     update_ghost_vectors(particles_, darcy);
 }
 
@@ -193,7 +168,7 @@ void SeepageModel<Dim>::divergence_pass(std::span<const Vec<Dim>> darcy,
         for (Index b = 0; b < stencil_block; ++b)
             rate[a + b] = fixed_[a + b] ? 0.0 : sum[b] / storage_[a + b];
     };
-    sweep(st, block, one);
+    sweep_stencil(st, block, one);
 }
 
 template <int Dim>

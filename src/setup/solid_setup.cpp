@@ -254,7 +254,9 @@ template <int Dim> std::unique_ptr<SolidSetup<Dim>> build_solid(const Scenario &
     make_lattice_and_slots(sc, s);
     s.particles = fill_lattice(s.lattice, s.slots);
     make_links_and_kinds(sc, s);
-    s.solid = std::make_unique<SolidModel<Dim>>(s.particles, s.links, solid_parameters<Dim>(sc));
+    auto params = solid_parameters<Dim>(sc);
+    params.lattice_spacing = s.lattice.spacing; // the rows are shared along the lattice
+    s.solid = std::make_unique<SolidModel<Dim>>(s.particles, s.links, params);
     set_loading(sc, s);
     if (sc.damage.enabled)
         s.fracture = make_fracture(sc, s);

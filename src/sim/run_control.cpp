@@ -268,13 +268,14 @@ int InterruptWatch::signal() const {
 
 double memory_bytes(const Scenario &sc, double particles, double links) {
     // Per link of each link list: partner and reverse (32-bit) and f_ij (a byte); the seepage's
-    // kernel value when coupled, the implicit operator's entries; the solid's gradients g_ij
-    // and g_ji, hourglass weight and contact slot. Per particle: state and tensors; the
-    // seepage's gradient row shift and component-wise Darcy velocity (its corrected gradients
-    // are stored once per distinct row: 13,692 vectors for 28 M links at 1M particles, left
-    // out). Checked against max RSS (bench/README.md "Memory"): estimated 479 and 1,900-2,010
-    // bytes per particle where 429 (2D explicit seepage, paper scheme) and 1,876-1,993 (2D
-    // solid, bonded and contact platens) were measured.
+    // kernel value when coupled, the implicit operator's entries; the solid's contact slot.
+    // Per particle: state and tensors; the seepage's gradient row shift and component-wise
+    // Darcy velocity, the solid's row shift and flag. The rows themselves (the seepage's
+    // corrected gradients, the solid's gradients and hourglass weights) are stored once per
+    // distinct row and left out: 13,692 vectors for 28 M links at 1M particles; a fracture
+    // run adds a row per particle whose links broke. Checked against max RSS (bench/README.md
+    // "Memory"): estimated 479 and 1,900-2,010 bytes per particle where 429 (2D explicit seepage,
+    // paper scheme) and 1,876-1,993 (2D solid, bonded and contact platens) were measured.
     const double vec = 8.0 * sc.dimension;
     const double csr = 4 + 4 + 1;
     double per_link = 0.0;
@@ -286,8 +287,11 @@ double memory_bytes(const Scenario &sc, double particles, double links) {
             per_link += (sc.seepage.scheme == SeepageScheme::Paper ? 4.0 : 1.0) * 2 * 12;
     }
     if (sc.has_material) {
-        per_link += csr + 2 * vec + 8 + (sc.damage.enabled || sc.platens.contact ? 4 : 0);
-        per_particle += 8 * 8.0 * sc.dimension * sc.dimension + 6 * vec;
+        per_link += csr + (sc.damage.enabled || sc.platens.contact ? 4 : 0);
+        // + the row shift and flag, and the link pass's runs: P, J F^-T, F, x, v, X and a flag
+        // component by component.
+        per_particle += 8 * 8.0 * sc.dimension * sc.dimension + 6 * vec + 9 +
+                        3 * 8.0 * sc.dimension * sc.dimension + 3 * vec + 8;
     }
     if (sc.coupled()) // the seepage model's per-particle arrays
         per_particle += 200;

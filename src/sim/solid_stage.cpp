@@ -6,7 +6,6 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fmt/format.h>
-#include <numeric>
 
 namespace ehm {
 namespace {
@@ -203,9 +202,7 @@ template <int Dim> void SolidStage<Dim>::start() {
 }
 
 template <int Dim> void SolidStage<Dim>::restored() {
-    std::vector<Index> everyone(static_cast<std::size_t>(setup_.particles.owned));
-    std::iota(everyone.begin(), everyone.end(), Index{0});
-    solid_.links_changed(everyone);
+    solid_.links_restored();
 }
 
 // External work: the platens' and the loads' (pore water, tractions), by the trapezoid of the

@@ -217,8 +217,7 @@ TEST(PorePressureLinkForce, FreeBlockAtUniformPressureRelaxesToSigmaPrimeAlphaP)
     const double alpha = 0.8, p = 1e-4; // E = 1
     const std::vector<double> pressure(particles.owned, p);
     std::vector<Vec<2>> load(particles.owned);
-    pore_pressure_link_force<2>(particles, links, solid.gradients(), solid.reverse_gradients(),
-                                alpha, pressure, load);
+    pore_pressure_link_force<2>(particles, links, solid.rows(), alpha, pressure, load);
     solid.set_particle_load(load);
     solid.evaluate_forces();
     const double dt = 0.5 * solid.stable_step();

@@ -215,7 +215,21 @@ TEST(LinkFracture, IncrementalUpdateAfterBreaksEqualsARebuiltModel) {
         }
     std::sort(touched.begin(), touched.end());
     touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    const auto before = s->solid->rows();
     s->solid->links_changed(touched);
+    // The touched particles get rows of their own at the end of the pool; the others keep
+    // theirs, shared as before.
+    const auto &after = s->solid->rows();
+    LinkIndex grown = 0;
+    for (const Index i : touched)
+        grown += links.offset[i + 1] - links.offset[i];
+    EXPECT_EQ(after.pool.size(), before.pool.size() + static_cast<std::size_t>(grown));
+    for (Index i = 0, t = 0; i < n; ++i) {
+        const bool is_touched = t < static_cast<Index>(touched.size()) && touched[t] == i;
+        t += is_touched;
+        if (!is_touched)
+            ASSERT_EQ(after.shift[i], before.shift[i]);
+    }
     SolidModel<2> fresh(s->particles, links, s->solid->parameters());
     // The same deformed state in both: a shear and a wobble.
     for (Index i = 0; i < n; ++i) {
@@ -232,7 +246,13 @@ TEST(LinkFracture, IncrementalUpdateAfterBreaksEqualsARebuiltModel) {
         diff = std::max(diff, (fresh.force()[i] - s->solid->force()[i]).norm());
     }
     EXPECT_GT(scale, 0.0);
-    EXPECT_LE(diff, 1e-12 * scale);
+    EXPECT_EQ(diff, 0.0); // each row is a function of its particle's links alone
+    // A restore makes the rows again, shared as in a fresh model.
+    s->solid->links_restored();
+    EXPECT_EQ(s->solid->rows().pool.size(), fresh.rows().pool.size());
+    s->solid->evaluate_forces();
+    for (Index i = 0; i < n; ++i)
+        ASSERT_EQ(fresh.force()[i], s->solid->force()[i]);
 }
 
 TEST(LinkFracture, ParticleThatLosesEveryLinkCarriesNoStressAndStaysFinite) {

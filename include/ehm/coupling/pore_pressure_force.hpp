@@ -32,6 +32,7 @@
 // Small strain: the pressure acts on the reference configuration (J F^-T = I).
 #include "ehm/geom/particles.hpp"
 #include "ehm/links/link_list.hpp"
+#include "ehm/mechanics/kinematics.hpp"
 
 #include <cstdint>
 #include <span>
@@ -59,8 +60,7 @@ void pore_pressure_force(const Particles<Dim> &particles, const LinkList<Dim> &l
 // pressure: per skeleton particle (Pa; platens 0). force: per skeleton particle (N/m^3).
 template <int Dim>
 void pore_pressure_link_force(const Particles<Dim> &particles, const LinkList<Dim> &links,
-                              std::span<const Vec<Dim>> gradient,
-                              std::span<const Vec<Dim>> reverse_gradient, double biot,
+                              const MechanicalRows<Dim> &rows, double biot,
                               std::span<const double> pressure, std::span<Vec<Dim>> force);
 
 } // namespace ehm

@@ -4,8 +4,8 @@
 // particles: links of i are [offset[i], offset[i+1]). Per link: the partner (owned or ghost),
 // the reverse link j->i (or -1 for a ghost partner), the interaction factor f_ij (1 intact, 0
 // cut or broken; paper Eq 27), one byte; the corrected gradient B_i grad_i W_ij once
-// `correct_gradients` made it (the seepage's links; the solid keeps its own mechanical
-// gradients), stored once for particles with equal rows (`LinkGradients`); and, when asked
+// `correct_gradients` made it (the seepage's links; the solid keeps rows of its own,
+// kinematics.hpp), stored once for particles with equal rows (`LinkGradients`); and, when asked
 // for (the kernel averages of a coupled run's every step), the kernel value: 9 bytes per link
 // (17 with the value), and the gradients' rows. Not stored: the reference vector X_j - X_i,
 // recomputed from the reference positions (`reference_vector`), and the kernel's slope, needed only
@@ -24,22 +24,25 @@ namespace ehm {
 
 using LinkIndex = std::int64_t;
 
-// The corrected gradients of the links (the seepage's), stored once per distinct row: link k
-// of particle i has pool[shift[i] + k]. Particles with equal rows share one (the interior of
-// a regular lattice, where one stencil serves every particle), so the interior costs a shift
-// per particle instead of a vector per link; particles near edges, flaws and ghosts keep rows
-// of their own.
-template <int Dim> struct LinkGradients {
+// Per-link values stored once per distinct row: link k of particle i has pool[shift[i] + k].
+// Particles with equal rows share one (the interior of a regular lattice, where one stencil
+// serves every particle), so the interior costs a shift per particle instead of a value per
+// link; particles near edges, flaws, breaks and ghosts keep rows of their own (link_rows.hpp
+// builds them).
+template <class T> struct LinkRows {
     std::vector<LinkIndex> shift; // per owned particle
-    std::vector<Vec<Dim>> pool;
+    std::vector<T> pool;
 
     [[nodiscard]] bool empty() const { return shift.empty(); }
-    [[nodiscard]] const Vec<Dim> &operator()(Index i, LinkIndex k) const {
+    [[nodiscard]] const T &operator()(Index i, LinkIndex k) const {
         return pool[static_cast<std::size_t>(shift[i] + k)];
     }
     // Particle i's row, indexed by the link index k: row(i)[k].
-    [[nodiscard]] const Vec<Dim> *row(Index i) const { return pool.data() + shift[i]; }
+    [[nodiscard]] const T *row(Index i) const { return pool.data() + shift[i]; }
 };
+
+// The corrected gradients of the seepage's links.
+template <int Dim> using LinkGradients = LinkRows<Vec<Dim>>;
 
 template <int Dim> struct LinkList {
     std::vector<LinkIndex> offset; // size owned + 1
@@ -69,6 +72,22 @@ template <int Dim>
 [[nodiscard]] inline Vec<Dim> reference_vector(const Particles<Dim> &p, const LinkList<Dim> &links,
                                                Index i, LinkIndex k) {
     return p.position[links.partner[k]] - p.position[i];
+}
+
+// X_j - X_i of link k for the gradients and weights made once: the lattice offset
+// (c_j - c_i) dx for an owned partner when dx > 0, computed alike wherever the offset recurs
+// (the positions' own difference varies in its last bits along the lattice, so rows made
+// from it would not be equal and could not be shared); X_j - X_i otherwise (ghosts, dx = 0).
+template <int Dim>
+[[nodiscard]] inline Vec<Dim> gradient_offset(const Particles<Dim> &p, const LinkList<Dim> &links,
+                                              double dx, Index i, LinkIndex k) {
+    const Index j = links.partner[k];
+    if (!(dx > 0.0) || j >= p.owned)
+        return reference_vector(p, links, i, k);
+    Vec<Dim> r;
+    for (int d = 0; d < Dim; ++d)
+        r[d] = static_cast<double>(p.cell[j][d] - p.cell[i][d]) * dx;
+    return r;
 }
 
 // Finds the links with a cell list, and stores the kernel values if `kernel_values`. Links

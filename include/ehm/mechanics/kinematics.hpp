@@ -2,11 +2,12 @@
 // Total-Lagrangian kinematics on the reference links (paper Eqs 10-12, 14, 27).
 //
 // The mechanical sums run over real partners only (ghost particles are seepage mirrors) and
-// over intact links (f_ij, Eq 27). Their corrected gradient is therefore its own array:
+// over intact links (f_ij, Eq 27). Their corrected gradient is therefore the skeleton's own:
 //     g_ij = B_i grad_i W_ij,  B_i = [sum_j f_ij V_j grad_i W_ij (x) (X_j - X_i)]^-1,
 // so that F = I exactly in the reference configuration, free surfaces included (guide).
 #include "ehm/geom/particles.hpp"
 #include "ehm/links/link_list.hpp"
+#include "ehm/mechanics/stabilisation.hpp"
 
 #include <span>
 #include <vector>
@@ -19,21 +20,52 @@ namespace ehm {
 // lie in a narrow cone falls below it.
 inline constexpr double regular_ratio = 1e-2;
 
-// The mechanical corrected gradients of particle i's links (zero for ghost partners and broken
-// links). Returns false when its matrix is near-singular (then all its gradients are zero).
-template <int Dim>
-bool mechanical_gradient_of(const Particles<Dim> &particles, const LinkList<Dim> &links, Index i,
-                            std::span<Vec<Dim>> gradient);
+// One link of a particle's mechanical row: its corrected gradient g_ij and its hourglass
+// weight (stabilisation.hpp). Rows are stored once per distinct row (LinkRows, link_rows.hpp):
+// particles with the same neighbourhood on the lattice share one, and the reverse gradient
+// g_ji of link k of i is read from the partner's row, rows.row(j)[reverse[k]].gradient.
+// Unaligned, so that the link is Dim + 1 doubles without padding (24 bytes in 2D, not 32):
+// rows are compared by their bytes (link_rows.hpp).
+template <int Dim> struct MechanicalLink {
+    Eigen::Matrix<double, Dim, 1, Eigen::DontAlign> gradient =
+        Eigen::Matrix<double, Dim, 1, Eigen::DontAlign>::Zero();
+    double hourglass = 0.0;
+};
+static_assert(sizeof(MechanicalLink<2>) == 3 * sizeof(double));
+static_assert(sizeof(MechanicalLink<3>) == 4 * sizeof(double));
+template <int Dim> using MechanicalRows = LinkRows<MechanicalLink<Dim>>;
 
-// All particles' mechanical gradients. Returns how many particles are detached.
+// What a row is made from besides the links: the lattice spacing (> 0: the vectors to owned
+// partners are lattice offsets, gradient_offset in link_list.hpp, so rows recur bit for bit
+// and are shared; 0: X_j - X_i) and the hourglass weight (coefficient 0: none).
+struct MechanicalRowInputs {
+    double spacing = 0.0;
+    HourglassWeight hourglass;
+};
+
+// Particle i's row (zero gradients and weights for ghost partners and broken links) into
+// out[k - offset[i]]. Returns false when its matrix is near-singular (then all its gradients
+// are zero).
 template <int Dim>
-Index mechanical_gradients(const Particles<Dim> &particles, const LinkList<Dim> &links,
-                           std::span<Vec<Dim>> gradient);
+bool mechanical_row(const Particles<Dim> &particles, const LinkList<Dim> &links,
+                    const MechanicalRowInputs &in, Index i, MechanicalLink<Dim> *out);
+
+// All particles' rows, equal rows stored once. Returns how many particles are detached.
+template <int Dim>
+Index mechanical_rows(const Particles<Dim> &particles, const LinkList<Dim> &links,
+                      const MechanicalRowInputs &in, MechanicalRows<Dim> &rows);
+
+// The rows of the touched particles (links broke) made again, each then a row of its own
+// (`alone`, per particle; renew_rows in link_rows.hpp). Returns how many are now detached.
+template <int Dim>
+Index renew_mechanical_rows(const Particles<Dim> &particles, const LinkList<Dim> &links,
+                            const MechanicalRowInputs &in, std::span<const Index> touched,
+                            MechanicalRows<Dim> &rows, std::vector<std::uint8_t> &alone);
 
 // F_i = sum_j f_ij V_j (x_j - x_i) (x) g_ij  (Eq 10/27; with g = B grad W, F(X) = I).
 template <int Dim>
 void deformation_gradient(const Particles<Dim> &particles, const LinkList<Dim> &links,
-                          std::span<const Vec<Dim>> gradient, std::span<const Vec<Dim>> position,
+                          const MechanicalRows<Dim> &rows, std::span<const Vec<Dim>> position,
                           std::span<Mat<Dim>> deformation);
 
 // Green-Lagrange strain E = (F^T F - I)/2 = (L + L^T + L^T L)/2 (Eq 11, guide: the 1/2).

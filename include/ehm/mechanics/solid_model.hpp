@@ -5,6 +5,7 @@
 // optional mass-proportional damping.
 #include "ehm/mechanics/elastic_law.hpp"
 #include "ehm/mechanics/internal_force.hpp"
+#include "ehm/mechanics/kinematics.hpp"
 #include "ehm/mechanics/link_contact.hpp"
 #include "ehm/mechanics/stabilisation.hpp"
 
@@ -21,6 +22,9 @@ struct SolidParameters {
     double hourglass = 0.0;        // C of the hourglass term
     double damping = 0.0;          // 1/s, a_i -= damping v_i
     double kernel_at_zero = 1.0;   // W(0)
+    // > 0: the lattice spacing; the rows of gradients and hourglass weights are then made from
+    // lattice offsets and stored once per neighbourhood (kinematics.hpp). 0: from X_j - X_i.
+    double lattice_spacing = 0.0;
 };
 
 template <int Dim> class SolidModel {
@@ -32,7 +36,7 @@ public:
 
     // For checkpoints: the state a step starts from is the positions, the velocities and the
     // forces of the last evaluation (the first half kick uses them), with the link factors
-    // (restored by the caller, then links_changed() on every particle).
+    // (restored by the caller, then links_restored()).
     [[nodiscard]] std::span<Vec<Dim>> force_for_restore() { return force_; }
     // F and the Cauchy stress of the last evaluation, which readers between steps (the
     // coupling) use: after links broke they belong to the gradients before the breaks, so a
@@ -64,10 +68,12 @@ public:
     void set_contact(LinkContact<Dim> *contact) { contact_ = contact; }
     [[nodiscard]] const LinkContact<Dim> *contact() const { return contact_; }
 
-    // After links of these particles broke (their f_ij changed): recomputes their corrected
-    // gradients, the reverse gradients their partners read, and their hourglass weights.
+    // After links of these particles broke (their f_ij changed; each listed once): recomputes
+    // their rows of corrected gradients and hourglass weights, which their partners read too.
     // Returns how many of them are now detached (see kinematics.hpp).
     Index links_changed(std::span<const Index> touched);
+    // After the link factors were restored: every row made again, shared as at the start.
+    void links_restored();
     // Detached (kinematics.hpp): no regular correction matrix left, every mechanical link
     // broken or the rest in a narrow cone. Read from the gradients, which follow the link
     // factors (a resumed run agrees), not from F, known only after the next evaluation.
@@ -95,8 +101,8 @@ public:
     [[nodiscard]] std::span<const Vec<Dim>> force() const { return force_; }
     [[nodiscard]] std::span<const Mat<Dim>> deformation() const { return f_; }
     [[nodiscard]] std::span<const Mat<Dim>> cauchy() const { return sigma_; }
-    [[nodiscard]] std::span<const Vec<Dim>> gradients() const { return grad_; }
-    [[nodiscard]] std::span<const Vec<Dim>> reverse_gradients() const { return reverse_grad_; }
+    // g_ij, g_ji and the hourglass weights (kinematics.hpp).
+    [[nodiscard]] const MechanicalRows<Dim> &rows() const { return rows_; }
     [[nodiscard]] const SolidParameters &parameters() const { return params_; }
 
     // sum_i 1/2 rho0 V_i |v_i|^2
@@ -117,12 +123,15 @@ private:
                                                       std::span<const Mat<Dim>> deformation,
                                                       std::span<const Vec<Dim>> x) const;
     void apply_prescribed();
+    // What the rows are made from (spacing, hourglass weight).
+    [[nodiscard]] MechanicalRowInputs row_inputs() const;
 
     const Particles<Dim> &particles_;
     const LinkList<Dim> &links_;
     SolidParameters params_;
-    std::vector<Vec<Dim>> grad_, reverse_grad_; // per link: g_ij and g_ji
-    std::vector<double> hourglass_weight_;      // per link
+    MechanicalRows<Dim> rows_;
+    SolidRuns<Dim> runs_; // the regular interior, swept along runs (internal_force.hpp)
+    std::vector<std::uint8_t> row_alone_; // per particle: its row is its own (renewed after breaks)
     std::vector<Vec<Dim>> x_, v_, force_;
     std::vector<Mat<Dim>> f_, sigma_, piola_, cofactor_; // cofactor = J F^-T
     Vec<Dim> body_ = Vec<Dim>::Zero();

@@ -15,10 +15,6 @@
 //     f_i -= (C / 2) sum_j f_ij V_j (W_ij / W(0)) E delta_ij / |X_ij|^2 x_ij / |x_ij|.
 // Zero for any affine motion, so it only acts on zero-energy (hourglass) modes. Links to a
 // detached particle (F = 0, see kinematics.hpp) carry no hourglass force.
-#include "ehm/geom/particles.hpp"
-#include "ehm/links/link_list.hpp"
-
-#include <span>
 
 namespace ehm {
 
@@ -29,10 +25,17 @@ struct ViscosityParameters {
     double density = 0.0;     // rho0
 };
 
-// Per link: (C/2) f_ij V_j (W_ij / W(0)) E / |X_ij|^2, zero for ghost partners and broken links.
-template <int Dim>
-void hourglass_weights(const Particles<Dim> &particles, const LinkList<Dim> &links,
-                       double coefficient, double young, double kernel_at_zero,
-                       std::span<double> weight);
+// The hourglass weight of a link, (C/2) f_ij V_j (W_ij / W(0)) E / |X_ij|^2; zero for ghost
+// partners and broken links (the caller passes f_ij = 0). Made with the link's gradient
+// (kinematics.hpp, MechanicalLink).
+struct HourglassWeight {
+    double coefficient = 0.0; // C; 0: no hourglass term
+    double young = 0.0;       // E
+    double kernel_at_zero = 1.0;
+
+    [[nodiscard]] double operator()(double fij, double vj, double w, double r2) const {
+        return 0.5 * coefficient * fij * vj * (w / kernel_at_zero) * young / r2;
+    }
+};
 
 } // namespace ehm
