@@ -274,8 +274,9 @@ double memory_bytes(const Scenario &sc, double particles, double links) {
     // corrected gradients, the solid's gradients and hourglass weights) are stored once per
     // distinct row and left out: 13,692 vectors for 28 M links at 1M particles; a fracture
     // run adds a row per particle whose links broke. Checked against max RSS (bench/README.md
-    // "Memory"): estimated 479 and 1,900-2,010 bytes per particle where 429 (2D explicit seepage,
-    // paper scheme) and 1,876-1,993 (2D solid, bonded and contact platens) were measured.
+    // "Memory"): estimated 479 bytes per particle where 429 were measured (2D explicit
+    // seepage, paper scheme); 906 / 1,011 MiB where 866 / 976 (2D solid of 985,600 particles,
+    // bonded and contact platens), 2,841 MiB where 2,956 (3D solid, 1.08M particles).
     const double vec = 8.0 * sc.dimension;
     const double csr = 4 + 4 + 1;
     double per_link = 0.0;
