@@ -329,8 +329,8 @@ template <int Dim> void ImplicitSeepage<Dim>::scale_rows() {
 template <int Dim> void ImplicitSeepage<Dim>::refresh() {
     const Eigen::VectorXd scale_before = row_scale_;
     scale_rows(); // V_i S_i L_ij is symmetric for any storage: follow it if it changed
-    const std::vector<double> before(op_.matrix.valuePtr(),
-                                     op_.matrix.valuePtr() + op_.matrix.nonZeros());
+    auto &before = values_before_; // kept: a copy made anew each time costs its page faults
+    before.assign(op_.matrix.valuePtr(), op_.matrix.valuePtr() + op_.matrix.nonZeros());
     if (link_entry_.empty())
         op_ = assemble_operator(model_);
     else

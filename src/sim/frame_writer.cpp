@@ -4,6 +4,7 @@
 #include "ehm/sim/frame_helpers.hpp"
 
 #include <cmath>
+#include <exception>
 #include <fmt/format.h>
 #include <stdexcept>
 
@@ -81,24 +82,36 @@ template <int Dim> void FrameWriter<Dim>::write_maps(long step, double time) {
     const std::string when = options_.step_in_title
                                  ? fmt::format("step {}, t = {}", step, human_time(time))
                                  : fmt::format("t = {}", human_time(time));
+    // The fields first (the store computes them on first use), then the pictures, each on
+    // its own thread: encoding them is most of an output frame's time.
+    std::vector<std::pair<const MapSpec *, const FrameField *>> pictures;
     for (const auto &key : options_.keys)
-        for (const auto &m : maps_) {
-            if (m.key != key)
-                continue;
-            const auto &f = store_.field(m.field);
-            const std::function<double(Index)> value = [&](Index i) {
-                if (m.component >= 0)
-                    return f.at(i, m.component);
-                double sum = 0.0;
-                for (int c = 0; c < f.components; ++c)
-                    sum += f.at(i, c) * f.at(i, c);
-                return std::sqrt(sum);
-            };
-            write_field_image(options_.out / "images" /
-                                  fmt::format("{}_{:06d}{}.png", m.stem, step, suffix()),
-                              lattice_, particles_, fmt::format("{}, {}", m.title, when), m.scale,
-                              value);
+        for (const auto &m : maps_)
+            if (m.key == key)
+                pictures.emplace_back(&m, &store_.field(m.field));
+    std::vector<std::exception_ptr> failed(pictures.size());
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t k = 0; k < pictures.size(); ++k) {
+        const auto &[m, f] = pictures[k];
+        const std::function<double(Index)> value = [&](Index i) {
+            if (m->component >= 0)
+                return f->at(i, m->component);
+            double sum = 0.0;
+            for (int c = 0; c < f->components; ++c)
+                sum += f->at(i, c) * f->at(i, c);
+            return std::sqrt(sum);
+        };
+        try {
+            write_field_image(
+                options_.out / "images" / fmt::format("{}_{:06d}{}.png", m->stem, step, suffix()),
+                lattice_, particles_, fmt::format("{}, {}", m->title, when), m->scale, value);
+        } catch (...) {
+            failed[k] = std::current_exception();
         }
+    }
+    for (const auto &e : failed)
+        if (e)
+            std::rethrow_exception(e);
 }
 
 template class FrameWriter<2>;

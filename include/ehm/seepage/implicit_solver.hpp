@@ -85,8 +85,9 @@ private:
     std::vector<std::int32_t> link_entry_; // Brookshaw: each link's entry (refresh by value)
     bool symmetric_ = false;
     Eigen::VectorXd row_scale_; // V_i S_i over its largest value: the symmetric form's rows
-    bool analysed_ = false;     // the preconditioner knows system_'s pattern
-    bool factored_ = false;     // ... and its values, those of a I - c L:
+    std::vector<double> values_before_; // refresh(): the operator's values before it
+    bool analysed_ = false;             // the preconditioner knows system_'s pattern
+    bool factored_ = false;             // ... and its values, those of a I - c L:
     double factored_a_ = 0.0, factored_c_ = 0.0;
     long factorisations_ = 0;
     Eigen::ConjugateGradient<
