@@ -230,6 +230,11 @@ template <int Dim> void SolidStage<Dim>::links_changed(const StepWindow &, const
 
 template <int Dim> void SolidStage<Dim>::guard(GuardFailure &failure) const {
     const double diagonal = setup_.sample.size().norm();
+    // No particle of a solid outruns the P-wave: a particle speed v behind a wave front carries
+    // a stress rho c_p v, so v = c_p would need a stress of the P-wave modulus itself (GPa),
+    // far above any strength. A faster particle is a runaway the energy check may not see yet
+    // (a few particles flung off beside work of kJ).
+    const double cp = std::sqrt(solid_.parameters().law.p_wave_modulus() / sc_.material.density);
     for (Index i = 0; i < setup_.particles.owned; ++i) {
         std::string what;
         if (!solid_.position()[i].allFinite())
@@ -239,6 +244,8 @@ template <int Dim> void SolidStage<Dim>::guard(GuardFailure &failure) const {
         else if ((solid_.position()[i] - setup_.particles.position[i]).norm() > 10.0 * diagonal)
             what = fmt::format("displacement exceeds 10 sample diagonals ({:.3g} m)",
                                10.0 * diagonal);
+        else if (const double v = solid_.velocity()[i].norm(); v > cp)
+            what = fmt::format("speed {:.3g} m/s exceeds the P-wave speed {:.4g} m/s", v, cp);
         if (!what.empty()) {
             failure = {"solid", i, what};
             return;

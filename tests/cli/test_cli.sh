@@ -511,13 +511,13 @@ check "--resume skips a damaged checkpoint (warning) and continues from the one 
     "$([[ $RC -eq 0 && $ERR == *"checksum"* && $ERR == *"resuming at step 1750"* ]] && same_run damaged; echo $?)" \
     "$(last)"
 
-# Run-time guard: a runaway displacement stops the run with exit 1, naming the step, the
+# Run-time guard: a runaway (a particle faster than the P-wave) stops the run with exit 1, naming the step, the
 # particle and the quantity, with the frame and a checkpoint of that state for diagnosis.
 ehm run crack.toml --quiet --out runaway --set 'loading.initial_velocity=["1e6 m/s", "0 m/s"]' \
     --set time.steps=200 --set output.every=100
 failed_ck=$(ls runaway/checkpoints 2>/dev/null | grep '^failed_step_' | head -n 1)
 check "a runaway run exits 1 naming step, particle and quantity, with a frame and a checkpoint" \
-    "$([[ $RC -eq 1 && $ERR == *"diverged at step "* && $ERR == *"particle "* && $ERR == *"displacement exceeds"* && -n $failed_ck ]] && [[ -f runaway/fields/frame_$(printf %06d $((10#${failed_ck:12:12}))).vtu ]]; echo $?)" \
+    "$([[ $RC -eq 1 && $ERR == *"diverged at step "* && $ERR == *"particle "* && $ERR == *"exceeds the P-wave speed"* && -n $failed_ck ]] && [[ -f runaway/fields/frame_$(printf %06d $((10#${failed_ck:12:12}))).vtu ]]; echo $?)" \
     "$(last)" "$(ls -R runaway 2>&1 | head -20)"
 
 # A scenario that needs more memory than the machine has is refused before allocation.

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -217,6 +218,57 @@ steps = 1
 }
 
 INSTANTIATE_TEST_SUITE_P(Guard, RunawaySolid, ::testing::Bool());
+
+// The speed check: a block translating rigidly faster than its P-wave speed (c_p = 2191 m/s
+// for M = 12 GPa, 2500 kg/m3) is stopped at the first check, though nothing else is wrong (no
+// work done, no strain: the energy check cannot see it); one at 0.7 c_p runs on.
+class FastSolid : public ::testing::TestWithParam<double> {};
+
+TEST_P(FastSolid, IsStoppedAboveThePWaveSpeed) {
+    const double speed = GetParam();
+    const auto sc = scenario_from(fmt::format(R"(name = "guard-fast"
+[domain]
+box = [["0 mm", "0 mm"], ["12 mm", "12 mm"]]
+spacing = "1 mm"
+[material]
+density = "2500 kg/m3"
+young_modulus = "10 GPa"
+poisson_ratio = 0.25
+[loading]
+initial_velocity = ["{} m/s", "0 m/s"]
+[time]
+steps = 1
+)",
+                                              speed));
+    auto setup = build_solid<2>(sc);
+    const double stable = setup->solid->stable_step();
+    FieldStore store;
+    SolidStage<2> stage(sc, *setup, store, 0.5 * stable, stable);
+    stage.start();
+    GuardFailure failure;
+    long step = 0;
+    while (step < 20 && !failure.failed()) {
+        StepWindow w;
+        w.step = ++step;
+        w.dt = 0.5 * stable;
+        stage.begin_step(w);
+        stage.drift(w);
+        stage.kick(w);
+        stage.guard(failure);
+    }
+    const double cp = std::sqrt(12e9 / 2500.0);
+    std::printf("solid at %.0f m/s (c_p %.0f m/s): %s\n", speed, cp,
+                failure.failed() ? failure.what.c_str() : "ran its 20 steps");
+    if (speed > cp) {
+        EXPECT_EQ(step, 1);
+        EXPECT_NE(failure.what.find("exceeds the P-wave speed 2191 m/s"), std::string::npos)
+            << failure.what;
+    } else {
+        EXPECT_FALSE(failure.failed()) << failure.what;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Guard, FastSolid, ::testing::Values(1500.0, 3000.0));
 
 // The guard's scale from the given pressures (head_bounds.hpp): the held edges, a ramped
 // flaw's target and the initial pressure all count; the paper scheme's overshoot widens it.

@@ -16,9 +16,15 @@ namespace ehm {
 
 // A particle whose correction matrix has a smallest-to-largest singular value ratio below
 // this is treated as detached: zero gradients, so F = 0 and it carries no stress. A pristine
-// lattice particle has a ratio of 0.3 or more (corners included); one whose intact links all
-// lie in a narrow cone falls below it.
-inline constexpr double regular_ratio = 1e-2;
+// lattice particle has a ratio of 0.48 or more (corners: singular values 0.235 and 0.491 in
+// 2D); one whose intact links all lie in a narrow cone falls below it. Why not smaller: the
+// inverse amplifies a motion across the cone by 1 / sigma_min, so such a particle is stiffer
+// across its links than along them by about the square of the inverse ratio, 10^4 at a ratio
+// of 0.01, far beyond what the step, set by the intact lattice, holds. With 0.01, particles
+// that lost most links flung their neighbours off at 10^4 m/s (examples/two_flaws.toml with
+// both flaws at 8 MPa and the implicit solve's round-off changed); with 0.05 or 0.1 the same
+// run reaches its end (docs/developer.md).
+inline constexpr double regular_ratio = 0.1;
 
 // One link of a particle's mechanical row: its corrected gradient g_ij and its hourglass
 // weight (stabilisation.hpp). Rows are stored once per distinct row (LinkRows, link_rows.hpp):
