@@ -173,6 +173,21 @@ INSTANTIATE_TEST_SUITE_P(Guard, FlawWaterAlone,
                                            std::tuple{std::string("traction"), false},
                                            std::tuple{std::string("pore_pressure"), true}));
 
+// Steps a solid stage at dt until its guard fails or max_steps pass; returns the steps taken.
+long step_until_guard(SolidStage<2> &stage, double dt, long max_steps, GuardFailure &failure) {
+    long step = 0;
+    while (step < max_steps && !failure.failed()) {
+        StepWindow w;
+        w.step = ++step;
+        w.dt = dt;
+        stage.begin_step(w);
+        stage.drift(w);
+        stage.kick(w);
+        stage.guard(failure);
+    }
+    return step;
+}
+
 // A dry block stepped at three times its stable step: the energy check stops it within a few
 // steps, with a body force too (which the guard once skipped).
 class RunawaySolid : public ::testing::TestWithParam<bool> {};
@@ -200,16 +215,7 @@ steps = 1
     SolidStage<2> stage(sc, *setup, store, 3.0 * stable, stable);
     stage.start();
     GuardFailure failure;
-    long step = 0;
-    while (step < 200 && !failure.failed()) {
-        StepWindow w;
-        w.step = ++step;
-        w.dt = 3.0 * stable;
-        stage.begin_step(w);
-        stage.drift(w);
-        stage.kick(w);
-        stage.guard(failure);
-    }
+    const long step = step_until_guard(stage, 3.0 * stable, 200, failure);
     std::printf("runaway solid%s: stopped at step %ld: %s\n", body ? " under a body force" : "",
                 step, failure.what.c_str());
     EXPECT_EQ(failure.who, "solid");
@@ -246,16 +252,7 @@ steps = 1
     SolidStage<2> stage(sc, *setup, store, 0.5 * stable, stable);
     stage.start();
     GuardFailure failure;
-    long step = 0;
-    while (step < 20 && !failure.failed()) {
-        StepWindow w;
-        w.step = ++step;
-        w.dt = 0.5 * stable;
-        stage.begin_step(w);
-        stage.drift(w);
-        stage.kick(w);
-        stage.guard(failure);
-    }
+    const long step = step_until_guard(stage, 0.5 * stable, 20, failure);
     const double cp = std::sqrt(12e9 / 2500.0);
     std::printf("solid at %.0f m/s (c_p %.0f m/s): %s\n", speed, cp,
                 failure.failed() ? failure.what.c_str() : "ran its 20 steps");
