@@ -37,6 +37,7 @@ add_library(ehm
     src/boundary/ghosts.cpp
     src/seepage/seepage_model.cpp
     src/seepage/stable_step.cpp
+    src/seepage/block_cholesky.cpp
     src/seepage/implicit_solver.cpp
     src/io/atomic_file.cpp
     src/io/vtu_writer.cpp

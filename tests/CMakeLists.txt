@@ -7,6 +7,7 @@ add_executable(ehm_unit_tests
     unit/test_links.cpp
     unit/test_decomposition.cpp
     unit/test_seepage_operator.cpp
+    unit/test_block_cholesky.cpp
     unit/test_implicit_solve.cpp
     unit/test_io.cpp
     unit/test_mechanics_kinematics.cpp

@@ -303,6 +303,12 @@ double factor_key(double c) {
     return c > 0.0 ? std::ldexp(std::numbers::sqrt2, std::ilogb(c)) : c;
 }
 
+// The fraction of the dropped fill that the modified incomplete Cholesky takes from the
+// diagonal (block_cholesky.hpp). Measured on the coupled 4.2 sample (900 solves, two blocks):
+// 10,017 iterations at 1, 9,167 at 0.95, 9,675 at 0.9; IC(0) in four blocks took 14,131
+// (bench/README.md).
+constexpr double mic_relaxation = 0.95;
+
 } // namespace
 
 template <int Dim>
@@ -315,7 +321,6 @@ ImplicitSeepage<Dim>::ImplicitSeepage(const SeepageModel<Dim> &model, double tol
                  symmetric_when_scaled(op_.matrix, model.fixed(), row_scale_);
     if (model.scheme() == SeepageScheme::Brookshaw)
         link_entry_ = link_entries(model, op_.matrix);
-    cg_.setMaxIterations(20000);
 }
 
 template <int Dim> void ImplicitSeepage<Dim>::scale_rows() {
@@ -329,7 +334,7 @@ template <int Dim> void ImplicitSeepage<Dim>::scale_rows() {
 template <int Dim> void ImplicitSeepage<Dim>::refresh() {
     const Eigen::VectorXd scale_before = row_scale_;
     scale_rows(); // V_i S_i L_ij is symmetric for any storage: follow it if it changed
-    auto &before = values_before_; // kept: a copy made anew each time costs its page faults
+    auto &before = values_before_;
     before.assign(op_.matrix.valuePtr(), op_.matrix.valuePtr() + op_.matrix.nonZeros());
     if (link_entry_.empty())
         op_ = assemble_operator(model_);
@@ -376,10 +381,10 @@ void ImplicitSeepage<Dim>::prepare_system(double a, double c, Eigen::VectorXd &r
         Eigen::VectorXd scratch = rhs;
         assemble_system(a, factor_key(c), scratch);
         if (!analysed_)
-            cg_.analyzePattern(system_), analysed_ = true; // CG keeps a reference to system_
-        cg_.preconditioner().factorize(system_);
-        if (cg_.preconditioner().info() != Eigen::Success)
-            throw RunError("seepage: the incomplete Cholesky factorisation failed");
+            preconditioner_.analyse(system_, row_blocks(static_cast<std::int32_t>(system_.rows())),
+                                    mic_relaxation),
+                analysed_ = true;
+        preconditioner_.factorize(system_);
         factored_ = true, factored_a_ = a, factored_c_ = factor_key(c), ++factorisations_;
     }
     assemble_system(a, c, rhs);
@@ -395,11 +400,13 @@ SolveReport ImplicitSeepage<Dim>::solve(const Eigen::VectorXd &rhs, const Eigen:
     double error = 0.0;
     bool converged = false;
     if (symmetric_) {
-        cg_.setTolerance(tolerance_);
-        sol = cg_.solveWithGuess(rhs, guess);
-        iterations = static_cast<int>(cg_.iterations());
-        error = cg_.error();
-        converged = cg_.info() == Eigen::Success;
+        sol = guess;
+        const auto report = block_conjugate_gradient(
+            system_, preconditioner_, std::span<const double>(rhs.data(), n),
+            std::span<double>(sol.data(), n), tolerance_, 20000);
+        iterations = report.iterations;
+        error = report.error;
+        converged = report.converged;
     } else {
         Eigen::BiCGSTAB<SparseMatrix, Eigen::DiagonalPreconditioner<double>> solver;
         solver.setTolerance(tolerance_);

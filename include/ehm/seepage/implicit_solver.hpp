@@ -6,24 +6,23 @@
 //  - Brookshaw's scheme: V_i S_i L_ij = V_j S_j L_ji (its pair weight is symmetric in i and j
 //    but for the partner's volume), so rows scaled by V_i S_i, with the held heads moved to the
 //    right-hand side, are a symmetric M-matrix. That form is solved by conjugate gradients with
-//    an incomplete Cholesky preconditioner (natural ordering: fewer iterations and half the
-//    time of AMD's on the 4.2 sample), factored again only when the operator's values change
-//    (permeability after breaks) or dt leaves its power of two. Whether the form is symmetric
-//    is checked on the assembled matrix when the solver is built, not assumed; a permeability
-//    that changes later keeps it (kappa_ij is a pair mean). After breaks the operator is
-//    refreshed by value on its pattern.
+//    a modified incomplete Cholesky preconditioner in row blocks (block_cholesky.hpp; natural
+//    ordering within them: fewer iterations and half the time of AMD's on the 4.2 sample, as
+//    measured with Eigen's incomplete Cholesky before), factored again only when
+//    the operator's values change (permeability after breaks) or dt leaves its power of two.
+//    Whether the form is symmetric is checked on the assembled matrix when the solver is built, not
+//    assumed; a permeability that changes later keeps it (kappa_ij is a pair mean). After breaks
+//    the operator is refreshed by value on its pattern.
 //  - The paper's scheme is not symmetric (two passes of corrected gradients): BiCGSTAB with a
 //    Jacobi preconditioner. Measured on the five-spot, incomplete LU cost 2.5-6 s to factor and
 //    broke down (NaN) at dt = 1 d, while Jacobi costs 2.5 ms per iteration.
+#include "ehm/seepage/block_cholesky.hpp"
 #include "ehm/seepage/seepage_model.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
 
 namespace ehm {
-
-// 32-bit column indices: the solve is bound by memory traffic, and a rank holds < 2^31 entries.
-using SparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, std::int32_t>;
 
 template <int Dim> struct AffineOperator {
     SparseMatrix matrix;   // L, owned x owned
@@ -90,10 +89,7 @@ private:
     bool factored_ = false;             // ... and its values, those of a I - c L:
     double factored_a_ = 0.0, factored_c_ = 0.0;
     long factorisations_ = 0;
-    Eigen::ConjugateGradient<
-        SparseMatrix, Eigen::Lower | Eigen::Upper,
-        Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
-        cg_;
+    BlockCholesky preconditioner_;
     Eigen::VectorXd previous_; // H^{n-1}, for the initial guess
     double previous_dt_ = 0.0;
 };
