@@ -6,7 +6,9 @@
 #include "ehm/sim/seepage_stepper.hpp"
 #include "scenario_text.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <cstdio>
 #include <gtest/gtest.h>
 #include <random>
 
@@ -121,6 +123,48 @@ TEST_P(BothSchemes, AssembledOperatorMatchesMatrixFreePasses) {
         scale = std::max(scale, std::abs(rate[i]));
     for (Index i = 0; i < n; ++i)
         EXPECT_NEAR(assembled[i], rate[i], 1e-12 * scale) << i;
+}
+
+// Why the paper's scheme diverges in examples/penetrating_flaw.toml under implicit steps
+// (docs/developer.md): beside a cut line (an inner free surface, where the corrected gradients
+// of the two passes are one-sided) the two-pass operator L of dH/dt = L H + b has eigenvalues
+// with a positive real part, about 1e-3 kappa / (S dx^2), modes that backward Euler amplifies
+// by 1 / (1 - dt lambda) per step, whatever the step. Without the cut it has none, and
+// Brookshaw's operator, symmetric in its pair weights, has none with the cut.
+TEST(Seepage, PaperSchemeGrowsBesideACutLineBrookshawDoesNot) {
+    // 40 x 8 particles, held left and right edges; `aperture` 7.8e-6 m gives the cut's damaged
+    // rows kappa_d = rho_w g b0^2 / (12 eta) = 5e-5 m/s, 50 times the rock's (as the example,
+    // 35 times), 0 makes them less permeable than the rock.
+    const auto sample = [](SeepageScheme s, bool cut, const std::string &aperture) {
+        const std::string extra =
+            "aperture = " + aperture +
+            "\nviscosity = 1e-3\ndamage_thresholds = [0, 0.5]\n"
+            "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\npressure = \"9.5 MPa\"\n"
+            "[[hydraulics.boundaries]]\nwhere = { edge = \"right\" }\npressure = \"4.5 MPa\"\n";
+        const std::string flaw = cut ? "[[flaws]]\ncenter = [20, 4]\nlength = 40\nwidth = 0\n" : "";
+        return build_seepage_sample<2>(
+            scenario_from(with_scheme(box_scenario(40, 8, 0, extra), s) + flaw));
+    };
+    // The largest real part of L's eigenvalues in units of kappa / (S dx^2) (dx = 1 m).
+    const auto growth = [](const SeepageSample<2> &m) {
+        const Eigen::MatrixXd l = Eigen::MatrixXd(assemble_operator(*m.seepage).matrix);
+        const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(l, false).eigenvalues();
+        double rate = 0.0;
+        for (Eigen::Index k = 0; k < ev.size(); ++k)
+            rate = std::max(rate, ev[k].real());
+        return rate / (1e-6 / 1e-5);
+    };
+    const double paper = growth(*sample(SeepageScheme::Paper, true, "7.8e-6"));
+    const double paper_tight = growth(*sample(SeepageScheme::Paper, true, "0"));
+    const double paper_uncut = growth(*sample(SeepageScheme::Paper, false, "7.8e-6"));
+    const double brookshaw = growth(*sample(SeepageScheme::Brookshaw, true, "7.8e-6"));
+    std::printf("largest Re(lambda) S dx^2 / kappa: paper %.3g (cut rows kappa_d 50 kappa), "
+                "%.3g (aperture 0), %.3g (no cut); Brookshaw %.3g\n",
+                paper, paper_tight, paper_uncut, brookshaw);
+    EXPECT_GT(paper, 1e-4);
+    EXPECT_GT(paper_tight, 1e-4);
+    EXPECT_LE(paper_uncut, 1e-9);
+    EXPECT_LE(brookshaw, 1e-9);
 }
 
 // A closed box (mirror walls everywhere) stores every drop: sum_i S_i V_i H_i is constant.
