@@ -511,8 +511,9 @@ check "--resume skips a damaged checkpoint (warning) and continues from the one 
     "$([[ $RC -eq 0 && $ERR == *"checksum"* && $ERR == *"resuming at step 1750"* ]] && same_run damaged; echo $?)" \
     "$(last)"
 
-# Run-time guard: a runaway (a particle faster than the P-wave) stops the run with exit 1, naming the step, the
-# particle and the quantity, with the frame and a checkpoint of that state for diagnosis.
+# Run-time guard: a runaway (a particle faster than the P-wave) stops the run with exit 1,
+# naming the step, the particle and the quantity, with the frame and a checkpoint of that state
+# for diagnosis.
 ehm run crack.toml --quiet --out runaway --set 'loading.initial_velocity=["1e6 m/s", "0 m/s"]' \
     --set time.steps=200 --set output.every=100
 failed_ck=$(ls runaway/checkpoints 2>/dev/null | grep '^failed_step_' | head -n 1)
