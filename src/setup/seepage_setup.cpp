@@ -10,6 +10,16 @@
 
 namespace ehm {
 
+std::optional<std::string> paper_scheme_warning(const Scenario &sc) {
+    // Measured on the assembled operator: beside a cut line, a dry or a water-filled slot the
+    // largest real part of its eigenvalues is 2e-4 to 3.4 kappa / (S dx^2), Brookshaw's 0.
+    if (sc.seepage.scheme != SeepageScheme::Paper || sc.flaws.empty())
+        return std::nullopt;
+    return "seepage.scheme = \"paper\" with flaws: beside a flaw's faces the two-pass operator "
+           "has modes that grow under explicit and implicit steps alike, so the heads may "
+           "diverge (docs/developer.md); the default \"brookshaw\" has none";
+}
+
 namespace {
 
 // The lattice of domain.box (trimmed to whole cells, with a warning), the flaws' slots and
@@ -31,6 +41,8 @@ template <int Dim> void fill_sample(const Scenario &sc, SeepageSample<Dim> &m) {
     }
     for (const auto &f : sc.flaws)
         m.slots.push_back(make_slot<Dim>(f, m.lattice.box));
+    if (auto w = paper_scheme_warning(sc))
+        m.warnings.push_back(*w);
     m.particles = fill_lattice(m.lattice, m.slots);
     if (m.particles.owned == 0)
         throw InputError(sc.flaws.empty() ? SourcePlace{sc.source, 1, 1} : sc.flaws.front().place,

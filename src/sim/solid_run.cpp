@@ -3,6 +3,7 @@
 #include "ehm/coupling/hydro_coupling.hpp"
 #include "ehm/io/curve_plot.hpp"
 #include "ehm/parallel/decomposition.hpp"
+#include "ehm/setup/seepage_setup.hpp"
 #include "ehm/sim/edge_tractions.hpp"
 #include "ehm/sim/fracture_stage.hpp"
 #include "ehm/sim/frame_writer.hpp"
@@ -101,6 +102,8 @@ std::unique_ptr<RunAssembly> assemble_solid_run(const Scenario &sc, const RunOpt
     auto &r = *run;
     r.setup = build_solid<Dim>(sc);
     auto &s = *r.setup;
+    if (auto w = paper_scheme_warning(sc); w && sc.coupled())
+        s.warnings.push_back(*w);
     const auto [dt, stable] = mechanical_step(sc, *s.solid);
     // Coupled: the seepage model of the same sample (refuses an unstable seepage step here,
     // before anything is written).
@@ -151,6 +154,8 @@ std::unique_ptr<RunAssembly> assemble_solid_run(const Scenario &sc, const RunOpt
 
 template <int Dim> std::string check_solid(const Scenario &sc, int ranks) {
     auto setup = build_solid<Dim>(sc);
+    if (auto w = paper_scheme_warning(sc); w && sc.coupled())
+        setup->warnings.push_back(*w);
     const auto [dt, stable] = mechanical_step(sc, *setup->solid);
     const auto &law = setup->solid->parameters().law;
     const double cp = std::sqrt(law.p_wave_modulus() / sc.material.density);

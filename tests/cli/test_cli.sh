@@ -253,6 +253,16 @@ check "check prints 'is valid', the particle count (100 owned) and the link coun
 check "check prints the 'stable explicit dt'" \
     "$([[ $OUT =~ stable\ explicit\ dt\ +[0-9.e+-]+\ s ]]; echo $?)" "$(last)"
 check "check writes no output folder" "$(is_empty_dir .; echo $?)" "$(ls -laR . 2>&1)"
+# The paper's scheme beside a flaw has growing modes: check and run say so, the default does not.
+ehm check "$SRC/examples/penetrating_flaw.toml" --set seepage.scheme=paper
+check "check of a flawed sample with the paper scheme warns of its growing modes" \
+    "$([[ $RC -eq 0 && $OUT == *'seepage.scheme = "paper" with flaws'* ]]; echo $?)" "$(last)"
+ehm check "$SRC/examples/single_flaw.toml" --set seepage.scheme=paper
+check "the same for a coupled sample" \
+    "$([[ $RC -eq 0 && $OUT == *'seepage.scheme = "paper" with flaws'* ]]; echo $?)" "$(last)"
+ehm check "$SRC/examples/penetrating_flaw.toml"
+check "the default scheme gives no such warning" \
+    "$([[ $RC -eq 0 && $OUT != *'two-pass operator'* ]]; echo $?)" "$(last)"
 ehm check "$TINY" --set domain.spacing=0.5
 check "check --set domain.spacing=0.5 gives 400 particles" \
     "$([[ $RC -eq 0 && $OUT =~ particles\ +400\ owned ]] && is_empty_dir .; echo $?)" "$(last)"

@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <random>
+#include <utility>
+#include <vector>
 
 using namespace ehm;
 using ehm::testing::box_scenario;
@@ -126,45 +128,55 @@ TEST_P(BothSchemes, AssembledOperatorMatchesMatrixFreePasses) {
 }
 
 // Why the paper's scheme diverges in examples/penetrating_flaw.toml under implicit steps
-// (docs/developer.md): beside a cut line (an inner free surface, where the corrected gradients
-// of the two passes are one-sided) the two-pass operator L of dH/dt = L H + b has eigenvalues
-// with a positive real part, about 1e-3 kappa / (S dx^2), modes that backward Euler amplifies
-// by 1 / (1 - dt lambda) per step, whatever the step. Without the cut it has none, and
-// Brookshaw's operator, symmetric in its pair weights, has none with the cut.
-TEST(Seepage, PaperSchemeGrowsBesideACutLineBrookshawDoesNot) {
-    // 40 x 8 particles, held left and right edges; `aperture` 7.8e-6 m gives the cut's damaged
-    // rows kappa_d = rho_w g b0^2 / (12 eta) = 5e-5 m/s, 50 times the rock's (as the example,
-    // 35 times), 0 makes them less permeable than the rock.
-    const auto sample = [](SeepageScheme s, bool cut, const std::string &aperture) {
+// (docs/developer.md): beside a flaw (a cut line or a slot, dry or water-filled: faces where
+// the corrected gradients of the two passes are one-sided) the two-pass operator L of
+// dH/dt = L H + b has eigenvalues with a positive real part, modes that backward Euler
+// amplifies by 1 / (1 - dt lambda) per step, whatever the step. Without a flaw it has none,
+// and Brookshaw's operator, symmetric in its pair weights, has none beside any of them.
+TEST(Seepage, PaperSchemeGrowsBesideFlawsBrookshawDoesNot) {
+    // 40 x 8 particles, held left and right edges; `aperture` 7.8e-6 m gives the flaws' damaged
+    // rows kappa_d = rho_w g b0^2 / (12 eta) = 5e-5 m/s, 50 times the rock's (the example: 35
+    // times), 0 makes them less permeable than the rock.
+    const auto sample = [](SeepageScheme s, const std::string &flaw, const std::string &aperture) {
         const std::string extra =
             "aperture = " + aperture +
             "\nviscosity = 1e-3\ndamage_thresholds = [0, 0.5]\n"
             "[[hydraulics.boundaries]]\nwhere = { edge = \"left\" }\npressure = \"9.5 MPa\"\n"
             "[[hydraulics.boundaries]]\nwhere = { edge = \"right\" }\npressure = \"4.5 MPa\"\n";
-        const std::string flaw = cut ? "[[flaws]]\ncenter = [20, 4]\nlength = 40\nwidth = 0\n" : "";
         return build_seepage_sample<2>(
             scenario_from(with_scheme(box_scenario(40, 8, 0, extra), s) + flaw));
     };
     // The largest real part of L's eigenvalues in units of kappa / (S dx^2) (dx = 1 m).
-    const auto growth = [](const SeepageSample<2> &m) {
-        const Eigen::MatrixXd l = Eigen::MatrixXd(assemble_operator(*m.seepage).matrix);
+    const auto growth = [&](SeepageScheme s, const std::string &flaw,
+                            const std::string &aperture = "7.8e-6") {
+        const auto m = sample(s, flaw, aperture);
+        const Eigen::MatrixXd l = Eigen::MatrixXd(assemble_operator(*m->seepage).matrix);
         const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(l, false).eigenvalues();
         double rate = 0.0;
         for (Eigen::Index k = 0; k < ev.size(); ++k)
             rate = std::max(rate, ev[k].real());
         return rate / (1e-6 / 1e-5);
     };
-    const double paper = growth(*sample(SeepageScheme::Paper, true, "7.8e-6"));
-    const double paper_tight = growth(*sample(SeepageScheme::Paper, true, "0"));
-    const double paper_uncut = growth(*sample(SeepageScheme::Paper, false, "7.8e-6"));
-    const double brookshaw = growth(*sample(SeepageScheme::Brookshaw, true, "7.8e-6"));
-    std::printf("largest Re(lambda) S dx^2 / kappa: paper %.3g (cut rows kappa_d 50 kappa), "
-                "%.3g (aperture 0), %.3g (no cut); Brookshaw %.3g\n",
-                paper, paper_tight, paper_uncut, brookshaw);
-    EXPECT_GT(paper, 1e-4);
-    EXPECT_GT(paper_tight, 1e-4);
-    EXPECT_LE(paper_uncut, 1e-9);
-    EXPECT_LE(brookshaw, 1e-9);
+    const std::string at = "[[flaws]]\ncenter = [20, 4]\n";
+    const std::vector<std::pair<std::string, std::string>> flaws = {
+        {"full-length cut", at + "length = 40\nwidth = 0\n"},
+        {"10 m cut", at + "length = 10\nwidth = 0\n"},
+        {"dry slot", at + "length = 10\nwidth = 2\n"},
+        {"water-filled slot", at + "length = 10\nwidth = 2\nwater_pressure = \"1 MPa\"\n"}};
+    for (const auto &[name, flaw] : flaws) {
+        const double paper = growth(SeepageScheme::Paper, flaw);
+        const double brookshaw = growth(SeepageScheme::Brookshaw, flaw);
+        std::printf("largest Re(lambda) S dx^2 / kappa beside a %s: paper %.3g, Brookshaw %.3g\n",
+                    name.c_str(), paper, brookshaw);
+        EXPECT_GT(paper, 1e-4) << name;
+        EXPECT_LE(brookshaw, 1e-9) << name;
+    }
+    const double tight = growth(SeepageScheme::Paper, flaws[0].second, "0");
+    const double plain = growth(SeepageScheme::Paper, "");
+    std::printf("paper: %.3g beside the full-length cut with aperture 0, %.3g without a flaw\n",
+                tight, plain);
+    EXPECT_GT(tight, 1e-4);
+    EXPECT_LE(plain, 1e-9);
 }
 
 // A closed box (mirror walls everywhere) stores every drop: sum_i S_i V_i H_i is constant.

@@ -7,6 +7,7 @@
 #include "ehm/seepage/seepage_model.hpp"
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,10 @@ template <int Dim> struct SeepageSample {
     Index reservoirs = 0;
     std::vector<std::string> warnings;
 };
+
+// The warning for the paper's scheme beside flaws: its two passes have modes there that grow
+// under any step (Seepage.PaperSchemeGrowsBesideFlawsBrookshawDoesNot); none otherwise.
+std::optional<std::string> paper_scheme_warning(const Scenario &sc);
 
 // Throws InputError for geometry that the scenario reader cannot check alone (a boundary box
 // or a flaw that selects no particle, an edge listed twice).
