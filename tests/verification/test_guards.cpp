@@ -1,11 +1,11 @@
 // The run-time guards (docs/reliability.md) end to end: runs that legitimately reach heads far
 // above their initial ones, or that nothing but flaw water loads, run to their end; a diverging
 // explicit seepage step and a runaway skeleton are still stopped.
+#include "column_scenario.hpp"
 #include "ehm/setup/solid_setup.hpp"
 #include "ehm/sim/head_bounds.hpp"
 #include "ehm/sim/seepage_stage.hpp"
 #include "ehm/sim/solid_stage.hpp"
-#include "column_scenario.hpp"
 #include "run_helpers.hpp"
 #include "scenario_text.hpp"
 
@@ -50,8 +50,8 @@ TEST_P(HeldColumn, RunsToItsEnd) {
     const auto max_p = csv_column(out / "history.csv", "max_pressure_Pa");
     const double highest = *std::max_element(max_p.begin(), max_p.end());
     std::printf("column held at %.0f MPa (%s, %s): %ld steps, max pressure %.4g MPa, %.2f s\n",
-                pressure * 1e-6, scheme.c_str(), integration.c_str(),
-                summary["steps"].get<long>(), highest * 1e-6, wall);
+                pressure * 1e-6, scheme.c_str(), integration.c_str(), summary["steps"].get<long>(),
+                highest * 1e-6, wall);
     EXPECT_EQ(summary["status"], "completed");
     EXPECT_NEAR(summary["simulated_time_s"].get<double>(), 0.05, 1e-12);
     EXPECT_GT(highest, 0.5 * pressure); // the held edge's water has come in
@@ -173,6 +173,23 @@ INSTANTIATE_TEST_SUITE_P(Guard, FlawWaterAlone,
                                            std::tuple{std::string("traction"), false},
                                            std::tuple{std::string("pore_pressure"), true}));
 
+// A dry 12 x 12 mm block at 1 mm (E = 10 GPa, nu = 0.25, 2500 kg/m3: c_p = 2191 m/s in plane
+// strain) with `extra` (a [loading] table) added.
+Scenario dry_block(const std::string &name, const std::string &extra) {
+    return scenario_from(fmt::format(R"(name = "{}"
+[domain]
+box = [["0 mm", "0 mm"], ["12 mm", "12 mm"]]
+spacing = "1 mm"
+[material]
+density = "2500 kg/m3"
+young_modulus = "10 GPa"
+poisson_ratio = 0.25
+{}[time]
+steps = 1
+)",
+                                     name, extra));
+}
+
 // Steps a solid stage at dt until its guard fails or max_steps pass; returns the steps taken.
 long step_until_guard(SolidStage<2> &stage, double dt, long max_steps, GuardFailure &failure) {
     long step = 0;
@@ -194,21 +211,9 @@ class RunawaySolid : public ::testing::TestWithParam<bool> {};
 
 TEST_P(RunawaySolid, IsStoppedByTheEnergyCheck) {
     const bool body = GetParam();
-    const auto sc = scenario_from(fmt::format(R"(name = "guard-runaway"
-[domain]
-box = [["0 mm", "0 mm"], ["12 mm", "12 mm"]]
-spacing = "1 mm"
-[material]
-density = "2500 kg/m3"
-young_modulus = "10 GPa"
-poisson_ratio = 0.25
-{}
-[time]
-steps = 1
-)",
-                                              body ? "[loading]\nbody_force = [\"0 N/m3\", "
-                                                     "\"-2e4 N/m3\"]"
-                                                   : ""));
+    const auto sc = dry_block("guard-runaway", body ? "[loading]\nbody_force = [\"0 N/m3\", "
+                                                      "\"-2e4 N/m3\"]\n"
+                                                    : "");
     auto setup = build_solid<2>(sc);
     const double stable = setup->solid->stable_step();
     FieldStore store;
@@ -232,20 +237,9 @@ class FastSolid : public ::testing::TestWithParam<double> {};
 
 TEST_P(FastSolid, IsStoppedAboveThePWaveSpeed) {
     const double speed = GetParam();
-    const auto sc = scenario_from(fmt::format(R"(name = "guard-fast"
-[domain]
-box = [["0 mm", "0 mm"], ["12 mm", "12 mm"]]
-spacing = "1 mm"
-[material]
-density = "2500 kg/m3"
-young_modulus = "10 GPa"
-poisson_ratio = 0.25
-[loading]
-initial_velocity = ["{} m/s", "0 m/s"]
-[time]
-steps = 1
-)",
-                                              speed));
+    const auto sc =
+        dry_block("guard-fast",
+                  fmt::format("[loading]\ninitial_velocity = [\"{} m/s\", \"0 m/s\"]\n", speed));
     auto setup = build_solid<2>(sc);
     const double stable = setup->solid->stable_step();
     FieldStore store;
