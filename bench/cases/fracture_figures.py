@@ -61,8 +61,11 @@ def draw_mode_panel(fig, ax, frames_dir, step, with_colour_bar):
 
 def main():
     if sys.argv[1] == "times":
-        init, peak, fail, _ = events(sys.argv[2])
-        print("[" + ", ".join(f'"{r[1]:.9g} s"' for r in (init, peak, fail)) + "]")
+        init, peak, fail, s = events(sys.argv[2])
+        # Just after the step before: a frame is written at the first step at or after its
+        # time, and a run to end_time ends up to a step past it, where output.times may not go.
+        dt = s["mechanics"]["dt_s"]
+        print("[" + ", ".join(f'"{(r[0] - 0.99) * dt:.9g} s"' for r in (init, peak, fail)) + "]")
         return
     run, frames, figure = Path(sys.argv[2]), Path(sys.argv[3]), Path(sys.argv[4])
     init, peak, fail, s = events(run)
