@@ -47,21 +47,21 @@ template <int Dim> void solid_step(benchmark::State &state) {
 // The link scan of LinkFracture::break_links on a uniform stress at `range(2)` per cent of the
 // tensile strength, where nothing breaks and the particle margins skip every link: the cost
 // each step pays before failure.
-void fracture_scan(benchmark::State &state) {
+template <int Dim> void fracture_scan(benchmark::State &state) {
     const int n = static_cast<int>(state.range(0));
     omp_set_num_threads(static_cast<int>(state.range(1)));
-    Box<2> box;
-    box.hi = Vec<2>::Constant(n);
+    Box<Dim> box;
+    box.hi = Vec<Dim>::Constant(n);
     const auto p = fill_lattice(make_lattice(box, 1.0), {});
     auto links = build_links(p, 3.015, {}, box);
-    LinkFracture<2> fracture(p, links, std::vector<double>(p.owned, 4e6),
-                             std::vector<double>(p.owned, 23.6e6),
-                             std::vector<std::uint8_t>(p.owned, 1),
-                             FailureCriteria::with_friction_angle(0.5236, true, true));
-    Mat<2> sigma = Mat<2>::Zero();
+    LinkFracture<Dim> fracture(p, links, std::vector<double>(p.owned, 4e6),
+                               std::vector<double>(p.owned, 23.6e6),
+                               std::vector<std::uint8_t>(p.owned, 1),
+                               FailureCriteria::with_friction_angle(0.5236, true, true));
+    Mat<Dim> sigma = Mat<Dim>::Zero();
     sigma(0, 0) = 4e6 * static_cast<double>(state.range(2)) / 100.0;
     sigma(1, 1) = -2e6;
-    const std::vector<Mat<2>> stress(p.owned, sigma);
+    const std::vector<Mat<Dim>> stress(p.owned, sigma);
     for (auto _ : state) {
         const auto events = fracture.break_links(stress);
         benchmark::DoNotOptimize(events.data());
@@ -76,6 +76,13 @@ void solid_2d(benchmark::State &s) {
 void solid_3d(benchmark::State &s) {
     solid_step<3>(s);
 }
+// The 2D scan keeps the name the tables of bench/README.md give.
+void fracture_scan_2d_named(benchmark::State &s) {
+    fracture_scan<2>(s);
+}
+void fracture_scan_3d(benchmark::State &s) {
+    fracture_scan<3>(s);
+}
 
 } // namespace
 
@@ -86,9 +93,11 @@ BENCHMARK(solid_2d)
     ->Args({1000, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(fracture_scan)
+BENCHMARK(fracture_scan_2d_named)
+    ->Name("fracture_scan")
     ->Args({141, 1, 40})
     ->Args({141, 2, 40})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(fracture_scan_3d)->Args({46, 2, 40})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(solid_3d)->Args({46, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
