@@ -300,6 +300,47 @@ TEST(LinkFracture, NearestRingModeKeepsEightMechanicalLinksAndAnExactAffinePatch
         EXPECT_LT((s->solid->deformation()[i] - a).norm(), 1e-12) << i;
 }
 
+// Eq 27 with the correction made again from the links left (guide): a particle whose matrix
+// stays regular measures a homogeneous deformation exactly from whatever links it kept, so it
+// carries the full stress of that deformation. Breaks soften the rock only through the
+// surfaces they cut out of the force sums, not particle by particle (docs/model.md, Fracture).
+TEST(LinkFracture, AParticleThatLostLinksKeepsTheStressOfAHomogeneousDeformation) {
+    auto s = tension_block("kept", 0.02);
+    auto &links = s->links;
+    // Interior particles, the second five rows away from the first (beyond its links).
+    const Index i = 210, untouched = 310;
+    std::vector<Index> touched{i};
+    std::mt19937_64 rng(3);
+    LinkIndex kept = 0, all = links.offset[i + 1] - links.offset[i];
+    for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+        if (rng() % 5 < 2) { // about 40 % of its links break
+            links.factor[k] = links.factor[links.reverse[k]] = 0.0;
+            touched.push_back(links.partner[k]);
+        } else {
+            ++kept;
+        }
+    }
+    ASSERT_GT(kept, all / 3);
+    ASSERT_LT(kept, all - all / 4);
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    ASSERT_FALSE(std::binary_search(touched.begin(), touched.end(), untouched));
+    EXPECT_EQ(s->solid->links_changed(touched), 0); // nothing detached
+    Mat<2> a;
+    a << 0.999, 0.0004, -0.0002, 0.9985; // compression with a shear
+    for (Index q = 0; q < s->particles.owned; ++q)
+        s->solid->position()[q] = a * s->particles.position[q];
+    s->solid->evaluate_forces();
+    const auto &sigma = s->solid->cauchy();
+    EXPECT_LT((s->solid->deformation()[i] - a).norm(), 1e-12);
+    // The stress of the deformation, independently: the elastic law at F = a.
+    const auto law = s->solid->parameters().law;
+    const Mat<2> e = almansi<2>(a);
+    const Mat<2> expected = law.cauchy<2>(e, 0.0);
+    EXPECT_LT((sigma[i] - expected).norm(), 1e-9 * expected.norm());
+    EXPECT_LT((sigma[untouched] - expected).norm(), 1e-9 * expected.norm());
+}
+
 TEST(LinkFracture, DetachedParticleFeelsNoHourglassForceUnderAffineMotion) {
     // Particle 210 keeps only its links to the three partners to its right on its row: its
     // correction matrix has rank one, so it is detached (zero gradients, F = 0).
