@@ -1,12 +1,11 @@
 // Micro-benchmark of one coupled step as a run takes it (sim/hydro_coupling.hpp): the seepage
 // up to the step's end (an implicit Brookshaw solve every tenth step, as in the section-4
 // examples, each followed by the pore water's push on the skeleton from the new heads), then
-// the solid's velocity-Verlet step. A
-// square (cube) of Table 3 rock with water held at 1 MPa on its left edge and drained on its
-// right, elastic (the fracture scan is `fracture_scan`). Counts particle-steps and the bytes
-// per particle of the run's memory estimate (the figure `ehmsph check` prints), so that
-// bytes x particle-steps/s, the rate if each step read every array once, can be set beside the
-// triad's bandwidth.
+// the solid's velocity-Verlet step. A square (cube) of Table 3 rock with water held at 1 MPa
+// on its left edge and drained on its right, elastic (the fracture scan is `fracture_scan`).
+// Counts particle-steps and, for the coupled step, the bytes per particle of the run's memory
+// estimate (the figure `ehmsph check` prints), so that bytes x particle-steps/s, the rate if
+// each step read every array once, can be set beside the triad's bandwidth.
 #include "ehm/config/document.hpp"
 #include "ehm/config/scenario.hpp"
 #include "ehm/coupling/hydro_coupling.hpp"
@@ -87,15 +86,17 @@ template <int Dim, bool coupled> void coupled_step(benchmark::State &state) {
     const double loop =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double particles = static_cast<double>(setup->particles.owned);
-    const double bytes = memory_estimate(sc) / particles;
     state.counters["particles"] = particles;
-    state.counters["bytes_per_particle"] = bytes;
     state.counters["particle_steps_per_s"] =
         benchmark::Counter(particles, benchmark::Counter::kIsIterationInvariantRate);
-    state.counters["model_bytes_per_s"] =
-        benchmark::Counter(particles * bytes, benchmark::Counter::kIsIterationInvariantRate);
-    // The seepage and the push's part of the loop (the speed issue: at most a quarter).
-    state.counters["coupling_share"] = coupling && loop > 0.0 ? coupling->seconds() / loop : 0.0;
+    if constexpr (coupled) { // the estimate is the coupled run's: the dry twin holds less
+        const double bytes = memory_estimate(sc) / particles;
+        state.counters["bytes_per_particle"] = bytes;
+        state.counters["model_bytes_per_s"] =
+            benchmark::Counter(particles * bytes, benchmark::Counter::kIsIterationInvariantRate);
+        // The seepage and the push's part of the loop (the speed issue: at most a quarter).
+        state.counters["coupling_share"] = loop > 0.0 ? coupling->seconds() / loop : 0.0;
+    }
 }
 
 void coupled_2d(benchmark::State &s) {
