@@ -10,6 +10,7 @@ option(EHM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(EHM_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(EHM_BUILD_FUZZ "Build the libFuzzer targets (clang only; see fuzz/run.sh)" OFF)
 option(EHM_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
+option(EHM_WITH_MPI "Distributed runs through MPI when an MPI library is found" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
@@ -52,6 +53,8 @@ add_library(ehm
     src/time/stepper.cpp
     src/sim/line_sampler.cpp
     src/parallel/decomposition.cpp
+    src/parallel/communicator.cpp
+    src/parallel/halo.cpp
     src/mechanics/kinematics.cpp
     src/mechanics/internal_force.cpp
     src/mechanics/solid_model.cpp
@@ -88,6 +91,17 @@ target_link_libraries(ehm PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::f
                                  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
                       PRIVATE PNG::PNG ZLIB::ZLIB)
 target_compile_options(ehm PRIVATE -Wall -Wextra -Wpedantic)
+# MPI (Debian's Open MPI) is included by src/parallel/communicator.cpp alone.
+if(EHM_WITH_MPI)
+    find_package(MPI COMPONENTS CXX)
+endif()
+if(MPI_CXX_FOUND)
+    target_link_libraries(ehm PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(ehm PRIVATE EHM_HAVE_MPI)
+    set(EHM_MPI ON)
+else()
+    message(STATUS "MPI not found (or EHM_WITH_MPI=OFF): one rank only")
+endif()
 # The Python module links the library into a shared object.
 set_target_properties(ehm PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

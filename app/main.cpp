@@ -3,6 +3,8 @@
 #include "ehm/config/scenario.hpp"
 #include "ehm/config/schema.hpp"
 #include "ehm/core/error.hpp"
+#include "ehm/io/atomic_file.hpp"
+#include "ehm/parallel/communicator.hpp"
 #include "ehm/sim/driver.hpp"
 
 #include <CLI/CLI.hpp>
@@ -63,23 +65,29 @@ ehm::RunOptions run_options(const Arguments &args, const ehm::Scenario &sc) {
     opt.force = args.force;
     opt.quiet = args.quiet;
     opt.threads = args.threads;
+    opt.comm = ehm::Communicator::world();
+    opt.quiet = opt.quiet || !opt.comm.root(); // one progress line, from rank 0
     return opt;
 }
 
 // The subcommand the parse chose; library errors propagate to the caller.
 int run_subcommand(const CLI::App &app, const Arguments &args) {
+    const bool root = ehm::Communicator::world().root();
     if (app.got_subcommand("schema")) {
-        fmt::print("{}", ehm::schema_markdown());
+        if (root)
+            fmt::print("{}", ehm::schema_markdown());
         return 0;
     }
     const auto sc = ehm::load_scenario(args.file, args.sets);
     if (app.got_subcommand("check")) {
-        fmt::print("{}", ehm::check_scenario(sc, args.ranks));
+        const auto report = ehm::check_scenario(sc, args.ranks);
+        if (root)
+            fmt::print("{}", report);
         return 0;
     }
     const ehm::RunOptions opt = run_options(args, sc);
     const auto summary = ehm::run_scenario(sc, opt);
-    if (!args.quiet)
+    if (!opt.quiet)
         fmt::print(
             "{}: {} particles, {} steps to t = {:.6g} s in {:.2f} s ({:.3g} particle-steps/s); "
             "output in {}\n",
@@ -89,17 +97,24 @@ int run_subcommand(const CLI::App &app, const Arguments &args) {
     return 0;
 }
 
+// Under mpirun every rank meets the same input error, failed guard or signal (they compute
+// the same state): rank 0 reports it.
 int report_input_error(const ehm::InputError &e) {
-    fmt::print(stderr, "error: {}\n", e.formatted());
+    if (ehm::Communicator::world().root())
+        fmt::print(stderr, "error: {}\n", e.formatted());
     return 2;
 }
 
 } // namespace
 
 int main(int argc, char **argv) {
+    const ehm::MpiSession mpi(argc, argv);
+    const auto world = ehm::Communicator::world();
+    ehm::io::set_writes_output(world.root()); // rank 0 writes a distributed run's files
     CLI::App app{
         "ehmsph: hydro-mechanical fracture of rock with total-Lagrangian SPH (EHM-TLF-SPH)"};
-    app.set_version_flag("--version", std::string("ehmsph ") + EHM_VERSION);
+    app.set_version_flag("--version", std::string("ehmsph ") + EHM_VERSION +
+                                          (ehm::built_with_mpi() ? " (MPI)" : ""));
     app.require_subcommand(1);
 
     Arguments args;
@@ -119,13 +134,22 @@ int main(int argc, char **argv) {
     } catch (const ehm::InputError &e) {
         return report_input_error(e);
     } catch (const ehm::Interrupted &e) {
-        fmt::print(stderr, "{}\n", e.what());
+        if (world.root())
+            fmt::print(stderr, "{}\n", e.what());
         return 128 + e.signal();
     } catch (const ehm::RunError &e) {
-        fmt::print(stderr, "error: run failed: {}\n", e.what());
+        // A failed guard is every rank's, a failed write rank 0's alone: end them all.
+        if (world.root())
+            fmt::print(stderr, "error: run failed: {}\n", e.what());
+        if (world.distributed())
+            ehm::MpiSession::abort(1);
         return 1;
     } catch (const std::exception &e) {
-        fmt::print(stderr, "error: {}\n", e.what());
+        // Not one of the errors every rank meets together: the other ranks may be waiting.
+        fmt::print(stderr, "error: {}{}\n",
+                   world.distributed() ? fmt::format("rank {}: ", world.rank()) : "", e.what());
+        if (world.distributed())
+            ehm::MpiSession::abort(1);
         return 1;
     }
 }

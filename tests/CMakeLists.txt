@@ -47,6 +47,15 @@ add_test(NAME cli.end_to_end
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:ehmsph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.end_to_end PROPERTIES LABELS cli)
 
+# Distributed runs give the files of one rank: np = 1 .. 4 oversubscribed, one thread each;
+# a killed 2-rank run resumed on 2 and 3 ranks.
+if(EHM_MPI)
+    add_test(NAME mpi.rank_invariance
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/rank_invariance.sh
+                     $<TARGET_FILE:ehmsph> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+    set_tests_properties(mpi.rank_invariance PROPERTIES LABELS mpi)
+endif()
+
 # The finite-difference reference as a tool, for the full-resolution validation script.
 add_executable(five_spot_fd verification/tools/five_spot_fd.cpp)
 target_link_libraries(five_spot_fd PRIVATE Eigen3::Eigen)

@@ -155,6 +155,7 @@ void read_seepage(Scenario &sc, const toml::table &doc) {
         sc.seepage.integration = v == "implicit" ? Integration::Implicit
                                  : v == "steady" ? Integration::Steady
                                                  : Integration::Explicit;
+        sc.seepage.integration_place = place_of(given_or(sp, "integration"));
     }
     if (const auto *dt = sp.get("dt")) {
         sc.seepage.dt = si(*dt);

@@ -5,6 +5,7 @@
 
 #include "ehm/core/error.hpp"
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -55,12 +56,25 @@ private:
 
 } // namespace
 
+namespace {
+std::atomic<bool> g_writes_output{true};
+} // namespace
+
+void set_writes_output(bool writes) {
+    g_writes_output = writes;
+}
+bool writes_output() {
+    return g_writes_output;
+}
+
 void write_file_atomic(const std::filesystem::path &path, std::string_view bytes) {
     write_file_atomic(path, [bytes](const ByteSink &sink) { sink(bytes); });
 }
 
 void write_file_atomic(const std::filesystem::path &path,
                        const std::function<void(const ByteSink &)> &produce) {
+    if (!writes_output())
+        return;
     // The pid keeps two runs writing the same output folder from clobbering each other's
     // temporaries; the same folder keeps the final rename on one file system.
     std::filesystem::path tmp = path;

@@ -125,13 +125,51 @@ void SeepageModel<Dim>::darcy_pass(std::span<const double> head, std::span<Vec<D
         }
     };
     sweep_stencil(st, block, one);
+    if (distribution_) { // the divergence reads the halo's velocities, as arrays and as runs
+        distribution_->exchange(std::span<double>(darcy.data()->data(), Dim * owned), Dim);
+        if (soa)
+            for (const auto &n : distribution_->plan().neighbours)
+                for (const Index j : n.receive)
+                    for (int c = 0; c < Dim; ++c)
+                        soa[c * owned + j] = darcy[j][c];
+    }
     update_ghost_vectors(particles_, darcy);
 }
 
 template <int Dim>
 void SeepageModel<Dim>::darcy_velocity(std::span<double> head, std::span<Vec<Dim>> darcy) const {
+    if (distribution_)
+        distribution_->exchange(head.first(particles_.owned), 1);
     refresh_ghost_heads(head, false);
     darcy_pass(head, darcy);
+    if (distribution_) {
+        distribution_->gather(std::span<double>(darcy.data()->data(), Dim * particles_.owned), Dim);
+        update_ghost_vectors(particles_, darcy);
+    }
+}
+
+template <int Dim> void SeepageModel<Dim>::distribute(Distribution &distribution) {
+    distribution_ = &distribution;
+    // The stencil's runs and the particles off it: this rank's particles only.
+    const auto &part = distribution.plan().part;
+    const int rank = distribution.plan().rank;
+    for (Index i = 0; i < particles_.owned; ++i)
+        stencil_.member[i] = stencil_.member[i] && part[i] == rank;
+    stencil_.make_runs();
+    std::erase_if(stencil_.others, [&](Index i) { return part[i] != rank; });
+}
+
+template <int Dim>
+double SeepageModel<Dim>::brookshaw_rate(std::span<const double> head, Index i) const {
+    const auto &L = links_;
+    const auto &kappa = permeability_;
+    const auto &weight = laplacian_weight_;
+    double sum = 0.0;
+    for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+        const Index j = L.partner[k];
+        sum += 0.5 * (kappa[i] + kappa[j]) * weight[k] * (head[i] - head[j]);
+    }
+    return fixed_[i] ? 0.0 : sum / storage_[i];
 }
 
 template <int Dim>
@@ -174,24 +212,25 @@ void SeepageModel<Dim>::divergence_pass(std::span<const Vec<Dim>> darcy,
 template <int Dim>
 void SeepageModel<Dim>::head_rate(std::span<double> head, std::span<Vec<Dim>> darcy,
                                   std::span<double> rate, bool homogeneous) const {
-    const auto &L = links_;
-    const auto &kappa = permeability_;
-    const auto &weight = laplacian_weight_;
+    if (distribution_)
+        distribution_->exchange(head.first(particles_.owned), 1);
     refresh_ghost_heads(head, homogeneous);
     if (scheme_ == SeepageScheme::Paper) {
         darcy_pass(head, darcy);
         divergence_pass(darcy, rate);
         return;
     }
+    if (distribution_) {
+        const auto mine = distribution_->plan().mine();
+        const auto n = static_cast<std::ptrdiff_t>(mine.size());
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < particles_.owned; ++i) {
-        double sum = 0.0;
-        for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
-            const Index j = L.partner[k];
-            sum += 0.5 * (kappa[i] + kappa[j]) * weight[k] * (head[i] - head[j]);
-        }
-        rate[i] = fixed_[i] ? 0.0 : sum / storage_[i];
+        for (std::ptrdiff_t t = 0; t < n; ++t)
+            rate[mine[t]] = brookshaw_rate(head, mine[t]);
+        return;
     }
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < particles_.owned; ++i)
+        rate[i] = brookshaw_rate(head, i);
 }
 
 template class SeepageModel<2>;

@@ -1,6 +1,7 @@
 #include "ehm/sim/driver.hpp"
 
 #include "ehm/parallel/decomposition.hpp"
+#include "ehm/parallel/halo.hpp"
 #include "ehm/sim/frame_writer.hpp"
 #include "ehm/sim/line_output.hpp"
 #include "ehm/sim/run_assembly.hpp"
@@ -44,6 +45,7 @@ template <int Dim> struct SeepageRun final : RunAssembly {
     std::unique_ptr<SeepageStage<Dim>> seepage;
     std::unique_ptr<LineOutput<Dim>> lines;
     std::unique_ptr<FrameWriter<Dim>> frames;
+    std::unique_ptr<Distribution> distribution; // a distributed run's
 
     [[nodiscard]] ParticleValues positions(bool /*reference*/) const override {
         return row_positions<Dim>(rows, [&](Index i) { return model->particles.position[i]; });
@@ -64,6 +66,24 @@ std::unique_ptr<RunAssembly> assemble_seepage_run(const Scenario &sc, const RunO
     auto &model = *r.model;
     // Refuses an unstable dt before anything is written.
     r.stepping = std::make_unique<SeepageStepper<Dim>>(sc, model);
+    if (opt.comm.distributed()) {
+        if (sc.seepage.integration != Integration::Explicit)
+            throw InputError(sc.seepage.integration_place,
+                             fmt::format("key 'seepage.integration': \"{}\" runs on one rank "
+                                         "so far; under mpirun ({} ranks) use \"explicit\"",
+                                         integration_name(sc.seepage.integration),
+                                         opt.comm.size()));
+        // The same decomposition on every rank (decomposition.hpp), after the stable step
+        // (which needs every particle's operator).
+        const auto weights = link_weights(model.links);
+        auto part = bisect<Dim>(
+            std::span<const Vec<Dim>>(model.particles.position).first(model.particles.owned),
+            std::span<const double>(weights), opt.comm.size());
+        r.distribution = std::make_unique<Distribution>(
+            opt.comm, make_halo_plan(model.particles, model.links, std::move(part), opt.comm.rank(),
+                                     opt.comm.size()));
+        r.stepping->distribute(*r.distribution);
+    }
     for (const auto &w : model.warnings)
         if (!opt.quiet)
             fmt::print(stderr, "warning: {}\n", w);

@@ -70,6 +70,7 @@ StepperOptions stepper_options(const Scenario &sc, const RunOptions &opt, std::s
                                Index particles, std::chrono::steady_clock::time_point built_from) {
     StepperOptions o;
     o.out = opt.out;
+    o.comm = opt.comm;
     o.kind = std::move(kind);
     o.scenario_text = resolved_text(sc);
     o.scenario_name = sc.name;
@@ -107,7 +108,8 @@ constexpr const char *run_artefacts[] = {
     "checkpoints", "fields",      "images",     "probes",       "lines",
     "fields.pvd",  "history.csv", "cracks.csv", "summary.json", "scenario.resolved.toml"};
 
-void prepare_output_folder(const fs::path &out, const Scenario &sc, bool force) {
+void prepare_output_folder(const fs::path &out, const Scenario &sc, bool force,
+                           const Communicator &comm) {
     std::error_code ec;
     const SourcePlace where{"--out " + out.string(), 0, 0};
     if (fs::exists(out, ec) && !fs::is_directory(out, ec))
@@ -135,7 +137,12 @@ void prepare_output_folder(const fs::path &out, const Scenario &sc, bool force) 
                                     "with checkpoints; use --resume to continue it or --force "
                                     "to start again");
     }
-    // A rerun of the same scenario (or --force) starts without the old run's files.
+    // A rerun of the same scenario (or --force) starts without the old run's files. The
+    // other ranks of a distributed run check the folder the same way, before rank 0 changes
+    // it, and leave the clearing to rank 0.
+    comm.barrier();
+    if (!io::writes_output())
+        return;
     for (const char *name : run_artefacts) {
         fs::remove_all(out / name, ec);
         if (ec)
@@ -201,7 +208,7 @@ Scenario scenario_of_run(const fs::path &out) {
 std::optional<io::CheckpointReader> open_output_folder(const RunOptions &opt, const Scenario &sc,
                                                        const std::string &kind) {
     if (!opt.resume) {
-        prepare_output_folder(opt.out, sc, opt.force);
+        prepare_output_folder(opt.out, sc, opt.force, opt.comm);
         return std::nullopt;
     }
     std::vector<std::string> skipped;
@@ -215,6 +222,12 @@ std::optional<io::CheckpointReader> open_output_folder(const RunOptions &opt, co
         throw InputError({"--resume " + opt.out.string(), 0, 0},
                          fmt::format("the checkpoint is from a {} run, this is a {} run",
                                      ck->text("kind"), kind));
+    // Every rank has read the same checkpoint before rank 0 writes into the folder again.
+    const long step = ck->value<long>("step");
+    if (opt.comm.max(step) != -opt.comm.max(-step))
+        throw RunError(fmt::format("--resume {}: the ranks read different checkpoints (is "
+                                   "another run writing into the folder?)",
+                                   opt.out.string()));
     return ck;
 }
 
@@ -222,6 +235,8 @@ CheckpointFiles::CheckpointFiles(fs::path out, long every, long keep)
     : dir_(std::move(out) / "checkpoints"), every_(every), keep_(std::max(1L, keep)) {}
 
 void CheckpointFiles::write(const io::CheckpointWriter &writer, long step) const {
+    if (!io::writes_output())
+        return;
     std::error_code ec;
     fs::create_directories(dir_, ec);
     writer.write(dir_ / fmt::format("step_{:012d}.ckpt", step));
@@ -240,6 +255,8 @@ void CheckpointFiles::write(const io::CheckpointWriter &writer, long step) const
 
 void CheckpointFiles::write_named(const io::CheckpointWriter &writer,
                                   const std::string &name) const {
+    if (!io::writes_output())
+        return;
     std::error_code ec;
     fs::create_directories(dir_, ec);
     writer.write(dir_ / name);
@@ -336,6 +353,8 @@ void check_memory(const Scenario &sc, double bytes) {
 
 void make_run_folders(const std::filesystem::path &out, const Scenario &sc,
                       std::initializer_list<const char *> subfolders) {
+    if (!io::writes_output())
+        return;
     std::error_code ec;
     for (const char *sub : subfolders) {
         std::filesystem::create_directories(out / sub, ec);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <stdexcept>
 
 namespace ehm {
 
@@ -57,12 +58,23 @@ template <int Dim> double SeepageStepper<Dim>::step(double limit) {
         }
     } else {
         model_.seepage->head_rate(head_, darcy_, rate_);
-        const Index n = model_.particles.owned;
         const auto &fixed = model_.seepage->fixed();
         const bool sourced = !source_.empty();
-#pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i)
+        const auto update = [&](Index i) {
             head_[i] += dt * (rate_[i] + (sourced && !fixed[i] ? source_[i] : 0.0));
+        };
+        if (distribution_) { // this rank's particles (their rates are the only ones computed)
+            const auto mine = distribution_->plan().mine();
+            const auto n = static_cast<std::ptrdiff_t>(mine.size());
+#pragma omp parallel for schedule(static)
+            for (std::ptrdiff_t t = 0; t < n; ++t)
+                update(mine[t]);
+        } else {
+            const Index n = model_.particles.owned;
+#pragma omp parallel for schedule(static)
+            for (Index i = 0; i < n; ++i)
+                update(i);
+        }
         for (const auto &r : model_.ramped)
             head_[r.particle] = model_.seepage->fixed_head()[r.particle];
     }
@@ -72,6 +84,20 @@ template <int Dim> double SeepageStepper<Dim>::step(double limit) {
     time_ = (limit - time_ - dt == 0.0) ? limit : time_ + dt;
     ++steps_;
     return dt;
+}
+
+template <int Dim> void SeepageStepper<Dim>::distribute(Distribution &distribution) {
+    if (implicit_)
+        throw std::logic_error("SeepageStepper::distribute: explicit integration only");
+    distribution_ = &distribution;
+    model_.seepage->distribute(distribution);
+}
+
+template <int Dim> void SeepageStepper<Dim>::collect() {
+    if (!distribution_)
+        return;
+    distribution_->gather(std::span<double>(head_).first(model_.particles.owned), 1);
+    darcy_fresh_ = false;
 }
 
 template <int Dim> void SeepageStepper<Dim>::solve_steady() {

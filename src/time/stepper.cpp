@@ -60,7 +60,16 @@ void Stepper::advance() {
     time_ = w.end;
 }
 
+void Stepper::collect() {
+    if (!options_.comm.distributed() || collected_ == step_)
+        return;
+    for (auto *s : stages_)
+        s->collect();
+    collected_ = step_;
+}
+
 void Stepper::guard() {
+    collect();
     GuardFailure f;
     for (const auto *s : stages_) {
         s->guard(f);
@@ -90,6 +99,7 @@ void Stepper::output(const StepDue &due, bool guarded) {
     if (!due.history && !due.frame)
         return;
     const auto t0 = std::chrono::steady_clock::now();
+    collect();
     if (guarded)
         guard();
     for (auto *s : stages_)
@@ -126,7 +136,7 @@ void Stepper::save_checkpoint(const std::string &name) {
 
 nlohmann::json Stepper::summary(const std::string &status) const {
     const double wall = seconds_since(start_);
-    const double loop = wall - output_seconds_;
+    const double loop = options_.comm.max(wall - output_seconds_); // the slowest rank's
     nlohmann::json j;
     j["status"] = status;
     j["version"] = EHM_VERSION;
@@ -143,6 +153,7 @@ nlohmann::json Stepper::summary(const std::string &status) const {
     if (first_ > 0)
         j["resumed_from_step"] = first_;
     j["threads"] = omp_get_max_threads();
+    j["ranks"] = options_.comm.size();
     for (const auto *s : stages_)
         s->summary(j);
     return j;
@@ -208,7 +219,8 @@ void Stepper::step(const InterruptWatch *watch) {
         guard();
         save_checkpoint("");
     }
-    if (const int sig = watch ? watch->signal() : 0) {
+    // Every rank stops at the same step: a signal seen by one is seen by all.
+    if (const int sig = static_cast<int>(options_.comm.max(long{watch ? watch->signal() : 0}))) {
         progress_->finish();
         interrupt(sig, checkpoint_due);
     }

@@ -1,6 +1,7 @@
 #include "ehm/geom/lattice.hpp"
 #include "ehm/links/link_list.hpp"
 #include "ehm/parallel/decomposition.hpp"
+#include "ehm/parallel/halo.hpp"
 
 #include <algorithm>
 #include <gtest/gtest.h>
@@ -101,4 +102,63 @@ TEST(Decomposition, IsAPureFunctionOfItsInput) {
     EXPECT_THROW(bisect<3>(owned(p), std::span<const double>(w), 0), std::invalid_argument);
     const auto report = decomposition_report(p, links, 4);
     EXPECT_NE(report.find("4 ranks"), std::string::npos);
+}
+
+// The halo plans of all ranks fit together: a rank receives exactly the owners of its
+// particles' partners that other ranks own (no more, no fewer), from their owners, and what
+// rank q sends to rank r is what r receives from q, in the same order.
+TEST(Decomposition, HaloPlansReceiveExactlyThePartnersAndMatchEachOthersSends) {
+    const auto p = lattice_of<2>(Vec<2>(29, 17));
+    const auto links = build_links(p, 3.015, {}, Box<2>{});
+    const auto w = link_weights(links);
+    for (int ranks = 2; ranks <= 5; ++ranks) {
+        const auto part = bisect<2>(owned(p), std::span<const double>(w), ranks);
+        std::vector<HaloPlan> plans;
+        for (int r = 0; r < ranks; ++r)
+            plans.push_back(make_halo_plan(p, links, part, r, ranks));
+        for (int r = 0; r < ranks; ++r) {
+            const auto &plan = plans[r];
+            std::vector<std::vector<Index>> wanted(ranks);
+            for (const Index i : plan.mine())
+                for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k)
+                    if (part[links.partner[k]] != r)
+                        wanted[part[links.partner[k]]].push_back(links.partner[k]);
+            for (auto &v : wanted) {
+                std::sort(v.begin(), v.end());
+                v.erase(std::unique(v.begin(), v.end()), v.end());
+            }
+            for (int q = 0; q < ranks; ++q) {
+                const auto it =
+                    std::find_if(plan.neighbours.begin(), plan.neighbours.end(),
+                                 [&](const HaloPlan::Neighbour &n) { return n.rank == q; });
+                const std::vector<Index> none;
+                const auto &receive = it == plan.neighbours.end() ? none : it->receive;
+                EXPECT_EQ(receive, wanted[q]) << "rank " << r << " from " << q;
+                const auto &theirs = plans[q].neighbours;
+                const auto back = std::find_if(theirs.begin(), theirs.end(),
+                                               [&](const auto &n) { return n.rank == r; });
+                const auto &sent = back == theirs.end() ? none : back->send;
+                EXPECT_EQ(sent, receive) << "rank " << q << " to " << r;
+            }
+            EXPECT_TRUE(std::is_sorted(plan.mine().begin(), plan.mine().end()));
+        }
+    }
+}
+
+// One rank: exchanges and gathers leave the values as they are, the reductions return their
+// input.
+TEST(Decomposition, OneRankDistributionChangesNothing) {
+    const auto p = lattice_of<2>(Vec<2>(9, 7));
+    const auto links = build_links(p, 3.015, {}, Box<2>{});
+    Distribution d(Communicator{}, make_halo_plan(p, links, std::vector<int>(p.owned, 0), 0, 1));
+    std::vector<double> v(2 * p.owned);
+    for (std::size_t k = 0; k < v.size(); ++k)
+        v[k] = 0.5 * static_cast<double>(k);
+    const auto before = v;
+    d.exchange(v, 2);
+    d.gather(v, 2);
+    EXPECT_EQ(v, before);
+    EXPECT_EQ(d.comm().max(2.5), 2.5);
+    EXPECT_EQ(d.comm().size(), 1);
+    EXPECT_TRUE(d.plan().neighbours.empty());
 }

@@ -162,6 +162,7 @@ struct Scenario {
     struct Seepage {
         SeepageScheme scheme{};
         Integration integration{};
+        SourcePlace integration_place;
         std::optional<double> dt;
         SourcePlace dt_place;
         double dt_growth{};

@@ -8,7 +8,16 @@
 
 namespace ehm::io {
 
-// Writes `bytes` to `path` atomically; throws RunError on failure.
+// Whether this process writes the run's files. In a distributed run every rank computes the
+// same outputs and only rank 0 writes them: the command line turns writing off on the other
+// ranks once, after MPI starts, before any run is built. The one process-wide setting of the
+// library, as the rank is a property of the process; every file of a run is written through
+// write_file_atomic, and the output folder is made and cleared only where this is true.
+void set_writes_output(bool writes);
+[[nodiscard]] bool writes_output();
+
+// Writes `bytes` to `path` atomically; throws RunError on failure. Does nothing where
+// writes_output() is false.
 void write_file_atomic(const std::filesystem::path &path, std::string_view bytes);
 
 // The same for a file written in pieces: `produce` passes each piece, in order, to the sink it

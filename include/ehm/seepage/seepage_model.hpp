@@ -19,6 +19,7 @@
 #include "ehm/geom/particles.hpp"
 #include "ehm/links/link_list.hpp"
 #include "ehm/links/link_stencil.hpp"
+#include "ehm/parallel/halo.hpp"
 #include "ehm/seepage/seepage_scheme.hpp"
 
 #include <span>
@@ -54,8 +55,13 @@ public:
     // linear part of the operator, for the stability estimate).
     void head_rate(std::span<double> head, std::span<Vec<Dim>> darcy, std::span<double> rate,
                    bool homogeneous = false) const;
-    // Darcy velocity alone (ghost heads refreshed first).
+    // Darcy velocity alone (ghost heads refreshed first); in a distributed run every rank
+    // receives every particle's (an output's read).
     void darcy_velocity(std::span<double> head, std::span<Vec<Dim>> darcy) const;
+    // A distributed run (halo.hpp): from now on head_rate computes the rates of this rank's
+    // particles only, after receiving its halo's heads, and exchanges the Darcy velocities its
+    // divergence reads. Call after the stable step is estimated (it needs every particle).
+    void distribute(Distribution &distribution);
 
     [[nodiscard]] const std::vector<double> &permeability() const { return permeability_; }
     [[nodiscard]] const std::vector<double> &storage() const { return storage_; }
@@ -72,6 +78,8 @@ public:
 private:
     void refresh_ghost_heads(std::span<double> head, bool homogeneous) const;
     void darcy_pass(std::span<const double> head, std::span<Vec<Dim>> darcy) const;
+    // The Brookshaw pass for particle i.
+    [[nodiscard]] double brookshaw_rate(std::span<const double> head, Index i) const;
     void divergence_pass(std::span<const Vec<Dim>> darcy, std::span<double> rate) const;
 
     const Particles<Dim> &particles_;
@@ -86,6 +94,7 @@ private:
     // The Darcy velocity of the owned particles component by component (x of all, then y ...),
     // for the divergence pass's sweeps along the runs; scratch, rewritten by every Darcy pass.
     mutable std::vector<double> darcy_soa_;
+    Distribution *distribution_ = nullptr; // a distributed run's; null on one rank
 };
 
 } // namespace ehm

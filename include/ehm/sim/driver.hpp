@@ -1,6 +1,7 @@
 #pragma once
 // The top of the program: one switch on the dimension, then everything is template <Dim>.
 #include "ehm/config/scenario.hpp"
+#include "ehm/parallel/communicator.hpp"
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,9 @@ struct RunOptions {
     int threads = 0;     // 0 = OpenMP default
     bool force = false;  // overwrite an output folder that holds another run
     bool resume = false; // continue the run in `out` from its latest checkpoint
+    // The ranks of the run (mpirun); one rank by default. A distributed run is an explicit
+    // seepage run so far (docs/developer.md, "Distributed runs").
+    Communicator comm;
 };
 
 // Builds the model, checks the steps, then (and only then) creates the output folder and

@@ -4,6 +4,7 @@
 // scenario comparison of --resume, SIGINT/SIGTERM handling and the memory check.
 #include "ehm/config/scenario.hpp"
 #include "ehm/io/checkpoint.hpp"
+#include "ehm/parallel/communicator.hpp"
 
 #include <csignal>
 #include <signal.h> // sigaction (POSIX)
@@ -27,8 +28,10 @@ std::vector<std::string> scenario_differences(const std::string &before, const s
 // finished run of the same scenario. A folder with a run of another scenario, an unfinished
 // run with checkpoints (--resume continues it), or files that are not a run is refused
 // (InputError naming the folder and the first differing key) unless `force`; even then only
-// the files a run writes are removed.
-void prepare_output_folder(const std::filesystem::path &out, const Scenario &sc, bool force);
+// the files a run writes are removed. In a distributed run every rank checks the folder,
+// then (after all have) rank 0 alone clears it.
+void prepare_output_folder(const std::filesystem::path &out, const Scenario &sc, bool force,
+                           const Communicator &comm = Communicator{});
 
 // The newest checkpoint in out/checkpoints that reads back whole; damaged ones are skipped
 // and named in `skipped`. Throws InputError when there is none.

@@ -20,6 +20,7 @@ public:
     void register_fields(Registry &registry) override;
     void restored() override { run_.restored(); }
     void seepage(StepWindow &w) override;
+    void collect() override { run_.collect(); }
     void guard(GuardFailure &failure) const override;
     void history(long step, double time) override;
     void summary(nlohmann::json &j) const override;

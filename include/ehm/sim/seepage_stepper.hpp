@@ -48,6 +48,11 @@ public:
     // restore, restored().
     void register_fields(FieldStore &store);
     void restored() { darcy_fresh_ = false; }
+    // A distributed run (explicit integration only): each rank steps its own particles
+    // (SeepageModel::distribute); collect() gives every rank every particle's head, before
+    // an output or a checkpoint reads them.
+    void distribute(Distribution &distribution);
+    void collect();
 
     // Water stored relative to t = 0, sum S_i V_i (H_i - H_i(0)) over owned particles (m^3).
     [[nodiscard]] double stored_water() const;
@@ -66,6 +71,7 @@ private:
     std::vector<Vec<Dim>> darcy_;
     bool darcy_fresh_ = false;
     std::unique_ptr<ImplicitSeepage<Dim>> implicit_;
+    Distribution *distribution_ = nullptr;
 };
 
 } // namespace ehm

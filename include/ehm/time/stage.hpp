@@ -70,6 +70,9 @@ public:
     virtual void fracture(StepWindow & /*w*/, LinkBreaks & /*breaks*/) {} // links that break
     virtual void links_changed(const StepWindow & /*w*/, const LinkBreaks & /*breaks*/) {}
 
+    // A distributed run (parallel/halo.hpp): every rank receives every particle's values of
+    // the state this stage keeps, before a guard, an output or a checkpoint reads it.
+    virtual void collect() {}
     // Between steps: a state that must not be checkpointed or continued.
     virtual void guard(GuardFailure & /*failure*/) const {}
     // Output: before a history row (values the row's columns read), before a frame is

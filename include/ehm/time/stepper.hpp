@@ -7,6 +7,7 @@
 // summary.json from its own counters and the stages' parts (docs/developer.md).
 #include "ehm/core/field_store.hpp"
 #include "ehm/io/checkpoint.hpp"
+#include "ehm/parallel/communicator.hpp"
 #include "ehm/sim/progress.hpp"
 #include "ehm/sim/run_control.hpp"
 #include "ehm/time/history_log.hpp"
@@ -36,6 +37,9 @@ struct StepperOptions {
     // Wall time spent building the run before its loop (links, models, stable steps, the
     // output folder; on --resume reading the checkpoint), for summary.json's setup_seconds.
     double setup_seconds = 0.0;
+    // The ranks of a distributed run: they agree on signals, and the slowest one's loop time
+    // gives the throughput; only rank 0 writes (io::writes_output).
+    Communicator comm;
 };
 
 class Stepper {
@@ -76,6 +80,7 @@ private:
     void advance();
     void output(const StepDue &due, bool guarded = true);
     void guard();
+    void collect();
     void save_checkpoint(const std::string &name);
     [[nodiscard]] double seconds_since(std::chrono::steady_clock::time_point t) const;
 
@@ -89,6 +94,7 @@ private:
     double time_ = 0.0;  // simulated time
     long first_ = 0;     // steps done when this process started
     bool steady_solved_ = false; // the frames from now on are a steady solve's result
+    long collected_ = -1;        // the step whose state every rank last received whole
     std::optional<Progress> progress_;
     std::chrono::steady_clock::time_point start_;
     double output_seconds_ = 0.0;

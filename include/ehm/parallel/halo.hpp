@@ -1,0 +1,70 @@
+#pragma once
+// A distributed run's division of the work. Every rank holds the whole reference lattice and
+// every particle's state (replicated); it computes the rates and updates of its own particles
+// only (the part of the lattice that `bisect` gave it), and before each pass that reads
+// partners it receives the values of its halo: the partners of its particles that other ranks
+// own, found once from the reference links (a mirror ghost counts as its source, as in
+// part_stats). Before any output or checkpoint every rank receives every particle's values
+// (gather), so the outputs are the same functions of the same numbers on any rank count.
+//
+// A particle's update is the same arithmetic whichever rank computes it (the kernels gather
+// per particle, in link order), so the state is bitwise the state of one rank.
+#include "ehm/core/types.hpp"
+#include "ehm/geom/particles.hpp"
+#include "ehm/links/link_list.hpp"
+#include "ehm/parallel/communicator.hpp"
+
+#include <span>
+#include <vector>
+
+namespace ehm {
+
+struct HaloPlan {
+    int rank = 0, ranks = 1;
+    std::vector<int> part;                   // per owned particle: its rank
+    std::vector<std::vector<Index>> members; // per rank: its particles, ascending
+    struct Neighbour {
+        int rank = 0;
+        std::vector<Index> send;    // this rank's particles that `rank` reads, ascending
+        std::vector<Index> receive; // `rank`'s particles that this rank reads, ascending
+    };
+    std::vector<Neighbour> neighbours; // ascending rank
+
+    [[nodiscard]] std::span<const Index> mine() const { return members[rank]; }
+};
+
+// The plan of `rank` for the parts `part` (per owned particle). Every rank computes every
+// rank's plan the same way, so the sends of one are the receives of another without asking.
+template <int Dim>
+HaloPlan make_halo_plan(const Particles<Dim> &particles, const LinkList<Dim> &links,
+                        std::vector<int> part, int rank, int ranks);
+
+// The plan and the messages that carry it out, for one communicator.
+class Distribution {
+public:
+    Distribution(Communicator comm, HaloPlan plan);
+
+    [[nodiscard]] const Communicator &comm() const { return comm_; }
+    [[nodiscard]] const HaloPlan &plan() const { return plan_; }
+
+    // The halo's values arrive from their owners: `values` holds `width` doubles per particle
+    // (owned particles first, by global index); only the halo's entries change.
+    void exchange(std::span<double> values, int width);
+    // Every rank's own values reach every rank: afterwards `values` (width per particle) is
+    // the same everywhere for all owned particles.
+    void gather(std::span<double> values, int width) const;
+
+private:
+    struct Channel {
+        int width = 0;
+        std::vector<std::vector<double>> send, receive; // per neighbour
+        Communicator::Exchange messages;
+    };
+    Channel &channel(int width);
+
+    Communicator comm_;
+    HaloPlan plan_;
+    std::vector<Channel> channels_;
+};
+
+} // namespace ehm

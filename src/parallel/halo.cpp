@@ -1,0 +1,125 @@
+#include "ehm/parallel/halo.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace ehm {
+
+template <int Dim>
+HaloPlan make_halo_plan(const Particles<Dim> &p, const LinkList<Dim> &links, std::vector<int> part,
+                        int rank, int ranks) {
+    if (static_cast<Index>(part.size()) != p.owned)
+        throw std::invalid_argument(
+            fmt::format("make_halo_plan: {} parts for {} particles", part.size(), p.owned));
+    HaloPlan plan;
+    plan.rank = rank;
+    plan.ranks = ranks;
+    plan.part = std::move(part);
+    plan.members.resize(static_cast<std::size_t>(ranks));
+    for (Index i = 0; i < p.owned; ++i)
+        plan.members[plan.part[i]].push_back(i);
+    // reads[q]: q's particles this rank reads; read_by[q]: this rank's particles q reads.
+    std::vector<std::vector<Index>> reads(ranks), read_by(ranks);
+    for (Index i = 0; i < p.owned; ++i) {
+        const int a = plan.part[i];
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const Index j = links.partner[k];
+            const Index owner = j < p.owned ? j : p.ghost[j - p.owned].source;
+            const int b = plan.part[owner];
+            if (a == b)
+                continue;
+            if (a == rank)
+                reads[b].push_back(owner);
+            else if (b == rank)
+                read_by[a].push_back(owner);
+        }
+    }
+    for (int q = 0; q < ranks; ++q) {
+        for (auto *list : {&reads[q], &read_by[q]}) {
+            std::sort(list->begin(), list->end());
+            list->erase(std::unique(list->begin(), list->end()), list->end());
+        }
+        if (!reads[q].empty() || !read_by[q].empty())
+            plan.neighbours.push_back({q, std::move(read_by[q]), std::move(reads[q])});
+    }
+    return plan;
+}
+
+Distribution::Distribution(Communicator comm, HaloPlan plan) : comm_(comm), plan_(std::move(plan)) {
+    if (plan_.ranks != comm_.size() || plan_.rank != comm_.rank())
+        throw std::logic_error(fmt::format("Distribution: a plan of rank {} of {} on rank {} of {}",
+                                           plan_.rank, plan_.ranks, comm_.rank(), comm_.size()));
+}
+
+Distribution::Channel &Distribution::channel(int width) {
+    for (auto &c : channels_)
+        if (c.width == width)
+            return c;
+    // The buffers are made once per width; the persistent requests are bound to them.
+    auto &c = channels_.emplace_back();
+    c.width = width;
+    for (const auto &n : plan_.neighbours) {
+        c.send.emplace_back(n.send.size() * width);
+        c.receive.emplace_back(n.receive.size() * width);
+    }
+    for (std::size_t q = 0; q < plan_.neighbours.size(); ++q) {
+        const int other = plan_.neighbours[q].rank;
+        if (!c.receive[q].empty())
+            c.messages.receive(other, c.receive[q], width);
+        if (!c.send[q].empty())
+            c.messages.send(other, c.send[q], width);
+    }
+    return c;
+}
+
+void Distribution::exchange(std::span<double> values, int width) {
+    if (!comm_.distributed())
+        return;
+    auto &c = channel(width);
+    const auto w = static_cast<std::size_t>(width);
+    for (std::size_t q = 0; q < plan_.neighbours.size(); ++q) {
+        const auto &list = plan_.neighbours[q].send;
+        for (std::size_t t = 0; t < list.size(); ++t)
+            for (std::size_t d = 0; d < w; ++d)
+                c.send[q][t * w + d] = values[static_cast<std::size_t>(list[t]) * w + d];
+    }
+    c.messages.start();
+    c.messages.wait();
+    for (std::size_t q = 0; q < plan_.neighbours.size(); ++q) {
+        const auto &list = plan_.neighbours[q].receive;
+        for (std::size_t t = 0; t < list.size(); ++t)
+            for (std::size_t d = 0; d < w; ++d)
+                values[static_cast<std::size_t>(list[t]) * w + d] = c.receive[q][t * w + d];
+    }
+}
+
+void Distribution::gather(std::span<double> values, int width) const {
+    if (!comm_.distributed())
+        return;
+    const auto w = static_cast<std::size_t>(width);
+    std::vector<int> counts(plan_.ranks);
+    std::size_t total = 0;
+    for (int r = 0; r < plan_.ranks; ++r) {
+        counts[r] = static_cast<int>(plan_.members[r].size() * w);
+        total += counts[r];
+    }
+    const auto mine = plan_.mine();
+    std::vector<double> packed(mine.size() * w), all(total);
+    for (std::size_t t = 0; t < mine.size(); ++t)
+        for (std::size_t d = 0; d < w; ++d)
+            packed[t * w + d] = values[static_cast<std::size_t>(mine[t]) * w + d];
+    comm_.allgatherv(packed, all, counts);
+    std::size_t at = 0;
+    for (int r = 0; r < plan_.ranks; ++r)
+        for (const Index i : plan_.members[r])
+            for (std::size_t d = 0; d < w; ++d)
+                values[static_cast<std::size_t>(i) * w + d] = all[at++];
+}
+
+template HaloPlan make_halo_plan(const Particles<2> &, const LinkList<2> &, std::vector<int>, int,
+                                 int);
+template HaloPlan make_halo_plan(const Particles<3> &, const LinkList<3> &, std::vector<int>, int,
+                                 int);
+
+} // namespace ehm

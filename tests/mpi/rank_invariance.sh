@@ -1,0 +1,132 @@
+#!/usr/bin/env bash
+# Distributed runs give the files of one rank (docs/developer.md, "Distributed runs"). CTest
+# runs it as
+#     bash tests/mpi/rank_invariance.sh <path-to-ehmsph> <path-to-mpiexec> <project-source-dir>
+# with ranks oversubscribed, one thread each. Checks, for the explicit seepage case
+# tests/mpi/explicit_seepage.toml with both schemes:
+#   - np = 2, 3, 4 write byte-identical history.csv, lines, fields.pvd and fields/*.vtu to the
+#     plain one-rank run's, and summary.json equal but for timings and the rank count;
+#   - a 2-rank run killed with SIGKILL after its first checkpoint, resumed on 2 and on 3
+#     ranks, ends with the same files as the uninterrupted run;
+#   - what does not run distributed yet (implicit seepage, a solid) exits 2 naming why,
+#     and writes nothing.
+# Every check prints "ok - ..." or "not ok - ..."; the exit status is non-zero when one failed.
+set -u
+if [[ $# -ne 3 ]]; then
+    echo "usage: bash $0 <path-to-ehmsph> <path-to-mpiexec> <project-source-dir>" >&2
+    exit 2
+fi
+EHMSPH=$(realpath "$1")
+MPIEXEC=$2
+SRC=$(realpath "$3")
+CASE=$SRC/tests/mpi/explicit_seepage.toml
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/ehmsph-mpi.XXXXXX")
+trap 'rm -rf "$WORK"' EXIT
+cd "$WORK" || exit 1
+# Open MPI refuses root without these; more ranks than cores need oversubscription. Its
+# allocations outlive MPI_Finalize, which the leak checker would report.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_rmaps_base_oversubscribe=1 OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive
+export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0
+
+passed=0
+failed=0
+ok() { echo "ok - $1"; passed=$((passed + 1)); }
+not_ok() {
+    echo "not ok - $1"
+    shift
+    [[ $# -gt 0 ]] && printf '%s\n' "$@" | head -n 30 | sed 's/^/    # /'
+    failed=$((failed + 1))
+}
+
+# run NP OUT ARGS...: the case on NP ranks (1: without mpiexec) into OUT; its output in OUT.log.
+run() {
+    local np=$1 out=$2
+    shift 2
+    if [[ $np -eq 1 ]]; then
+        "$EHMSPH" run "$CASE" --out "$out" --threads 1 --quiet "$@" >"$out.log" 2>&1
+    else
+        "$MPIEXEC" -n "$np" "$EHMSPH" run "$CASE" --out "$out" --threads 1 --quiet "$@" \
+            >"$out.log" 2>&1
+    fi
+}
+
+# same_files A B: the files a run writes that must not depend on the rank count.
+same_files() {
+    local a=$1 b=$2 f diff=""
+    for f in history.csv fields.pvd $(cd "$a" && ls lines/*.csv fields/*.vtu); do
+        cmp -s "$a/$f" "$b/$f" || diff+="$f differs; "
+    done
+    # summary.json: equal but for the timings, the throughput and the rank count.
+    python3 - "$a/summary.json" "$b/summary.json" <<'PY' || diff+="summary.json differs; "
+import json, sys
+skip = {"wall_seconds", "setup_seconds", "time_loop_seconds", "particle_steps_per_second",
+        "ranks", "resumed_from_step"}
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+bad = [k for k in set(a) | set(b) if k not in skip and a.get(k) != b.get(k)]
+if bad:
+    print("summary.json keys differ:", ", ".join(sorted(bad)))
+    sys.exit(1)
+PY
+    echo "$diff"
+}
+
+for scheme in brookshaw paper; do
+    if ! run 1 "one-$scheme" --set seepage.scheme="$scheme"; then
+        not_ok "$scheme: the one-rank run" "$(cat "one-$scheme.log")"
+        continue
+    fi
+    for np in 2 3 4; do
+        if ! run "$np" "np$np-$scheme" --set seepage.scheme="$scheme"; then
+            not_ok "$scheme: np = $np runs" "$(cat "np$np-$scheme.log")"
+            continue
+        fi
+        d=$(same_files "one-$scheme" "np$np-$scheme")
+        [[ -z $d ]] && ok "$scheme: np = $np writes the one-rank run's files" ||
+            not_ok "$scheme: np = $np writes the one-rank run's files" "$d"
+    done
+done
+
+# SIGKILL of a 2-rank run after its first checkpoint; --resume on 2 and on 3 ranks. Longer
+# than the case (0.1 s of simulated time), so that the kill lands inside the run.
+long=(--set time.end_time="0.1 s" --set output.images=false)
+run 1 long-one "${long[@]}" || not_ok "the long one-rank run" "$(cat long-one.log)"
+for resume_np in 2 3; do
+    out=killed-$resume_np
+    "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out "$out" --threads 1 --quiet "${long[@]}" \
+        >"$out.log" 2>&1 &
+    pid=$!
+    for _ in $(seq 1 600); do
+        compgen -G "$out/checkpoints/step_*.ckpt" >/dev/null && break
+        sleep 0.05
+    done
+    # The ranks first (mpiexec does not take them down with it), as a crash would.
+    pkill -KILL -P "$pid" 2>/dev/null
+    kill -KILL "$pid" 2>/dev/null
+    wait "$pid" 2>/dev/null
+    finished_before_kill=$(grep -c '"completed"' "$out/summary.json" 2>/dev/null)
+    "$MPIEXEC" -n "$resume_np" "$EHMSPH" run "$CASE" --resume "$out" --threads 1 --quiet \
+        "${long[@]}" >"$out.resume.log" 2>&1
+    rc=$?
+    d=$(same_files long-one "$out")
+    what="killed on 2 ranks (completed before the kill: ${finished_before_kill:-0}), resumed on $resume_np"
+    [[ $rc -eq 0 && -z $d ]] && ok "$what: the uninterrupted run's files" ||
+        not_ok "$what: the uninterrupted run's files" "exit $rc" "$d" "$(cat "$out.resume.log")"
+done
+
+# Not distributed yet: a clear error, exit 2, nothing written.
+"$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out implicit --set seepage.integration=implicit \
+    --set seepage.dt=1e-4 >implicit.log 2>&1
+rc=$?
+[[ $rc -eq 2 && ! -e implicit ]] && grep -q "seepage.integration" implicit.log &&
+    [[ $(grep -c '^error:' implicit.log) -eq 1 ]] &&
+    ok "implicit seepage on 2 ranks: exit 2, one error naming seepage.integration, nothing written" ||
+    not_ok "implicit seepage on 2 ranks is refused" "exit $rc" "$(cat implicit.log)"
+"$MPIEXEC" -n 2 "$EHMSPH" run "$SRC/examples/elastic_block.toml" --out solid >solid.log 2>&1
+rc=$?
+[[ $rc -eq 2 && ! -e solid ]] && grep -q "one rank" solid.log &&
+    ok "a solid run on 2 ranks: exit 2, nothing written" ||
+    not_ok "a solid run on 2 ranks is refused" "exit $rc" "$(cat solid.log)"
+
+echo "$passed passed, $failed failed"
+[[ $failed -eq 0 ]]
