@@ -34,8 +34,11 @@ template <int Dim> struct Bisection {
             lo = lo.cwiseMin(x[idx[t]]);
             hi = hi.cwiseMax(x[idx[t]]);
         }
-        int axis = 0;
-        for (int d = 1; d < Dim; ++d)
+        // Ties go to the highest axis: the lattice numbers particles x fastest, so a cut
+        // across the last axis leaves each side's indices in long consecutive ranges (the
+        // passes then stream, as a thread's static share of the index range does).
+        int axis = Dim - 1;
+        for (int d = Dim - 2; d >= 0; --d)
             if (hi[d] - lo[d] > hi[axis] - lo[axis])
                 axis = d;
         std::sort(idx.begin() + begin, idx.begin() + end, [&](Index a, Index b) {

@@ -6,7 +6,8 @@
 // on every rank (no communication, no dependence on the thread count).
 //
 // Each bisection cuts the current set across the longest side of its bounding box (ties: the
-// lowest axis), after ordering it by that coordinate and then by particle index, at the
+// highest axis: the lattice numbers particles x fastest, so each side keeps long ranges of
+// consecutive indices), after ordering it by that coordinate and then by particle index, at the
 // prefix whose weight is nearest to the share of the parts on the low side (parts / 2 of
 // them, rounded down). The weight of a particle is 1 + its number of links: the link passes
 // dominate a step, and a particle without links still costs its own update.
