@@ -2,8 +2,8 @@
 # Distributed runs give the files of one rank (docs/developer.md, "Distributed runs"). CTest
 # runs it as
 #     bash tests/mpi/rank_invariance.sh <path-to-ehmsph> <path-to-mpiexec> <project-source-dir>
-# with ranks oversubscribed, one thread each. Checks, for the explicit seepage case
-# tests/mpi/explicit_seepage.toml with both schemes:
+# with ranks oversubscribed, one thread each. Checks, for the explicit seepage cases
+# tests/mpi/explicit_seepage.toml (2D) and explicit_seepage_3d.toml with both schemes:
 #   - np = 2, 3, 4 write byte-identical history.csv, lines, fields.pvd and fields/*.vtu to the
 #     plain one-rank run's, and summary.json equal but for timings and the rank count;
 #   - a 2-rank run killed with SIGKILL after its first checkpoint, resumed on 2 and on 3
@@ -19,7 +19,6 @@ fi
 EHMSPH=$(realpath "$1")
 MPIEXEC=$2
 SRC=$(realpath "$3")
-CASE=$SRC/tests/mpi/explicit_seepage.toml
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/ehmsph-mpi.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
 cd "$WORK" || exit 1
@@ -39,7 +38,7 @@ not_ok() {
     failed=$((failed + 1))
 }
 
-# run NP OUT ARGS...: the case on NP ranks (1: without mpiexec) into OUT; its output in OUT.log.
+# run NP OUT ARGS...: $CASE on NP ranks (1: without mpiexec) into OUT; its output in OUT.log.
 run() {
     local np=$1 out=$2
     shift 2
@@ -71,21 +70,27 @@ PY
     echo "$diff"
 }
 
-for scheme in brookshaw paper; do
-    if ! run 1 "one-$scheme" --set seepage.scheme="$scheme"; then
-        not_ok "$scheme: the one-rank run" "$(cat "one-$scheme.log")"
-        continue
-    fi
-    for np in 2 3 4; do
-        if ! run "$np" "np$np-$scheme" --set seepage.scheme="$scheme"; then
-            not_ok "$scheme: np = $np runs" "$(cat "np$np-$scheme.log")"
+for dim in 2d 3d; do
+    CASE=$SRC/tests/mpi/explicit_seepage.toml
+    [[ $dim == 3d ]] && CASE=$SRC/tests/mpi/explicit_seepage_3d.toml
+    for scheme in brookshaw paper; do
+        tag=$dim-$scheme
+        if ! run 1 "one-$tag" --set seepage.scheme="$scheme"; then
+            not_ok "$tag: the one-rank run" "$(cat "one-$tag.log")"
             continue
         fi
-        d=$(same_files "one-$scheme" "np$np-$scheme")
-        [[ -z $d ]] && ok "$scheme: np = $np writes the one-rank run's files" ||
-            not_ok "$scheme: np = $np writes the one-rank run's files" "$d"
+        for np in 2 3 4; do
+            if ! run "$np" "np$np-$tag" --set seepage.scheme="$scheme"; then
+                not_ok "$tag: np = $np runs" "$(cat "np$np-$tag.log")"
+                continue
+            fi
+            d=$(same_files "one-$tag" "np$np-$tag")
+            [[ -z $d ]] && ok "$tag: np = $np writes the one-rank run's files" ||
+                not_ok "$tag: np = $np writes the one-rank run's files" "$d"
+        done
     done
 done
+CASE=$SRC/tests/mpi/explicit_seepage.toml
 
 # SIGKILL of a 2-rank run after its first checkpoint; --resume on 2 and on 3 ranks. Longer
 # than the case (0.1 s of simulated time), so that the kill lands inside the run.
