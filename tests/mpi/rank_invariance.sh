@@ -5,11 +5,12 @@
 # with ranks oversubscribed, one thread each. Checks, for the explicit seepage cases
 # tests/mpi/explicit_seepage.toml (2D) and explicit_seepage_3d.toml with both schemes:
 #   - np = 2, 3, 4 write byte-identical history.csv, lines, fields.pvd and fields/*.vtu to the
-#     plain one-rank run's, and summary.json equal but for timings and the rank count;
+#     plain one-rank run's, and summary.json equal but for timings and the rank count; so
+#     do 2 ranks of 2 threads each;
 #   - a 2-rank run killed with SIGKILL after its first checkpoint, resumed on 2 and on 3
 #     ranks, ends with the same files as the uninterrupted run;
 #   - what does not run distributed yet (implicit seepage, a solid) exits 2 naming why,
-#     and writes nothing.
+#     and writes nothing; a failure on rank 0 alone ends every rank with exit 1.
 # Every check prints "ok - ..." or "not ok - ..."; the exit status is non-zero when one failed.
 set -u
 if [[ $# -ne 3 ]]; then
@@ -56,11 +57,11 @@ same_files() {
     for f in history.csv fields.pvd $(cd "$a" && ls lines/*.csv fields/*.vtu); do
         cmp -s "$a/$f" "$b/$f" || diff+="$f differs; "
     done
-    # summary.json: equal but for the timings, the throughput and the rank count.
+    # summary.json: equal but for the timings, the throughput and the rank and thread counts.
     python3 - "$a/summary.json" "$b/summary.json" <<'PY' || diff+="summary.json differs; "
 import json, sys
 skip = {"wall_seconds", "setup_seconds", "time_loop_seconds", "particle_steps_per_second",
-        "ranks", "resumed_from_step"}
+        "ranks", "threads", "resumed_from_step"}
 a, b = (json.load(open(p)) for p in sys.argv[1:])
 bad = [k for k in set(a) | set(b) if k not in skip and a.get(k) != b.get(k)]
 if bad:
@@ -91,6 +92,12 @@ for dim in 2d 3d; do
     done
 done
 CASE=$SRC/tests/mpi/explicit_seepage.toml
+
+# Ranks and threads together: 2 ranks of 2 threads each.
+"$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out np2x2 --threads 2 --quiet >np2x2.log 2>&1 &&
+    d=$(same_files one-2d-brookshaw np2x2) && [[ -z $d ]] &&
+    ok "2d-brookshaw: 2 ranks x 2 threads write the one-rank run's files" ||
+    not_ok "2d-brookshaw: 2 ranks x 2 threads write the one-rank run's files" "$d" "$(cat np2x2.log)"
 
 # SIGKILL of a 2-rank run after its first checkpoint; --resume on 2 and on 3 ranks. Longer
 # than the case (0.1 s of simulated time), so that the kill lands inside the run.
@@ -132,6 +139,14 @@ rc=$?
 [[ $rc -eq 2 && ! -e solid ]] && grep -q "one rank" solid.log &&
     ok "a solid run on 2 ranks: exit 2, nothing written" ||
     not_ok "a solid run on 2 ranks is refused" "exit $rc" "$(cat solid.log)"
+
+# A failure on rank 0 alone (its folder cannot be made) ends every rank: exit 1, no hang.
+timeout 120 "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out /proc/ehmsph-cannot-write --quiet \
+    >unwritable.log 2>&1
+rc=$?
+[[ $rc -eq 1 ]] && grep -q "^error: run failed: cannot create" unwritable.log &&
+    ok "a write failing on rank 0 alone: every rank ends, exit 1" ||
+    not_ok "a write failing on rank 0 alone ends every rank" "exit $rc" "$(cat unwritable.log)"
 
 echo "$passed passed, $failed failed"
 [[ $failed -eq 0 ]]
