@@ -1,5 +1,6 @@
 #include "ehm/parallel/communicator.hpp"
 
+#include <cstdlib>
 #include <fmt/format.h>
 #include <stdexcept>
 
@@ -93,7 +94,24 @@ void Communicator::Exchange::wait() {
                     MPI_STATUSES_IGNORE);
 }
 
+namespace {
+
+// Whether a launcher (mpirun, mpiexec, srun) started this process: Open MPI, MPICH / Slurm
+// (PMI) and PMIx set these. Without one the process is one rank and MPI is not started at
+// all, so a plain run neither pays for MPI_Init nor carries its allocations (which the leak
+// checker reports: they outlive MPI_Finalize).
+bool launched_by_mpi() {
+    for (const char *name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
+        if (std::getenv(name) != nullptr)
+            return true;
+    return false;
+}
+
+} // namespace
+
 MpiSession::MpiSession(int &argc, char **&argv) {
+    if (!launched_by_mpi())
+        return;
     int provided = 0;
     // Funneled: only the main thread calls MPI; OpenMP threads compute between the calls.
     MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);

@@ -55,7 +55,8 @@ private:
     int rank_ = 0, size_ = 1; // of MPI_COMM_WORLD when size_ > 1
 };
 
-// MPI_Init_thread / MPI_Finalize around main, when the library has MPI; otherwise nothing.
+// MPI_Init_thread / MPI_Finalize around main, when the library has MPI and a launcher
+// (mpirun, mpiexec, srun) started the process; otherwise nothing (one rank).
 class MpiSession {
 public:
     MpiSession(int &argc, char **&argv);
