@@ -16,11 +16,31 @@ LinkFracture<Dim>::LinkFracture(const Particles<Dim> &p, LinkList<Dim> &links,
 
 template <int Dim>
 std::vector<BreakEvent> LinkFracture<Dim>::break_links(std::span<const Mat<Dim>> stress) {
+    auto events = failing_links(stress);
+    break_events(events);
+    return events;
+}
+
+template <int Dim> void LinkFracture<Dim>::break_events(std::span<const BreakEvent> events) {
+    auto &L = links_;
+    for (const auto &e : events) { // Eq 27: f_ij = f_ji = 0
+        L.factor[e.link] = 0.0;
+        L.factor[L.reverse[e.link]] = 0.0;
+    }
+}
+
+template <int Dim>
+std::vector<BreakEvent> LinkFracture<Dim>::failing_links(std::span<const Mat<Dim>> stress,
+                                                         std::span<const Index> own,
+                                                         std::span<const Index> reads) {
     const Index n = particles_.owned;
     constexpr double never = -std::numeric_limits<double>::infinity();
+    const bool all = own.empty();
     // Per particle margins: their pair mean bounds the link's margin from above (convexity).
+    const Index marked = all ? n : static_cast<Index>(reads.size());
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
+    for (Index t = 0; t < marked; ++t) {
+        const Index i = all ? t : reads[t];
         const auto [s_max, s_min] = principal_extremes<Dim>(stress[i]);
         tension_margin_[i] =
             criteria_.tension ? criteria_.tension_margin(s_max, tensile_[i]) : never;
@@ -34,8 +54,10 @@ std::vector<BreakEvent> LinkFracture<Dim>::break_links(std::span<const Mat<Dim>>
 #pragma omp parallel
     {
         auto &mine = found_[static_cast<std::size_t>(omp_get_thread_num())];
+        const Index tested = all ? n : static_cast<Index>(own.size());
 #pragma omp for schedule(static)
-        for (Index i = 0; i < n; ++i) {
+        for (Index t = 0; t < tested; ++t) {
+            const Index i = all ? t : own[t];
             if (!breakable_[i])
                 continue;
             // Only links to a later partner: each pair is tested (and written) once.
@@ -63,10 +85,6 @@ std::vector<BreakEvent> LinkFracture<Dim>::break_links(std::span<const Mat<Dim>>
     std::sort(events.begin(), events.end(), [](const BreakEvent &a, const BreakEvent &b) {
         return a.i != b.i ? a.i < b.i : a.j < b.j;
     });
-    for (const auto &e : events) { // Eq 27: f_ij = f_ji = 0
-        L.factor[e.link] = 0.0;
-        L.factor[L.reverse[e.link]] = 0.0;
-    }
     return events;
 }
 

@@ -25,10 +25,18 @@ template <int Dim> void LinkStencil<Dim>::make_runs() {
             for (Index k = i; k < j; ++k)
                 others.push_back(k);
         }
-        if (j < owned)
+        if (j < owned && (foreign.empty() || !foreign[j]))
             others.push_back(j);
         i = j + 1;
     }
+}
+
+template <int Dim> void LinkStencil<Dim>::keep_part(std::span<const int> part, int rank) {
+    foreign.assign(member.size(), 0);
+    for (std::size_t i = 0; i < member.size(); ++i)
+        if (part[i] != rank)
+            foreign[i] = 1, member[i] = 0;
+    make_runs();
 }
 
 namespace {

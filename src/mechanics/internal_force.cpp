@@ -52,8 +52,11 @@ void sweep_runs(const Particles<Dim> &p, const LinkForceInputs<Dim> &in, std::sp
     R.attached.resize(static_cast<std::size_t>(n));
     double *fields = R.fields.data();
     double *attached = R.attached.data();
+    const bool all = in.reads.empty();
+    const Index packed = all ? n : static_cast<Index>(in.reads.size());
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
+    for (Index t = 0; t < packed; ++t) {
+        const Index i = all ? t : in.reads[t];
         for (int m = 0; m < L::dd; ++m) {
             fields[(L::piola + m) * n + i] = in.piola[i](m);
             if (av)
@@ -238,9 +241,11 @@ void link_forces(const Particles<Dim> &p, const LinkList<Dim> &links,
         force[i] = f;
     };
     if (!in.runs || in.runs->empty()) {
+        const bool all = in.own.empty();
+        const Index n = all ? p.owned : static_cast<Index>(in.own.size());
 #pragma omp parallel for schedule(static)
-        for (Index i = 0; i < p.owned; ++i)
-            one(i);
+        for (Index t = 0; t < n; ++t)
+            one(all ? t : in.own[t]);
         return;
     }
     sweep_runs(p, in, force, one);

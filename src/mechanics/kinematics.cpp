@@ -68,9 +68,12 @@ Index renew_mechanical_rows(const Particles<Dim> &p, const LinkList<Dim> &links,
 template <int Dim>
 void deformation_gradient(const Particles<Dim> &p, const LinkList<Dim> &links,
                           const MechanicalRows<Dim> &rows, std::span<const Vec<Dim>> x,
-                          std::span<Mat<Dim>> deformation) {
+                          std::span<Mat<Dim>> deformation, std::span<const Index> only) {
+    const bool all = only.empty();
+    const Index n = all ? p.owned : static_cast<Index>(only.size());
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < p.owned; ++i) {
+    for (Index t = 0; t < n; ++t) {
+        const Index i = all ? t : only[t];
         const MechanicalLink<Dim> *row = rows.row(i);
         Mat<Dim> f = Mat<Dim>::Zero();
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
@@ -92,7 +95,7 @@ template Index renew_mechanical_rows(const Particles<2> &, const LinkList<2> &,
                                      MechanicalRows<2> &, std::vector<std::uint8_t> &);
 template void deformation_gradient(const Particles<2> &, const LinkList<2> &,
                                    const MechanicalRows<2> &, std::span<const Vec<2>>,
-                                   std::span<Mat<2>>);
+                                   std::span<Mat<2>>, std::span<const Index>);
 template bool mechanical_row(const Particles<3> &, const LinkList<3> &, const MechanicalRowInputs &,
                              Index, MechanicalLink<3> *);
 template Index mechanical_rows(const Particles<3> &, const LinkList<3> &,
@@ -102,6 +105,6 @@ template Index renew_mechanical_rows(const Particles<3> &, const LinkList<3> &,
                                      MechanicalRows<3> &, std::vector<std::uint8_t> &);
 template void deformation_gradient(const Particles<3> &, const LinkList<3> &,
                                    const MechanicalRows<3> &, std::span<const Vec<3>>,
-                                   std::span<Mat<3>>);
+                                   std::span<Mat<3>>, std::span<const Index>);
 
 } // namespace ehm

@@ -1,5 +1,7 @@
 #include "ehm/mechanics/link_contact.hpp"
 
+#include "ehm/parallel/halo.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -33,21 +35,39 @@ LinkContact<Dim>::LinkContact(const Particles<Dim> &p, const LinkList<Dim> &link
       slot_(links.size(), -1) {}
 
 template <int Dim>
-void LinkContact<Dim>::add_pair(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x,
-                                std::uint8_t kind) {
+bool LinkContact<Dim>::oriented(LinkIndex k, const Vec<Dim> &normal, Vec<Dim> &m_k) const {
     const Index j = links_.partner[k];
     const LinkIndex back = links_.reverse[k];
     if (back < 0 || j >= particles_.owned || !eligible_[j] || !eligible_[links_.partner[back]])
-        return;
-    const Index i = links_.partner[back];
-    const Vec<Dim> r0 = reference_vector(particles_, links_, i, k);
+        return false;
+    const Vec<Dim> r0 = reference_vector(particles_, links_, links_.partner[back], k);
     const Vec<Dim> m = normal.normalized();
-    const Vec<Dim> m_k = r0.dot(m) >= 0.0 ? m : Vec<Dim>(-m);
-    const double touch = x.empty() ? 0.0 : ((x[j] - x[i]) - r0).dot(m_k); // the same both ways
+    m_k = r0.dot(m) >= 0.0 ? m : Vec<Dim>(-m);
+    return true;
+}
+
+template <int Dim>
+double LinkContact<Dim>::touch_at(LinkIndex k, const Vec<Dim> &normal,
+                                  std::span<const Vec<Dim>> x) const {
+    Vec<Dim> m_k;
+    if (!oriented(k, normal, m_k))
+        return 0.0;
+    const Index j = links_.partner[k], i = links_.partner[links_.reverse[k]];
+    return ((x[j] - x[i]) - reference_vector(particles_, links_, i, k)).dot(m_k); // both ways
+}
+
+template <int Dim>
+void LinkContact<Dim>::add_pair(LinkIndex k, const Vec<Dim> &normal, double touch,
+                                std::uint8_t kind) {
+    Vec<Dim> m_k;
+    if (!oriented(k, normal, m_k))
+        return;
+    const LinkIndex back = links_.reverse[k];
     for (const LinkIndex l : {k, back}) {
         if (slot_[l] < 0) {
             slot_[l] = static_cast<std::int32_t>(slots_.size());
             slots_.emplace_back();
+            dissipated_.push_back(0.0);
         }
         auto &s = slots_[slot_[l]];
         s.link = static_cast<std::int32_t>(l);
@@ -58,12 +78,12 @@ void LinkContact<Dim>::add_pair(LinkIndex k, const Vec<Dim> &normal, std::span<c
 }
 
 template <int Dim>
-void LinkContact<Dim>::enable(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x) {
-    add_pair(k, normal, x, 1);
+void LinkContact<Dim>::enable(LinkIndex k, const Vec<Dim> &normal, double touch) {
+    add_pair(k, normal, touch, 1);
 }
 
 template <int Dim> void LinkContact<Dim>::enable_platen(LinkIndex k, const Vec<Dim> &normal) {
-    add_pair(k, normal, {}, 2);
+    add_pair(k, normal, 0.0, 2);
 }
 
 template <int Dim> Vec<Dim> LinkContact<Dim>::shear_of(LinkIndex k) const {
@@ -77,21 +97,28 @@ void LinkContact<Dim>::add_forces(std::span<const Vec<Dim>> x, std::span<const V
     const auto &L = links_;
     const auto &vol = particles_.volume;
     const double beta = params_.shear_ratio;
-    double stored = 0.0, dissipated = 0.0;
-    LinkIndex closed = 0, sliding = 0;
-#pragma omp parallel for schedule(static) reduction(+ : stored, dissipated, closed, sliding)
-    for (Index i = 0; i < particles_.owned; ++i) {
+    stored_.resize(slots_.size(), 0.0);
+    state_.resize(slots_.size(), 0);
+    dissipated_.resize(slots_.size(), 0.0); // a checkpoint of an older layout holds none
+    const bool all = distribution_ == nullptr;
+    const Index n = all ? particles_.owned : static_cast<Index>(own_.size());
+#pragma omp parallel for schedule(static)
+    for (Index t = 0; t < n; ++t) {
+        const Index i = all ? t : own_[t];
         Vec<Dim> f = Vec<Dim>::Zero();
         for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
             if (slot_[k] < 0)
                 continue;
-            auto &c = slots_[slot_[k]];
+            const auto slot = static_cast<std::size_t>(slot_[k]);
+            auto &c = slots_[slot];
             const Index j = L.partner[k];
             const Eigen::Map<const Vec<Dim>> m(c.normal.data());
             const Vec<Dim> r0 = particles_.position[j] - particles_.position[i]; // X_j - X_i
             const Vec<Dim> u = (x[j] - x[i]) - r0; // relative displacement of j
             const double overlap = c.touch - u.dot(m);
             Eigen::Map<Vec<Dim>> s(c.shear.data());
+            stored_[slot] = 0.0;
+            state_[slot] = 0;
             // Open, or slid past each other by more than their distance: no force, no spring.
             if (overlap <= 0.0 || (u - u.dot(m) * m).squaredNorm() > r0.squaredNorm()) {
                 s.setZero();
@@ -105,23 +132,84 @@ void LinkContact<Dim>::add_forces(std::span<const Vec<Dim>> x, std::span<const V
             const double k_t = beta * k_n;
             const double trial = k_t * s.norm(),
                          cap = (c.kind == 2 ? params_.platen_friction : params_.friction) * normal;
+            state_[slot] = 1;
             if (trial > cap) { // sliding: the spring shrinks to the cap
                 const double kept = cap / trial;
                 // the friction's work on the slip |s| - |s_cap|, half per direction
-                dissipated += 0.5 * cap * (1.0 - kept) * s.norm();
+                dissipated_[slot] += 0.5 * cap * (1.0 - kept) * s.norm();
                 s *= kept;
-                ++sliding;
+                state_[slot] = 2;
             }
-            stored += 0.25 * (k_n * overlap * overlap + k_t * s.squaredNorm()); // half per direction
-            ++closed;
+            // half per direction
+            stored_[slot] = 0.25 * (k_n * overlap * overlap + k_t * s.squaredNorm());
             f += (-normal * m + k_t * s) / vol[i];
         }
         force[i] += f;
     }
-    stored_ = stored;
-    dissipated_ += dissipated;
-    closed_ = closed / 2;
-    sliding_ = sliding / 2;
+}
+
+template <int Dim> double LinkContact<Dim>::stored_energy() const {
+    double sum = 0.0;
+    for (const double e : stored_)
+        sum += e;
+    return sum;
+}
+
+template <int Dim> double LinkContact<Dim>::dissipated() const {
+    double sum = 0.0;
+    for (const double e : dissipated_)
+        sum += e;
+    return sum;
+}
+
+template <int Dim> LinkIndex LinkContact<Dim>::closed() const {
+    return static_cast<LinkIndex>(
+               std::count_if(state_.begin(), state_.end(), [](std::uint8_t s) { return s != 0; })) /
+           2;
+}
+
+template <int Dim> LinkIndex LinkContact<Dim>::sliding() const {
+    return static_cast<LinkIndex>(std::count(state_.begin(), state_.end(), std::uint8_t{2})) / 2;
+}
+
+template <int Dim> void LinkContact<Dim>::distribute(const Distribution &distribution) {
+    distribution_ = &distribution;
+    const auto mine = distribution.plan().mine();
+    own_.assign(mine.begin(), mine.end());
+}
+
+// Each slot is its link's source particle's, whose rank alone advanced it; every rank holds
+// the same slots in the same order (every rank enables every break's contact).
+template <int Dim> void LinkContact<Dim>::collect() {
+    if (!distribution_ || slots_.empty())
+        return;
+    constexpr int width = Dim + 3; // the spring, stored, dissipated, state
+    const std::size_t n = slots_.size();
+    stored_.resize(n, 0.0);
+    state_.resize(n, 0);
+    dissipated_.resize(n, 0.0);
+    auto &owner = collect_owner_;
+    auto &values = collect_values_;
+    owner.resize(n);
+    values.resize(n * width);
+    const auto &part = distribution_->plan().part;
+    for (std::size_t q = 0; q < n; ++q) {
+        const LinkIndex k = slots_[q].link;
+        owner[q] = part[links_.partner[links_.reverse[k]]];
+        double *v = values.data() + q * width;
+        std::copy(slots_[q].shear.begin(), slots_[q].shear.end(), v);
+        v[Dim] = stored_[q];
+        v[Dim + 1] = dissipated_[q];
+        v[Dim + 2] = state_[q];
+    }
+    distribution_->gather_items(owner, values, width);
+    for (std::size_t q = 0; q < n; ++q) {
+        const double *v = values.data() + q * width;
+        std::copy(v, v + Dim, slots_[q].shear.begin());
+        stored_[q] = v[Dim];
+        dissipated_[q] = v[Dim + 1];
+        state_[q] = static_cast<std::uint8_t>(v[Dim + 2]);
+    }
 }
 
 template <int Dim> double LinkContact<Dim>::stable_step(double density) const {

@@ -2,6 +2,7 @@
 
 #include "ehm/mechanics/internal_force.hpp"
 #include "ehm/mechanics/kinematics.hpp"
+#include "ehm/parallel/halo.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -47,6 +48,43 @@ template <int Dim> void SolidModel<Dim>::links_restored() {
     mechanical_rows(particles_, links_, row_inputs(), rows_);
     std::fill(row_alone_.begin(), row_alone_.end(), std::uint8_t{0});
     runs_ = solid_runs(particles_, links_, rows_);
+    keep_own_runs();
+}
+
+template <int Dim> void SolidModel<Dim>::keep_own_runs() {
+    if (distribution_ && !runs_.empty())
+        runs_.stencil.keep_part(distribution_->plan().part, distribution_->plan().rank);
+}
+
+template <int Dim> void SolidModel<Dim>::distribute(Distribution &distribution) {
+    distribution_ = &distribution;
+    const auto &plan = distribution.plan();
+    own_.assign(plan.mine().begin(), plan.mine().end());
+    reads_ = own_;
+    for (const auto &n : plan.neighbours)
+        reads_.insert(reads_.end(), n.receive.begin(), n.receive.end());
+    std::sort(reads_.begin(), reads_.end());
+    keep_own_runs();
+    if (contact_)
+        contact_->distribute(distribution);
+}
+
+template <int Dim> void SolidModel<Dim>::collect() {
+    if (!distribution_)
+        return;
+    const auto vectors = [&](std::vector<Vec<Dim>> &v) {
+        distribution_->gather(std::span<double>(v.data()->data(), Dim * v.size()), Dim);
+    };
+    const auto matrices = [&](std::vector<Mat<Dim>> &m) {
+        distribution_->gather(std::span<double>(m.data()->data(), Dim * Dim * m.size()), Dim * Dim);
+    };
+    vectors(x_);
+    vectors(v_);
+    vectors(force_);
+    matrices(f_);
+    matrices(sigma_);
+    if (contact_)
+        contact_->collect();
 }
 
 template <int Dim>
@@ -94,12 +132,28 @@ LinkForceInputs<Dim> SolidModel<Dim>::elastic_inputs(std::span<const Mat<Dim>> p
 
 template <int Dim> void SolidModel<Dim>::evaluate_forces(double dt) {
     const Index n = particles_.owned;
+    if (distribution_) { // the halo's positions and velocities (the drift moved them there)
+        distribution_->exchange(std::span<double>(x_.data()->data(), Dim * n), Dim);
+        distribution_->exchange(std::span<double>(v_.data()->data(), Dim * n), Dim);
+    }
     deformation_gradient(particles_, links_, rows_, std::span<const Vec<Dim>>(x_),
-                         std::span<Mat<Dim>>(f_));
+                         std::span<Mat<Dim>>(f_), std::span<const Index>(own_));
+    if (distribution_) {
+        distribution_->exchange(std::span<double>(f_.data()->data(), Dim * Dim * n), Dim * Dim);
+        const auto m = static_cast<std::ptrdiff_t>(reads_.size());
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i)
-        stress_of(f_[i], sigma_[i], piola_[i], cofactor_[i]);
+        for (std::ptrdiff_t t = 0; t < m; ++t) {
+            const Index i = reads_[t];
+            stress_of(f_[i], sigma_[i], piola_[i], cofactor_[i]);
+        }
+    } else {
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i)
+            stress_of(f_[i], sigma_[i], piola_[i], cofactor_[i]);
+    }
     LinkForceInputs<Dim> in = elastic_inputs(piola_, f_, x_);
+    in.own = own_;
+    in.reads = reads_;
     if (params_.viscosity.alpha != 0.0 || params_.viscosity.beta != 0.0) {
         in.viscosity = &params_.viscosity;
         in.cofactor = cofactor_;
@@ -113,6 +167,8 @@ template <int Dim> void SolidModel<Dim>::evaluate_forces(double dt) {
 
 template <int Dim> void SolidModel<Dim>::apply_prescribed() {
     const Index n = particles_.owned;
+    // Every particle, not only this rank's: it costs little, and a prescribed value is the
+    // same everywhere.
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
         if (held_[i])
@@ -124,25 +180,20 @@ template <int Dim> void SolidModel<Dim>::apply_prescribed() {
 // Kick-drift-kick; damping is applied implicitly in each half kick, v <- (v + dt/2 a) / (1 + c
 // dt/2).
 template <int Dim> void SolidModel<Dim>::kick(double dt) {
-    const Index n = particles_.owned;
     const double inv_rho = 1.0 / params_.density;
     const double c = params_.damping;
     const bool loaded = !load_.empty(), edge_loaded = !edge_load_.empty();
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
+    for_own([&](Index i) {
         const Vec<Dim> a = force_[i] + body_ + (loaded ? load_[i] : Vec<Dim>::Zero()) +
                            (edge_loaded ? edge_load_[i] : Vec<Dim>::Zero());
         v_[i] = (v_[i] + 0.5 * dt * inv_rho * a) / (1.0 + 0.5 * c * dt);
-    }
+    });
     apply_prescribed();
 }
 
 template <int Dim> void SolidModel<Dim>::kick_drift(double dt) {
     kick(dt);
-    const Index n = particles_.owned;
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i)
-        x_[i] += dt * v_[i];
+    for_own([&](Index i) { x_[i] += dt * v_[i]; });
     evaluate_forces(dt);
 }
 
@@ -221,30 +272,24 @@ template <int Dim> double SolidModel<Dim>::strain_energy() const {
     return e;
 }
 
-template <int Dim> double SolidModel<Dim>::external_power() const {
+template <int Dim> double SolidModel<Dim>::external_power(Index i) const {
     double power = 0.0;
-    for (Index i = 0; i < particles_.owned; ++i)
-        for (int d = 0; d < Dim; ++d)
-            if (held_[i] & (1u << d))
-                power -= particles_.volume[i] * force_[i][d] * v_[i][d];
+    for (int d = 0; d < Dim; ++d)
+        if (held_[i] & (1u << d))
+            power -= particles_.volume[i] * force_[i][d] * v_[i][d];
     return power;
 }
 
-template <int Dim> double SolidModel<Dim>::load_power() const {
+template <int Dim> double SolidModel<Dim>::load_power(Index i) const {
+    Vec<Dim> load = body_;
+    if (!load_.empty())
+        load += load_[i];
+    if (!edge_load_.empty())
+        load += edge_load_[i];
     double power = 0.0;
-    for (const auto *load : {&load_, &edge_load_}) {
-        if (load->empty())
-            continue;
-        for (Index i = 0; i < particles_.owned; ++i)
-            for (int d = 0; d < Dim; ++d)
-                if (!(held_[i] & (1u << d)))
-                    power += particles_.volume[i] * (*load)[i][d] * v_[i][d];
-    }
-    if (body_ != Vec<Dim>::Zero())
-        for (Index i = 0; i < particles_.owned; ++i)
-            for (int d = 0; d < Dim; ++d)
-                if (!(held_[i] & (1u << d)))
-                    power += particles_.volume[i] * body_[d] * v_[i][d];
+    for (int d = 0; d < Dim; ++d)
+        if (!(held_[i] & (1u << d)))
+            power += particles_.volume[i] * load[d] * v_[i][d];
     return power;
 }
 

@@ -60,6 +60,20 @@ void Communicator::allgatherv(std::span<const double> mine, std::span<double> al
                    counts.data(), displacement.data(), MPI_DOUBLE, MPI_COMM_WORLD);
 }
 
+std::vector<double> Communicator::allgatherv(std::span<const double> mine) const {
+    if (size_ == 1)
+        return {mine.begin(), mine.end()};
+    std::vector<int> counts(size_);
+    int count = static_cast<int>(mine.size());
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    long total = 0;
+    for (const int c : counts)
+        total += c;
+    std::vector<double> all(static_cast<std::size_t>(total));
+    allgatherv(mine, all, counts);
+    return all;
+}
+
 struct Communicator::Exchange::Requests {
     std::vector<MPI_Request> list;
     ~Requests() {
@@ -148,6 +162,10 @@ void Communicator::barrier() const {}
 void Communicator::allgatherv(std::span<const double> mine, std::span<double> all,
                               std::span<const int> /*counts*/) const {
     std::copy(mine.begin(), mine.end(), all.begin());
+}
+
+std::vector<double> Communicator::allgatherv(std::span<const double> mine) const {
+    return {mine.begin(), mine.end()};
 }
 
 struct Communicator::Exchange::Requests {};

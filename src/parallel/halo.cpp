@@ -105,7 +105,9 @@ void Distribution::gather(std::span<double> values, int width) const {
         total += counts[r];
     }
     const auto mine = plan_.mine();
-    std::vector<double> packed(mine.size() * w), all(total);
+    auto &packed = scratch_.packed, &all = scratch_.all;
+    packed.resize(mine.size() * w);
+    all.resize(total);
     for (std::size_t t = 0; t < mine.size(); ++t)
         for (std::size_t d = 0; d < w; ++d)
             packed[t * w + d] = values[static_cast<std::size_t>(mine[t]) * w + d];
@@ -115,6 +117,46 @@ void Distribution::gather(std::span<double> values, int width) const {
         for (const Index i : plan_.members[r])
             for (std::size_t d = 0; d < w; ++d)
                 values[static_cast<std::size_t>(i) * w + d] = all[at++];
+}
+
+void Distribution::gather_items(std::span<const int> owner, std::span<double> values,
+                                int width) const {
+    if (!comm_.distributed())
+        return;
+    const auto w = static_cast<std::size_t>(width);
+    std::vector<int> counts(plan_.ranks, 0);
+    auto &packed = scratch_.packed, &all = scratch_.all;
+    packed.clear();
+    for (std::size_t q = 0; q < owner.size(); ++q) {
+        counts[owner[q]] += width;
+        if (owner[q] == plan_.rank)
+            packed.insert(packed.end(), values.begin() + q * w, values.begin() + (q + 1) * w);
+    }
+    std::vector<std::size_t> at(plan_.ranks, 0); // where each rank's items start in `all`
+    for (int r = 1; r < plan_.ranks; ++r)
+        at[r] = at[r - 1] + counts[r - 1];
+    all.resize(at.back() + counts.back());
+    comm_.allgatherv(packed, all, counts);
+    for (std::size_t q = 0; q < owner.size(); ++q) { // each rank's items came in item order
+        std::copy_n(all.begin() + at[owner[q]], w, values.begin() + q * w);
+        at[owner[q]] += w;
+    }
+}
+
+void Distribution::gather_set(std::span<const Index> set, std::span<double> values,
+                              int width) const {
+    if (!comm_.distributed())
+        return;
+    const auto w = static_cast<std::size_t>(width);
+    std::vector<int> owner(set.size());
+    std::vector<double> packed(set.size() * w); // gather_items uses the scratch buffers
+    for (std::size_t q = 0; q < set.size(); ++q) {
+        owner[q] = plan_.part[set[q]];
+        std::copy_n(values.begin() + set[q] * w, w, packed.begin() + q * w);
+    }
+    gather_items(owner, packed, width);
+    for (std::size_t q = 0; q < set.size(); ++q)
+        std::copy_n(packed.begin() + q * w, w, values.begin() + set[q] * w);
 }
 
 template HaloPlan make_halo_plan(const Particles<2> &, const LinkList<2> &, std::vector<int>, int,

@@ -151,12 +151,7 @@ void SeepageModel<Dim>::darcy_velocity(std::span<double> head, std::span<Vec<Dim
 template <int Dim> void SeepageModel<Dim>::distribute(Distribution &distribution) {
     distribution_ = &distribution;
     // The stencil's runs and the particles off it: this rank's particles only.
-    const auto &part = distribution.plan().part;
-    const int rank = distribution.plan().rank;
-    for (Index i = 0; i < particles_.owned; ++i)
-        stencil_.member[i] = stencil_.member[i] && part[i] == rank;
-    stencil_.make_runs();
-    std::erase_if(stencil_.others, [&](Index i) { return part[i] != rank; });
+    stencil_.keep_part(distribution.plan().part, distribution.plan().rank);
 }
 
 template <int Dim>

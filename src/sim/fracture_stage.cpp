@@ -34,14 +34,13 @@ template <int Dim> std::vector<std::uint8_t> rock_mask(const SolidSetup<Dim> &se
 
 template <int Dim>
 FractureStage<Dim>::FractureStage(const Scenario &sc, SolidSetup<Dim> &setup,
-                                  const SolidStage<Dim> &solid_stage, FieldStore &store,
+                                  SolidStage<Dim> &solid_stage, FieldStore &store,
                                   const std::filesystem::path &out)
     : sc_(sc), setup_(setup), solid_stage_(solid_stage), fracture_(*setup.fracture), out_(out),
       log_(out / "cracks.csv", Dim == 2 ? "step,time_s,x_m,y_m,mode,i,j,s_max_Pa,s_min_Pa"
                                         : "step,time_s,x_m,y_m,z_m,mode,i,j,s_max_Pa,s_min_Pa"),
       tension_breaks_(setup.particles.owned, 0), shear_breaks_(setup.particles.owned, 0),
-      cracks_(flaw_tips(setup.slots), sc.spacing, sc.damage.tip_radius,
-              sc.damage.initiation_links),
+      cracks_(flaw_tips(setup.slots), sc.spacing, sc.damage.tip_radius, sc.damage.initiation_links),
       breakdown_(setup.slots, setup.particles, setup.links, rock_mask(setup), sc.spacing,
                  pressurised_flaws(sc), sc.damage.initiation_links) {
     store.add_frame_field("", "crack_mode", 1, [this](std::vector<double> &v) {
@@ -80,32 +79,47 @@ template <int Dim> double FractureStage<Dim>::crack_mode(Index i) const {
 }
 
 // Eq 26 with the effective stress: the skeleton's stress (the pore pressure acts as a load,
-// hydro_coupling.hpp).
+// hydro_coupling.hpp). In a distributed run each rank tests its own particles' links (with
+// the halo's stresses), and with each break sends what only it can make from the stresses
+// and positions of the pair: the contact's normal and touch, and the midpoint. Every rank
+// then applies every break in the one-rank order, (i, j).
 template <int Dim> void FractureStage<Dim>::fracture(StepWindow &w, LinkBreaks &breaks) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto &solid = *setup_.solid;
-    events_ = fracture_.break_links(solid.cauchy());
+    auto *contact =
+        setup_.contact && setup_.contact->parameters().cracks ? setup_.contact.get() : nullptr;
+    const auto found = fracture_.failing_links(solid.cauchy(), solid.own(), solid.reads());
+    std::vector<Vec<Dim>> normals;
+    std::vector<double> touches;
     midpoints_.clear();
-    std::string rows;
-    for (const auto &e : events_) {
-        if (setup_.contact && setup_.contact->parameters().cracks) {
-            // a contact across the failure plane from the next evaluation
+    for (const auto &e : found) {
+        Vec<Dim> normal = Vec<Dim>::Zero();
+        if (contact) { // a contact across the failure plane from the next evaluation
             const Mat<Dim> link_stress = 0.5 * (solid.cauchy()[e.i] + solid.cauchy()[e.j]);
-            setup_.contact->enable(
-                e.link,
-                failure_plane_normal<Dim>(
-                    link_stress, e.mode, fracture_.criteria().sin_phi,
-                    reference_vector(setup_.particles, setup_.links, e.i, e.link)),
-                solid.position());
+            normal = failure_plane_normal<Dim>(
+                link_stress, e.mode, fracture_.criteria().sin_phi,
+                reference_vector(setup_.particles, setup_.links, e.i, e.link));
         }
+        normals.push_back(normal);
+        touches.push_back(contact ? contact->touch_at(e.link, normal, solid.position()) : 0.0);
+        midpoints_.push_back(0.5 * (solid.position()[e.i] + solid.position()[e.j]));
+    }
+    events_ = found;
+    if (distribution_ && distribution_->comm().distributed())
+        gather_breaks(normals, touches);
+    fracture_.break_events(events_);
+    std::string rows;
+    for (std::size_t q = 0; q < events_.size(); ++q) {
+        const auto &e = events_[q];
+        if (contact)
+            contact->enable(e.link, normals[q], touches[q]);
         breaks.touched.push_back(e.i);
         breaks.touched.push_back(e.j);
-        midpoints_.push_back(0.5 * (solid.position()[e.i] + solid.position()[e.j]));
         auto &count = e.mode == FailureMode::Tension ? tension_breaks_ : shear_breaks_;
-        for (Index q : {e.i, e.j})
-            if (count[q] < 65535)
-                ++count[q];
-        const auto &m = midpoints_.back();
+        for (Index p : {e.i, e.j})
+            if (count[p] < 65535)
+                ++count[p];
+        const auto &m = midpoints_[q];
         rows += fmt::format("{},{:.9g},", w.step, w.end);
         for (int d = 0; d < Dim; ++d)
             rows += fmt::format("{:.9g},", m[d]);
@@ -119,10 +133,63 @@ template <int Dim> void FractureStage<Dim>::fracture(StepWindow &w, LinkBreaks &
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Every rank's breaks of this step (events_ with their normals, touches and midpoints) reach
+// every rank, sorted by (i, j) as one rank finds them. Indices travel as doubles (exact below
+// 2^53).
+template <int Dim>
+void FractureStage<Dim>::gather_breaks(std::vector<Vec<Dim>> &normals,
+                                       std::vector<double> &touches) {
+    constexpr int width = 7 + 2 * Dim;
+    std::vector<double> mine;
+    mine.reserve(events_.size() * width);
+    for (std::size_t q = 0; q < events_.size(); ++q) {
+        const auto &e = events_[q];
+        mine.insert(mine.end(), {double(e.i), double(e.j), double(e.link),
+                                 double(static_cast<int>(e.mode)), e.s_max, e.s_min, touches[q]});
+        for (int d = 0; d < Dim; ++d)
+            mine.push_back(normals[q][d]);
+        for (int d = 0; d < Dim; ++d)
+            mine.push_back(midpoints_[q][d]);
+    }
+    const auto all = distribution_->comm().allgatherv(mine);
+    const std::size_t n = all.size() / width;
+    std::vector<std::size_t> order(n);
+    for (std::size_t q = 0; q < n; ++q)
+        order[q] = q;
+    const auto key = [&](std::size_t q) {
+        return std::pair<double, double>(all[q * width], all[q * width + 1]);
+    };
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+    events_.clear();
+    normals.clear();
+    touches.clear();
+    midpoints_.clear();
+    for (const std::size_t q : order) {
+        const double *v = all.data() + q * width;
+        BreakEvent e;
+        e.i = static_cast<Index>(v[0]);
+        e.j = static_cast<Index>(v[1]);
+        e.link = static_cast<LinkIndex>(v[2]);
+        e.mode = static_cast<FailureMode>(static_cast<int>(v[3]));
+        e.s_max = v[4];
+        e.s_min = v[5];
+        events_.push_back(e);
+        touches.push_back(v[6]);
+        Vec<Dim> normal, mid;
+        for (int d = 0; d < Dim; ++d) {
+            normal[d] = v[7 + d];
+            mid[d] = v[7 + Dim + d];
+        }
+        normals.push_back(normal);
+        midpoints_.push_back(mid);
+    }
+}
+
 template <int Dim>
 void FractureStage<Dim>::links_changed(const StepWindow &w, const LinkBreaks &) {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto [strain, stress] = solid_stage_.nominal();
+    const auto [strain, stress] = solid_stage_.nominal_now();
     cracks_.record({w.step, w.end, stress, strain}, events_, midpoints_);
     breakdown_.record(w.step, w.end, events_);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -31,12 +31,6 @@ Simulation::Simulation(const Scenario &sc, const RunOptions &options)
     const Scenario &s = *scenario_; // the stages keep references to it
     try {
         check_memory(s, memory_estimate(s)); // before anything is allocated
-        if (options.comm.distributed() && s.has_material)
-            throw InputError({s.source, 0, 0},
-                             fmt::format("a run with a [material] table (solid or coupled) runs "
-                                         "on one rank so far; run it without mpirun (this is "
-                                         "rank {} of {})",
-                                         options.comm.rank(), options.comm.size()));
         if (s.has_material)
             run_ = s.dimension == 3 ? assemble_solid_run<3>(s, options)
                                     : assemble_solid_run<2>(s, options);

@@ -3,6 +3,7 @@
 #include "ehm/coupling/hydro_coupling.hpp"
 #include "ehm/io/curve_plot.hpp"
 #include "ehm/parallel/decomposition.hpp"
+#include "ehm/parallel/halo.hpp"
 #include "ehm/setup/seepage_setup.hpp"
 #include "ehm/sim/edge_tractions.hpp"
 #include "ehm/sim/fracture_stage.hpp"
@@ -70,6 +71,7 @@ template <int Dim> struct SolidRun final : RunAssembly {
     std::unique_ptr<FractureStage<Dim>> fracture;
     std::unique_ptr<ProbeOutput<Dim>> probes;
     std::unique_ptr<FrameWriter<Dim>> frames;
+    std::unique_ptr<Distribution> distribution; // a distributed run's
 
     explicit SolidRun(const Scenario &s) : sc(s) {}
 
@@ -110,6 +112,23 @@ std::unique_ptr<RunAssembly> assemble_solid_run(const Scenario &sc, const RunOpt
     if (sc.coupled())
         r.coupling = std::make_unique<HydroCoupling<Dim>>(sc, s, dt);
     r.tractions = std::make_unique<EdgeTractions<Dim>>(sc, s); // refuses an edge without rock
+    if (opt.comm.distributed()) {
+        if (r.coupling)
+            throw InputError({sc.source, 0, 0},
+                             fmt::format("a coupled run (a [material] and a [hydraulics] table) "
+                                         "runs on one rank so far; run it without mpirun (this "
+                                         "is rank {} of {})",
+                                         opt.comm.rank(), opt.comm.size()));
+        // The same decomposition on every rank (decomposition.hpp), weighted by the links,
+        // after the stable step (which needs every particle's operator).
+        const auto weights = link_weights(s.links);
+        auto part =
+            bisect<Dim>(std::span<const Vec<Dim>>(s.particles.position).first(s.particles.owned),
+                        std::span<const double>(weights), opt.comm.size());
+        r.distribution = std::make_unique<Distribution>(
+            opt.comm, make_halo_plan(s.particles, s.links, std::move(part), opt.comm.rank(),
+                                     opt.comm.size()));
+    }
     const char *kind = r.coupling ? "coupled" : "solid";
     for (const auto &w : s.warnings)
         if (!opt.quiet)
@@ -127,6 +146,11 @@ std::unique_ptr<RunAssembly> assemble_solid_run(const Scenario &sc, const RunOpt
     r.traction_stage = std::make_unique<TractionStage<Dim>>(*r.tractions, *s.solid);
     if (s.fracture)
         r.fracture = std::make_unique<FractureStage<Dim>>(sc, s, *r.solid, r.store, opt.out);
+    if (r.distribution) {
+        r.solid->distribute(*r.distribution);
+        if (r.fracture)
+            r.fracture->distribute(*r.distribution);
+    }
     r.probes = std::make_unique<ProbeOutput<Dim>>(sc, s.particles, r.store, opt.out,
                                                   r.coupling != nullptr);
     r.frames = std::make_unique<FrameWriter<Dim>>(

@@ -90,13 +90,16 @@ CurveSummary summarise_curve(const std::vector<double> &strain, const std::vecto
 template <int Dim>
 SolidStage<Dim>::SolidStage(const Scenario &sc, SolidSetup<Dim> &setup, FieldStore &store,
                             double dt, double stable)
-    : sc_(sc), setup_(setup), solid_(*setup.solid), store_(store), dt_(dt), stable_(stable) {
+    : sc_(sc), setup_(setup), solid_(*setup.solid), store_(store), dt_(dt), stable_(stable),
+      work_(setup.particles.owned, 0.0), power_before_(setup.particles.owned, 0.0) {
     constexpr int up = Dim - 1;
     for (Index i = 0; i < setup.particles.owned; ++i) {
         if (setup.kind[i] == SolidKind::TopPlaten)
             top_.push_back(i);
         if (setup.kind[i] == SolidKind::BottomPlaten)
             bottom_.push_back(i);
+        if (setup.kind[i] == SolidKind::TopPlaten || setup.kind[i] == SolidKind::BottomPlaten)
+            platens_.push_back(i);
     }
     for (int d = 0; d < Dim; ++d)
         if (d != up)
@@ -158,9 +161,40 @@ template <int Dim> std::pair<double, double> SolidStage<Dim>::nominal() const {
     return {strain, stress};
 }
 
+template <int Dim> void SolidStage<Dim>::distribute(Distribution &distribution) {
+    distribution_ = &distribution;
+    solid_.distribute(distribution);
+}
+
+template <int Dim> void SolidStage<Dim>::collect() {
+    if (!distribution_)
+        return;
+    solid_.collect();
+    distribution_->gather(work_, 1);
+}
+
+template <int Dim> std::pair<double, double> SolidStage<Dim>::nominal_now() {
+    if (distribution_) {
+        const auto n = static_cast<std::size_t>(setup_.particles.owned);
+        const auto force = solid_.force_for_restore();
+        const auto x = solid_.position();
+        distribution_->gather_set(platens_, std::span<double>(force.data()->data(), Dim * n), Dim);
+        distribution_->gather_set(platens_, std::span<double>(x.data()->data(), Dim * n), Dim);
+    }
+    return nominal();
+}
+
+// In particle order, whatever rank stepped each particle.
+template <int Dim> double SolidStage<Dim>::external_work() const {
+    double sum = 0.0;
+    for (const double w : work_)
+        sum += w;
+    return sum;
+}
+
 template <int Dim> void SolidStage<Dim>::register_fields(Registry &registry) {
     auto &f = registry.fields;
-    f.keep_value("external_work", external_work_);
+    f.keep("external_work_per_particle", work_);
     f.keep_value("initial_kinetic_energy", kinetic0_);
     f.keep_growing("curve_strain", curve_strain_);
     f.keep_growing("curve_stress", curve_stress_);
@@ -179,7 +213,7 @@ template <int Dim> void SolidStage<Dim>::register_fields(Registry &registry) {
     if (auto *contact = setup_.contact.get()) {
         f.keep("contact_slot", contact->slot());
         f.keep_growing("contact_slots", contact->slots());
-        f.keep_value("contact_dissipated", contact->dissipated_for_restore());
+        f.keep_growing("contact_dissipated_per_slot", contact->dissipated_for_restore());
         h.add_column("contact_energy_J", [contact] { return contact->stored_energy(); });
         h.add_column("contact_dissipated_J", [contact] { return contact->dissipated(); });
         h.add_column("closed_contacts", [contact] { return double(contact->closed()); });
@@ -189,7 +223,7 @@ template <int Dim> void SolidStage<Dim>::register_fields(Registry &registry) {
     h.add_column("stress_Pa", [this] { return stress_; });
     h.add_column("kinetic_energy_J", [this] { return solid_.kinetic_energy(); });
     h.add_column("strain_energy_J", [this] { return solid_.strain_energy(); });
-    h.add_column("external_work_J", [this] { return external_work_; });
+    h.add_column("external_work_J", [this] { return external_work(); });
     if (!top_.empty())
         h.add_column("gauge_strain", [this] { return gauge_strain_; });
 }
@@ -208,20 +242,22 @@ template <int Dim> void SolidStage<Dim>::restored() {
 // External work: the platens' and the loads' (pore water, tractions), by the trapezoid of the
 // powers the two kicks use.
 template <int Dim> void SolidStage<Dim>::begin_step(StepWindow &w) {
-    power_before_ = solid_.external_power();
+    solid_.for_own([&](Index i) { power_before_[i] = solid_.external_power(i); });
     if (sc_.platens.ramp > 0.0) // the velocity at the middle of the step
         solid_.set_prescribed_scale(cosine_ramp(w.middle, sc_.platens.ramp));
 }
 
 template <int Dim> void SolidStage<Dim>::drift(StepWindow &) {
-    power_before_ += solid_.load_power();
+    solid_.for_own([&](Index i) { power_before_[i] += solid_.load_power(i); });
     solid_.kick_drift(dt_);
 }
 
 template <int Dim> void SolidStage<Dim>::kick(StepWindow &) {
     solid_.kick(dt_);
-    external_work_ +=
-        0.5 * dt_ * (power_before_ + solid_.external_power() + solid_.load_power());
+    solid_.for_own([&](Index i) {
+        work_[i] +=
+            0.5 * dt_ * (power_before_[i] + solid_.external_power(i) + solid_.load_power(i));
+    });
 }
 
 template <int Dim> void SolidStage<Dim>::links_changed(const StepWindow &, const LinkBreaks &b) {
@@ -256,7 +292,7 @@ template <int Dim> void SolidStage<Dim>::guard(GuardFailure &failure) const {
     // kinetic energy. The floor stands for a sample that nothing has loaded yet (flaw water
     // still seeping in), whose round-off motion is no runaway.
     const double kinetic = solid_.kinetic_energy();
-    const double put_in = std::abs(external_work_) + kinetic0_ + energy_floor_;
+    const double put_in = std::abs(external_work()) + kinetic0_ + energy_floor_;
     if (kinetic > 1e3 * put_in)
         failure = {"solid", -1,
                    fmt::format("kinetic energy {:.3g} J exceeds 1000 times the work put in "
@@ -293,7 +329,7 @@ template <int Dim> void SolidStage<Dim>::summary(nlohmann::json &j) const {
     // The same band of the same points, against the gauge's strain.
     j["gauge_modulus_Pa"] = has_platens() ? nlohmann::json(summarise_curve(curve_gauge_, curve_stress_).modulus)
                                           : nlohmann::json(nullptr);
-    j["external_work_J"] = external_work_;
+    j["external_work_J"] = external_work();
     if (const auto *contact = setup_.contact.get())
         j["contact"] = {{"stiffness_kappa", contact->parameters().kappa},
                         {"shear_ratio", contact->parameters().shear_ratio},

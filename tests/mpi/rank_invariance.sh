@@ -3,14 +3,15 @@
 # runs it as
 #     bash tests/mpi/rank_invariance.sh <path-to-ehmsph> <path-to-mpiexec> <project-source-dir>
 # with ranks oversubscribed, one thread each. Checks, for the explicit seepage cases
-# tests/mpi/explicit_seepage.toml (2D) and explicit_seepage_3d.toml with both schemes:
-#   - np = 2, 3, 4 write byte-identical history.csv, lines, fields.pvd and fields/*.vtu to the
-#     plain one-rank run's, and summary.json equal but for timings and the rank count; so
-#     do 2 ranks of 2 threads each;
+# tests/mpi/explicit_seepage.toml (2D) and explicit_seepage_3d.toml with both schemes, and
+# the dry fracture cases tests/mpi/dry_fracture.toml (2D) and dry_fracture_3d.toml:
+#   - np = 2, 3, 4 (3D fracture: 2, 3) write byte-identical history.csv, cracks.csv, lines,
+#     probes, fields.pvd and fields/*.vtu to the plain one-rank run's, and summary.json equal
+#     but for timings and the rank count; so do 2 ranks of 2 threads each;
 #   - a 2-rank run killed with SIGKILL after its first checkpoint, resumed on 2 and on 3
-#     ranks, ends with the same files as the uninterrupted run;
-#   - what does not run distributed yet (implicit seepage, a solid) exits 2 naming why,
-#     and writes nothing; a failure on rank 0 alone ends every rank with exit 1.
+#     ranks, ends with the same files as the uninterrupted run (seepage and fracture);
+#   - what does not run distributed yet (implicit seepage, a coupled run) exits 2 naming
+#     why, and writes nothing; a failure on rank 0 alone ends every rank with exit 1.
 # Every check prints "ok - ..." or "not ok - ..."; the exit status is non-zero when one failed.
 set -u
 if [[ $# -ne 3 ]]; then
@@ -54,7 +55,8 @@ run() {
 # same_files A B: the files a run writes that must not depend on the rank count.
 same_files() {
     local a=$1 b=$2 f diff=""
-    for f in history.csv fields.pvd $(cd "$a" && ls lines/*.csv fields/*.vtu); do
+    for f in history.csv fields.pvd $(cd "$a" && ls lines/*.csv probes/*.csv cracks.csv \
+        fields/*.vtu 2>/dev/null); do
         cmp -s "$a/$f" "$b/$f" || diff+="$f differs; "
     done
     # summary.json: equal but for the timings, the throughput and the rank and thread counts.
@@ -63,12 +65,27 @@ import json, sys
 skip = {"wall_seconds", "setup_seconds", "time_loop_seconds", "particle_steps_per_second",
         "ranks", "threads", "resumed_from_step"}
 a, b = (json.load(open(p)) for p in sys.argv[1:])
+for j in (a, b):  # a timing of its own
+    j.get("fracture", {}).pop("bookkeeping_seconds", None)
 bad = [k for k in set(a) | set(b) if k not in skip and a.get(k) != b.get(k)]
 if bad:
     print("summary.json keys differ:", ", ".join(sorted(bad)))
     sys.exit(1)
 PY
     echo "$diff"
+}
+
+# against TAG NP ARGS...: $CASE on NP ranks, compared with the one-rank run one-TAG.
+against() {
+    local tag=$1 np=$2 d
+    shift 2
+    if ! run "$np" "np$np-$tag" "$@"; then
+        not_ok "$tag: np = $np runs" "$(cat "np$np-$tag.log")"
+        return
+    fi
+    d=$(same_files "one-$tag" "np$np-$tag")
+    [[ -z $d ]] && ok "$tag: np = $np writes the one-rank run's files" ||
+        not_ok "$tag: np = $np writes the one-rank run's files" "$d"
 }
 
 for dim in 2d 3d; do
@@ -81,14 +98,27 @@ for dim in 2d 3d; do
             continue
         fi
         for np in 2 3 4; do
-            if ! run "$np" "np$np-$tag" --set seepage.scheme="$scheme"; then
-                not_ok "$tag: np = $np runs" "$(cat "np$np-$tag.log")"
-                continue
-            fi
-            d=$(same_files "one-$tag" "np$np-$tag")
-            [[ -z $d ]] && ok "$tag: np = $np writes the one-rank run's files" ||
-                not_ok "$tag: np = $np writes the one-rank run's files" "$d"
+            against "$tag" "$np" --set seepage.scheme="$scheme"
         done
+    done
+done
+
+for dim in 2d 3d; do
+    CASE=$SRC/tests/mpi/dry_fracture.toml
+    nps=(2 3 4)
+    if [[ $dim == 3d ]]; then
+        CASE=$SRC/tests/mpi/dry_fracture_3d.toml
+        nps=(2 3)
+    fi
+    tag=$dim-fracture
+    if ! run 1 "one-$tag"; then
+        not_ok "$tag: the one-rank run" "$(cat "one-$tag.log")"
+        continue
+    fi
+    grep -q '"tension_breaks": [1-9]' "one-$tag/summary.json" ||
+        not_ok "$tag: the case breaks links" "$(cat "one-$tag/summary.json")"
+    for np in "${nps[@]}"; do
+        against "$tag" "$np"
     done
 done
 CASE=$SRC/tests/mpi/explicit_seepage.toml
@@ -99,32 +129,42 @@ CASE=$SRC/tests/mpi/explicit_seepage.toml
     ok "2d-brookshaw: 2 ranks x 2 threads write the one-rank run's files" ||
     not_ok "2d-brookshaw: 2 ranks x 2 threads write the one-rank run's files" "$d" "$(cat np2x2.log)"
 
-# SIGKILL of a 2-rank run after its first checkpoint; --resume on 2 and on 3 ranks. Longer
-# than the case (0.1 s of simulated time), so that the kill lands inside the run.
-long=(--set time.end_time="0.1 s" --set output.images=false)
-run 1 long-one "${long[@]}" || not_ok "the long one-rank run" "$(cat long-one.log)"
-for resume_np in 2 3; do
-    out=killed-$resume_np
-    "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out "$out" --threads 1 --quiet "${long[@]}" \
-        >"$out.log" 2>&1 &
-    pid=$!
-    for _ in $(seq 1 600); do
-        compgen -G "$out/checkpoints/step_*.ckpt" >/dev/null && break
-        sleep 0.05
+# SIGKILL of a 2-rank run after its first checkpoint; --resume on 2 and on 3 ranks. The
+# seepage case runs longer than its own (0.1 s of simulated time), so that the kill lands
+# inside the run; the fracture case checkpoints every 100 of its 1600 steps.
+for kind in seepage fracture; do
+    if [[ $kind == seepage ]]; then
+        CASE=$SRC/tests/mpi/explicit_seepage.toml
+        long=(--set time.end_time="0.1 s" --set output.images=false)
+    else
+        CASE=$SRC/tests/mpi/dry_fracture.toml
+        long=(--set output.checkpoint.every=100 --set output.images=false)
+    fi
+    run 1 "long-one-$kind" "${long[@]}" || not_ok "the long one-rank run" "$(cat "long-one-$kind.log")"
+    for resume_np in 2 3; do
+        out=killed-$kind-$resume_np
+        "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out "$out" --threads 1 --quiet "${long[@]}" \
+            >"$out.log" 2>&1 &
+        pid=$!
+        for _ in $(seq 1 600); do
+            compgen -G "$out/checkpoints/step_*.ckpt" >/dev/null && break
+            sleep 0.05
+        done
+        # The ranks first (mpiexec does not take them down with it), as a crash would.
+        pkill -KILL -P "$pid" 2>/dev/null
+        kill -KILL "$pid" 2>/dev/null
+        wait "$pid" 2>/dev/null
+        finished_before_kill=$(grep -c '"completed"' "$out/summary.json" 2>/dev/null)
+        "$MPIEXEC" -n "$resume_np" "$EHMSPH" run "$CASE" --resume "$out" --threads 1 --quiet \
+            "${long[@]}" >"$out.resume.log" 2>&1
+        rc=$?
+        d=$(same_files "long-one-$kind" "$out")
+        what="$kind killed on 2 ranks (completed before the kill: ${finished_before_kill:-0}), resumed on $resume_np"
+        [[ $rc -eq 0 && -z $d ]] && ok "$what: the uninterrupted run's files" ||
+            not_ok "$what: the uninterrupted run's files" "exit $rc" "$d" "$(cat "$out.resume.log")"
     done
-    # The ranks first (mpiexec does not take them down with it), as a crash would.
-    pkill -KILL -P "$pid" 2>/dev/null
-    kill -KILL "$pid" 2>/dev/null
-    wait "$pid" 2>/dev/null
-    finished_before_kill=$(grep -c '"completed"' "$out/summary.json" 2>/dev/null)
-    "$MPIEXEC" -n "$resume_np" "$EHMSPH" run "$CASE" --resume "$out" --threads 1 --quiet \
-        "${long[@]}" >"$out.resume.log" 2>&1
-    rc=$?
-    d=$(same_files long-one "$out")
-    what="killed on 2 ranks (completed before the kill: ${finished_before_kill:-0}), resumed on $resume_np"
-    [[ $rc -eq 0 && -z $d ]] && ok "$what: the uninterrupted run's files" ||
-        not_ok "$what: the uninterrupted run's files" "exit $rc" "$d" "$(cat "$out.resume.log")"
 done
+CASE=$SRC/tests/mpi/explicit_seepage.toml
 
 # Not distributed yet: a clear error, exit 2, nothing written.
 "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out implicit --set seepage.integration=implicit \
@@ -134,11 +174,12 @@ rc=$?
     [[ $(grep -c '^error:' implicit.log) -eq 1 ]] &&
     ok "implicit seepage on 2 ranks: exit 2, one error naming seepage.integration, nothing written" ||
     not_ok "implicit seepage on 2 ranks is refused" "exit $rc" "$(cat implicit.log)"
-"$MPIEXEC" -n 2 "$EHMSPH" run "$SRC/examples/elastic_block.toml" --out solid >solid.log 2>&1
+"$MPIEXEC" -n 2 "$EHMSPH" run "$SRC/examples/single_flaw.toml" --out coupled >coupled.log 2>&1
 rc=$?
-[[ $rc -eq 2 && ! -e solid ]] && grep -q "one rank" solid.log &&
-    ok "a solid run on 2 ranks: exit 2, nothing written" ||
-    not_ok "a solid run on 2 ranks is refused" "exit $rc" "$(cat solid.log)"
+[[ $rc -eq 2 && ! -e coupled ]] && grep -q "coupled run .* one rank" coupled.log &&
+    [[ $(grep -c '^error:' coupled.log) -eq 1 ]] &&
+    ok "a coupled run on 2 ranks: exit 2, one error, nothing written" ||
+    not_ok "a coupled run on 2 ranks is refused" "exit $rc" "$(cat coupled.log)"
 
 # A failure on rank 0 alone (its folder cannot be made) ends every rank: exit 1, no hang.
 timeout 120 "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out /proc/ehmsph-cannot-write --quiet \

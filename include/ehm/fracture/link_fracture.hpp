@@ -34,6 +34,13 @@ public:
     // Tests the links against the criteria for these (effective, tension-positive) Cauchy
     // stresses and breaks those that fail. Returns the breaks, sorted by (i, j).
     std::vector<BreakEvent> break_links(std::span<const Mat<Dim>> stress);
+    // The two halves of break_links: the links that fail, of the particles `own` (ascending;
+    // empty: every particle) with `reads` the particles whose stresses that reads (they and
+    // their halo), sorted by (i, j); and Eq 27 for each of `events`.
+    [[nodiscard]] std::vector<BreakEvent> failing_links(std::span<const Mat<Dim>> stress,
+                                                        std::span<const Index> own = {},
+                                                        std::span<const Index> reads = {});
+    void break_events(std::span<const BreakEvent> events);
 
     [[nodiscard]] std::span<const double> tensile_strength() const { return tensile_; }
     [[nodiscard]] std::span<const double> cohesion() const { return cohesion_; }

@@ -27,12 +27,17 @@ template <int Dim> struct LinkStencil {
     std::vector<IndexRun> runs; // consecutive particles on the stencil
     std::vector<Index> others;  // the owned particles in no run, ascending
     std::vector<std::uint8_t> member; // per owned particle: on the pattern
+    // Per owned particle, or empty: 1 for another rank's (a distributed run, halo.hpp), which
+    // is in no run and not in `others`: this rank never sweeps it.
+    std::vector<std::uint8_t> foreign;
     Index min_run = 8;
 
     [[nodiscard]] Index size() const { return static_cast<Index>(delta.size()); }
     [[nodiscard]] Index on_stencil() const;
     // runs and others from member: runs of at least min_run consecutive members.
     void make_runs();
+    // From now on only the particles with part[i] == rank are swept (the runs made again).
+    void keep_part(std::span<const int> part, int rank);
 };
 
 // The most common (row, partner offsets) pattern among the owned particles whose partners

@@ -51,6 +51,10 @@ template <int Dim> struct LinkForceInputs {
     std::span<const Mat<Dim>> deformation;
     // The runs of the regular interior (null: every particle by the gather).
     const SolidRuns<Dim> *runs = nullptr;
+    // A distributed run's (halo.hpp): the particles whose forces are computed (without runs;
+    // the runs and their `others` hold this rank's only), and those whose fields the pass
+    // reads (these and their halo), ascending. Empty: every particle.
+    std::span<const Index> own, reads;
 };
 
 // force_i = internal force + artificial viscosity + hourglass control, in one pass over the

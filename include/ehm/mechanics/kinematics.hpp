@@ -68,11 +68,12 @@ Index renew_mechanical_rows(const Particles<Dim> &particles, const LinkList<Dim>
                             const MechanicalRowInputs &in, std::span<const Index> touched,
                             MechanicalRows<Dim> &rows, std::vector<std::uint8_t> &alone);
 
-// F_i = sum_j f_ij V_j (x_j - x_i) (x) g_ij  (Eq 10/27; with g = B grad W, F(X) = I).
+// F_i = sum_j f_ij V_j (x_j - x_i) (x) g_ij  (Eq 10/27; with g = B grad W, F(X) = I), for
+// the particles `only` (ascending; empty: every owned particle).
 template <int Dim>
 void deformation_gradient(const Particles<Dim> &particles, const LinkList<Dim> &links,
                           const MechanicalRows<Dim> &rows, std::span<const Vec<Dim>> position,
-                          std::span<Mat<Dim>> deformation);
+                          std::span<Mat<Dim>> deformation, std::span<const Index> only = {});
 
 // Green-Lagrange strain E = (F^T F - I)/2 = (L + L^T + L^T L)/2 (Eq 11, guide: the 1/2).
 template <int Dim> Mat<Dim> green_lagrange(const Mat<Dim> &f) {

@@ -26,7 +26,9 @@
 //
 // Gather form: each particle sums over its own links, and both directions of a pair hold
 // negated normals and springs (IEEE negation is exact), so the forces are equal and opposite,
-// the result does not depend on the thread count, and momentum is conserved. Point particles
+// the result does not depend on the thread count, and momentum is conserved. The energies and
+// counts are kept per slot and summed in slot order when read, so they do not depend on the
+// thread or rank count either. Point particles
 // carry no rotation: a closed pair that turns rigidly stores tangential spring force (a known
 // limit of point-particle contact, small in compression tests).
 //
@@ -50,6 +52,8 @@
 #include <vector>
 
 namespace ehm {
+
+class Distribution;
 
 // One direction of a contact pair. Trivially copyable and without padding (the tail bytes are
 // members): kept in checkpoints as its bytes, the same bytes in every run.
@@ -88,9 +92,12 @@ public:
 
     // Link k (and its reverse) is a contact across the plane of normal `normal` from now on,
     // if both particles are eligible (either sign: it is oriented along the link). The faces
-    // touch where the pair stands at positions x (a break: the contact starts without a jump
-    // of force); empty x: at the reference distance (a closed flaw).
-    void enable(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x = {});
+    // touch at u.m = touch: touch_at for a break (the contact starts without a jump of force),
+    // 0 for a closed flaw (at the reference distance).
+    void enable(LinkIndex k, const Vec<Dim> &normal, double touch = 0.0);
+    // The u.m of link k at positions x, along the normal as enable orients it.
+    [[nodiscard]] double touch_at(LinkIndex k, const Vec<Dim> &normal,
+                                  std::span<const Vec<Dim>> x) const;
     // Link k (and its reverse) between the rock and a platen: a contact across the loading
     // face (normal `normal`), closed at the reference distance, with the platen friction.
     void enable_platen(LinkIndex k, const Vec<Dim> &normal);
@@ -104,11 +111,15 @@ public:
                     std::span<Vec<Dim>> force);
 
     // Energy stored in the closed contacts at the last add_forces, and dissipated by sliding.
-    [[nodiscard]] double stored_energy() const { return stored_; }
-    [[nodiscard]] double dissipated() const { return dissipated_; }
+    [[nodiscard]] double stored_energy() const;
+    [[nodiscard]] double dissipated() const;
     // Contacts closed at the last add_forces (pairs) and of those, sliding.
-    [[nodiscard]] LinkIndex closed() const { return closed_; }
-    [[nodiscard]] LinkIndex sliding() const { return sliding_; }
+    [[nodiscard]] LinkIndex closed() const;
+    [[nodiscard]] LinkIndex sliding() const;
+    // A distributed run (halo.hpp): add_forces sums this rank's particles only, and updates
+    // the slots of their links; collect() gives every rank every slot's state.
+    void distribute(const Distribution &distribution);
+    void collect();
     // Largest stable explicit step if every eligible link were a closed contact (Gershgorin:
     // omega^2 <= max_i 2 sum_j k_ij / (rho V_i); the tangential spring is no stiffer, beta <= 1).
     [[nodiscard]] double stable_step(double density) const;
@@ -117,7 +128,7 @@ public:
     // Kept in checkpoints.
     [[nodiscard]] std::vector<std::int32_t> &slot() { return slot_; }
     [[nodiscard]] std::vector<ContactSlot<Dim>> &slots() { return slots_; }
-    [[nodiscard]] double &dissipated_for_restore() { return dissipated_; }
+    [[nodiscard]] std::vector<double> &dissipated_for_restore() { return dissipated_; }
 
 private:
     const Particles<Dim> &particles_;
@@ -125,13 +136,20 @@ private:
     std::vector<std::uint8_t> eligible_; // per owned particle
     ContactParameters params_;
     // Enables link k and its reverse (k's normal oriented from i to j), if both are eligible.
-    void add_pair(LinkIndex k, const Vec<Dim> &normal, std::span<const Vec<Dim>> x,
-                  std::uint8_t kind);
+    void add_pair(LinkIndex k, const Vec<Dim> &normal, double touch, std::uint8_t kind);
+    // Link k's normal oriented from i to j (m_k); false when the pair cannot be a contact.
+    [[nodiscard]] bool oriented(LinkIndex k, const Vec<Dim> &normal, Vec<Dim> &m_k) const;
 
     std::vector<std::int32_t> slot_;      // per link: its slot in slots_, or -1
     std::vector<ContactSlot<Dim>> slots_; // per contact direction
-    double stored_ = 0.0, dissipated_ = 0.0;
-    LinkIndex closed_ = 0, sliding_ = 0;
+    // Per slot: stored energy at the last add_forces (half the pair's), the energy dissipated
+    // so far (half the pair's), and 0 open, 1 closed, 2 closed and sliding.
+    std::vector<double> stored_, dissipated_;
+    std::vector<std::uint8_t> state_;
+    const Distribution *distribution_ = nullptr;
+    std::vector<Index> own_;         // a distributed run's particles of this rank
+    std::vector<int> collect_owner_; // collect()'s buffers, kept between calls
+    std::vector<double> collect_values_;
 };
 
 } // namespace ehm

@@ -14,6 +14,8 @@
 
 namespace ehm {
 
+class Distribution;
+
 struct SolidParameters {
     double density = 0.0; // rho0
     double young = 0.0;   // E, for the hourglass term
@@ -109,11 +111,37 @@ public:
     [[nodiscard]] double kinetic_energy() const;
     // sum_i V_i 1/2 sigma_i : e_i (the stored energy of the linear law at small strain)
     [[nodiscard]] double strain_energy() const;
-    // Power of the prescribed motion: - sum over held components of V_i f_i,d v_i,d.
-    [[nodiscard]] double external_power() const;
-    // Power of the particle and edge loads and of the body force: sum over free components of
-    // V_i (load_i,d + edge_load_i,d + b_d) v_i,d.
-    [[nodiscard]] double load_power() const;
+    // Particle i's power of the prescribed motion: - sum over its held components of
+    // V_i f_i,d v_i,d.
+    [[nodiscard]] double external_power(Index i) const;
+    // Particle i's power of the particle and edge loads and of the body force: sum over its
+    // free components of V_i (load_i,d + edge_load_i,d + b_d) v_i,d.
+    [[nodiscard]] double load_power(Index i) const;
+
+    // A distributed run (parallel/halo.hpp): from now on each step moves this rank's particles
+    // only; before each evaluation their halo's positions and velocities arrive, and after F
+    // the halo's F, from which this rank makes the halo's stresses as their owners do (the
+    // same bits). The link factors and rows stay every particle's (every rank applies every
+    // break). The contact, if any, is distributed with it.
+    void distribute(Distribution &distribution);
+    // Every rank receives every particle's positions, velocities, forces, F and stress (and
+    // the contacts' state): before output and checkpoints. Nothing on one rank.
+    void collect();
+    // f(i) for each of this rank's particles (every particle on one rank), in parallel.
+    template <class F> void for_own(const F &f) const {
+        const bool all = distribution_ == nullptr;
+        const Index n = all ? particles_.owned : static_cast<Index>(own_.size());
+#pragma omp parallel for schedule(static)
+        for (Index t = 0; t < n; ++t)
+            f(all ? t : own_[t]);
+    }
+    // This rank's particles, and those with their halo, ascending (empty on one rank).
+    [[nodiscard]] std::span<const Index> own() const {
+        return own_;
+    }
+    [[nodiscard]] std::span<const Index> reads() const {
+        return reads_;
+    }
 
 private:
     // Eqs 12-14 at one particle: sigma, P = J sigma F^-T and J F^-T from F (zero when J <= 0).
@@ -141,6 +169,10 @@ private:
     std::vector<Vec<Dim>> held_value_;
     double held_scale_ = 1.0;
     LinkContact<Dim> *contact_ = nullptr;
+    Distribution *distribution_ = nullptr; // a distributed run's; null on one rank
+    std::vector<Index> own_, reads_;
+    // The runs of this rank's particles only (after the runs were made again).
+    void keep_own_runs();
 };
 
 } // namespace ehm

@@ -31,6 +31,9 @@ public:
     // counts[r] is rank r's number of values).
     void allgatherv(std::span<const double> mine, std::span<double> all,
                     std::span<const int> counts) const;
+    // Every rank's `mine`, of any length, concatenated in rank order (the counts are
+    // exchanged first).
+    [[nodiscard]] std::vector<double> allgatherv(std::span<const double> mine) const;
 
     // Point-to-point messages of fixed buffers, started and completed together: the halo
     // exchange's persistent requests (MPI_Send_init / MPI_Recv_init).

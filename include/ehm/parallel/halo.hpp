@@ -53,6 +53,12 @@ public:
     // Every rank's own values reach every rank: afterwards `values` (width per particle) is
     // the same everywhere for all owned particles.
     void gather(std::span<double> values, int width) const;
+    // The same for items that are not particles (contact slots): item q belongs to rank
+    // owner[q], and `values` holds `width` doubles per item.
+    void gather_items(std::span<const int> owner, std::span<double> values, int width) const;
+    // The same for the particles of `set` only (a platen's rows), read and written in place
+    // in `values` (width per particle, as in gather).
+    void gather_set(std::span<const Index> set, std::span<double> values, int width) const;
 
 private:
     struct Channel {
@@ -65,6 +71,12 @@ private:
     Communicator comm_;
     HaloPlan plan_;
     std::vector<Channel> channels_;
+    // The gathers' buffers, kept between calls: fresh ones of this size are new pages,
+    // zeroed by the kernel on first touch, every time.
+    struct Scratch {
+        std::vector<double> packed, all;
+    };
+    mutable Scratch scratch_;
 };
 
 } // namespace ehm

@@ -4,6 +4,7 @@
 // crack-mode field and map; the crack-initiation analysis per flaw tip (crack_analysis.hpp);
 // the breakdown of pressurised flaws (breakdown.hpp); the fracture part of summary.json.
 #include "ehm/io/csv_log.hpp"
+#include "ehm/parallel/halo.hpp"
 #include "ehm/setup/solid_setup.hpp"
 #include "ehm/sim/breakdown.hpp"
 #include "ehm/sim/crack_analysis.hpp"
@@ -14,8 +15,12 @@ namespace ehm {
 
 template <int Dim> class FractureStage final : public Stage {
 public:
-    FractureStage(const Scenario &sc, SolidSetup<Dim> &setup, const SolidStage<Dim> &solid_stage,
+    FractureStage(const Scenario &sc, SolidSetup<Dim> &setup, SolidStage<Dim> &solid_stage,
                   FieldStore &store, const std::filesystem::path &out);
+
+    // A distributed run (halo.hpp): each rank tests its own particles' links, and every rank
+    // applies, logs and counts every rank's breaks.
+    void distribute(const Distribution &distribution) { distribution_ = &distribution; }
 
     void register_fields(Registry &registry) override;
     void fracture(StepWindow &w, LinkBreaks &breaks) override;
@@ -32,10 +37,11 @@ private:
     // has D of about 0.5, one a horizon away from it a few per cent.
     [[nodiscard]] double crack_mode(Index i) const;
     void write_mode_map(long step, double time) const;
+    void gather_breaks(std::vector<Vec<Dim>> &normals, std::vector<double> &touches);
 
     const Scenario &sc_;
     SolidSetup<Dim> &setup_;
-    const SolidStage<Dim> &solid_stage_;
+    SolidStage<Dim> &solid_stage_;
     LinkFracture<Dim> &fracture_;
     std::filesystem::path out_;
     CsvLog log_;
@@ -45,6 +51,7 @@ private:
     std::vector<BreakEvent> events_;   // of this step
     std::vector<Vec<Dim>> midpoints_;  // of this step's events
     double seconds_ = 0.0;
+    const Distribution *distribution_ = nullptr;
 };
 
 } // namespace ehm

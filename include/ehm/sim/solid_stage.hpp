@@ -4,6 +4,7 @@
 // the prescribed motion and the loads, the nominal stress-strain curve of the platens, the
 // guard (finite state, bounded displacements, kinetic energy below 1000 times the work of
 // every load put in), the kept state, the frame fields and maps of the skeleton, and its summary.
+#include "ehm/parallel/halo.hpp"
 #include "ehm/setup/solid_setup.hpp"
 #include "ehm/sim/frame_writer.hpp"
 #include "ehm/time/stage.hpp"
@@ -43,6 +44,7 @@ public:
     void kick(StepWindow &w) override;
     void links_changed(const StepWindow &w, const LinkBreaks &breaks) override;
     void guard(GuardFailure &failure) const override;
+    void collect() override;
     void history(long step, double time) override;
     void summary(nlohmann::json &j) const override;
     void add_maps(FrameWriter<Dim> &writer) const;
@@ -50,6 +52,14 @@ public:
     // Compression positive: the platens' mean force per width, and the change of their
     // separation over the sample's height.
     [[nodiscard]] std::pair<double, double> nominal() const; // strain, stress
+    // The same between outputs: in a distributed run the platens' forces and positions are
+    // gathered first (every rank calls it in the same step).
+    [[nodiscard]] std::pair<double, double> nominal_now();
+    // A distributed run (halo.hpp): the skeleton steps this rank's particles
+    // (SolidModel::distribute); collect() gives every rank the whole state.
+    void distribute(Distribution &distribution);
+    // The work of the platens and the loads so far (the sum of every particle's).
+    [[nodiscard]] double external_work() const;
     [[nodiscard]] const std::vector<double> &curve_strain() const { return curve_strain_; }
     [[nodiscard]] const std::vector<double> &curve_stress() const { return curve_stress_; }
     [[nodiscard]] bool has_platens() const { return !top_.empty(); }
@@ -68,8 +78,12 @@ private:
     std::vector<Index> top_, bottom_; // platen particles
     double width_ = 1.0;              // sample width (2D, per unit thickness) or area (3D)
     double separation0_ = 0.0, height_ = 0.0;
-    double external_work_ = 0.0, kinetic0_ = 0.0;
-    double power_before_ = 0.0; // the step's external power at its start
+    double kinetic0_ = 0.0;
+    // Per particle: the work of the platens and the loads so far, and the step's power at its
+    // start (summed per particle, so that the sum does not depend on the rank count).
+    std::vector<double> work_, power_before_;
+    std::vector<Index> platens_; // top_ and bottom_, ascending
+    Distribution *distribution_ = nullptr;
     // The guard's energy floor: the strain energy of a uniform strain floor_strain, eight
     // orders above the round-off of an unloaded sample (about 1e-17) and far below any load's.
     static constexpr double floor_strain = 1e-9;
