@@ -193,6 +193,7 @@ void read_coupling(Scenario &sc, const toml::table &doc) {
             throw InputError(place_of(*sp), "key 'hydraulics.stress_permeability': Eq 20 reads "
                                             "the skeleton's stress, so it needs a [material] "
                                             "table (a coupled run)");
+        sc.hydraulics.stress_permeability_place = place_of(*sp);
         sc.hydraulics.stress_permeability_a = si(*sp->as_table()->get("a"));
         sc.hydraulics.stress_permeability_modulus = si(*sp->as_table()->get("biot_modulus"));
     }

@@ -25,6 +25,7 @@ HydroCoupling<Dim>::HydroCoupling(const Scenario &sc, SolidSetup<Dim> &solid, do
     load_.assign(solid.particles.owned, Vec<Dim>::Zero());
     near_water_ = near_water(seepage_particles, model_->links, water_, water_,
                              2.0 * sc.spacing * (1.0 + 1e-9));
+    near_water_own_ = near_water_;
     choose_seepage_step(mechanical_dt);
     if (sc.hydraulics.stress_permeability_a != 0.0)
         refresh_permeability();
@@ -199,6 +200,75 @@ template <int Dim> void HydroCoupling<Dim>::advance_to(double time) {
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+template <int Dim> std::span<const Index> HydroCoupling<Dim>::own_seepage() const {
+    return seepage_distribution_ ? seepage_distribution_->plan().mine() : std::span<const Index>();
+}
+
+template <int Dim> void HydroCoupling<Dim>::distribute(Distribution &solid_distribution) {
+    solid_distribution_ = &solid_distribution;
+    const auto &solid_part = solid_distribution.plan().part;
+    const auto &p = model_->particles;
+    const auto &links = model_->links;
+    std::vector<int> part(p.owned, 0);
+    for (Index i = 0; i < p.owned; ++i) {
+        if (solid_of_[i] >= 0) {
+            part[i] = solid_part[solid_of_[i]];
+            continue;
+        }
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
+            const Index j = links.partner[k];
+            if (j < p.owned && solid_of_[j] >= 0) {
+                part[i] = solid_part[solid_of_[j]];
+                break;
+            }
+        }
+    }
+    const auto &comm = solid_distribution.comm();
+    seepage_distribution_ = std::make_unique<Distribution>(
+        comm, make_halo_plan(p, links, std::move(part), comm.rank(), comm.size()));
+    run_->distribute(*seepage_distribution_);
+    const auto &mine = seepage_distribution_->plan().part;
+    std::erase_if(near_water_own_, [&](Index i) { return mine[i] != comm.rank(); });
+}
+
+// Every rank's pushes and peaks reach every rank, before an output or a checkpoint.
+template <int Dim> void HydroCoupling<Dim>::collect() {
+    if (!seepage_distribution_)
+        return;
+    run_->collect();
+    seepage_distribution_->gather(
+        std::span<double>(seepage_force_.data()->data(), Dim * seepage_force_.size()), Dim);
+    solid_distribution_->gather(std::span<double>(load_.data()->data(), Dim * load_.size()), Dim);
+    if (!volume_seen_.empty())
+        seepage_distribution_->gather(volume_seen_, 1);
+    const auto &comm = seepage_distribution_->comm();
+    pressure_peak_ = comm.max(pressure_peak_);
+    force_peak_ = comm.max(force_peak_);
+    gather_force_max();
+}
+
+// The largest seepage force of any rank, and where it was first met (the earliest push, then
+// the smallest index), as one rank's scan in push and index order finds it.
+template <int Dim> void HydroCoupling<Dim>::gather_force_max() {
+    std::vector<double> mine{force_max_, double(force_max_push_), double(force_max_index_)};
+    for (int d = 0; d < Dim; ++d)
+        mine.push_back(force_max_at_[d]);
+    const auto all = seepage_distribution_->comm().allgatherv(mine);
+    const std::size_t width = mine.size();
+    std::size_t best = 0;
+    for (std::size_t r = 1; r < all.size() / width; ++r) {
+        const double *a = all.data() + r * width, *b = all.data() + best * width;
+        if (a[0] > b[0] || (a[0] == b[0] && (a[1] < b[1] || (a[1] == b[1] && a[2] < b[2]))))
+            best = r;
+    }
+    const double *b = all.data() + best * width;
+    force_max_ = b[0];
+    force_max_push_ = static_cast<long>(b[1]);
+    force_max_index_ = static_cast<Index>(b[2]);
+    for (int d = 0; d < Dim; ++d)
+        force_max_at_[d] = b[3 + d];
+}
+
 template <int Dim> void HydroCoupling<Dim>::links_broke(std::span<const Index> touched) {
     damage_stale_ = true;
     // Their corrected gradients changed, so their next J is re-read with the new ones: a jump
@@ -212,6 +282,12 @@ template <int Dim> void HydroCoupling<Dim>::links_broke(std::span<const Index> t
 template <int Dim> void HydroCoupling<Dim>::set_biot_source(double span) {
     const auto f = solid_.solid->deformation();
     const auto &storage = model_->seepage->storage();
+    // In a distributed run the source and the volumes of this rank's particles only (their
+    // F is current), but the rebase marks of every particle (every rank saw every break).
+    const auto part = seepage_distribution_
+                          ? std::span<const int>(seepage_distribution_->plan().part)
+                          : std::span<const int>();
+    const int rank = seepage_distribution_ ? seepage_distribution_->plan().rank : 0;
     for (std::size_t i = 0; i < source_.size(); ++i) {
         const Index j = solid_of_[i];
         source_[i] = 0.0;
@@ -219,12 +295,14 @@ template <int Dim> void HydroCoupling<Dim>::set_biot_source(double span) {
             continue;
         if (solid_.solid->detached(j)) // F = 0: no volume strain left to read
             continue;
-        const double volume = f[j].determinant();
-        // S dH/dt = ... - alpha d(J - 1)/dt over the steps of this call.
-        if (!rebase_[j])
-            source_[i] = -biot_ * (volume - volume_seen_[i]) / (storage[i] * span);
+        if (part.empty() || part[i] == rank) {
+            const double volume = f[j].determinant();
+            // S dH/dt = ... - alpha d(J - 1)/dt over the steps of this call.
+            if (!rebase_[j])
+                source_[i] = -biot_ * (volume - volume_seen_[i]) / (storage[i] * span);
+            volume_seen_[i] = volume;
+        }
         rebase_[j] = 0;
-        volume_seen_[i] = volume;
     }
     run_->set_source(source_);
 }
@@ -254,8 +332,9 @@ template <int Dim> void HydroCoupling<Dim>::guard(GuardFailure &failure) const {
 
 template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
     const auto &seepage_particles = model_->particles;
-    (void)run_->darcy(); // refreshes the ghost heads
-    const auto head = run_->head();
+    const auto head = run_->fresh_head(); // ghosts (and a distributed run's halo) current
+    const auto own = own_seepage();
+    ++pushes_;
     std::vector<double> p(head.size());
     for (std::size_t k = 0; k < head.size(); ++k)
         p[k] = water_unit_weight * head[k];
@@ -266,24 +345,26 @@ template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
     std::vector<Vec<Dim>> pore(seepage_particles.owned, Vec<Dim>::Zero());
     if (traction)
         pore_pressure_force(seepage_particles, model_->links, biot_, std::span<const double>(p),
-                            std::span<const std::uint8_t>(water_), std::span<Vec<Dim>>(pore));
+                            std::span<const std::uint8_t>(water_), std::span<Vec<Dim>>(pore), own);
     else {
         pore_of_solid_.assign(load_.size(), 0.0);
         for (std::size_t j = 0; j < load_.size(); ++j)
             if (seepage_of_[j] >= 0)
                 pore_of_solid_[j] = p[seepage_of_[j]];
+        if (solid_distribution_) // the skeleton's halo may lie beyond the seepage's
+            solid_distribution_->exchange(pore_of_solid_, 1);
         solid_pore_force_.resize(load_.size());
         const auto &solid = *solid_.solid;
         pore_pressure_link_force(solid_.particles, solid_.links, solid.rows(), biot_,
                                  std::span<const double>(pore_of_solid_),
-                                 std::span<Vec<Dim>>(solid_pore_force_));
+                                 std::span<Vec<Dim>>(solid_pore_force_), solid.own());
     }
     const double w0 = CubicSpline<Dim>(sc_.horizon * sc_.spacing).value(0.0);
     ehm::seepage_force(seepage_particles, model_->links, w0, sc_.hydraulics.porosity,
-                       std::span<const double>(model_->seepage->permeability()),
-                       std::span<const double>(head), {}, std::span<Vec<Dim>>(seepage_force_));
+                       std::span<const double>(model_->seepage->permeability()), head, {},
+                       std::span<Vec<Dim>>(seepage_force_), seepage_distribution_.get());
     const bool osmotic = sc_.coupling.osmotic_force;
-    for (std::size_t j = 0; j < load_.size(); ++j) {
+    solid_.solid->for_own([&](Index j) {
         const Index i = seepage_of_[j];
         // Platens have no pore water. A detached particle has no stiffness left to hold a
         // load, and would be driven out of the sample by it: it is a fragment in the crack
@@ -292,17 +373,26 @@ template <int Dim> void HydroCoupling<Dim>::push_skeleton() {
                        ? Vec<Dim>::Zero()
                        : Vec<Dim>((traction ? pore[i] : solid_pore_force_[j]) +
                                   (osmotic ? seepage_force_[i] : Vec<Dim>::Zero()));
-    }
+    });
     solid_.solid->set_particle_load(load_);
-    for (Index i = 0; i < seepage_particles.owned; ++i)
+    // The peaks of this rank's particles (collect() takes them over every rank).
+    const bool every = own.empty();
+    const Index n = every ? seepage_particles.owned : static_cast<Index>(own.size());
+    for (Index t = 0; t < n; ++t) {
+        const Index i = every ? t : own[t];
         if (solid_of_[i] >= 0)
             pressure_peak_ = std::max(pressure_peak_, p[i]);
+    }
     if (run_->steps() > 0) { // t = 0 holds the initial jump from the flaw to dry rock
-        for (Index i : near_water_)
+        for (Index i : near_water_own_)
             force_peak_ = std::max(force_peak_, seepage_force_[i].norm());
-        for (Index i = 0; i < seepage_particles.owned; ++i)
-            if (solid_of_[i] >= 0 && seepage_force_[i].norm() > force_max_)
+        for (Index t = 0; t < n; ++t) {
+            const Index i = every ? t : own[t];
+            if (solid_of_[i] >= 0 && seepage_force_[i].norm() > force_max_) {
                 force_max_ = seepage_force_[i].norm(), force_max_at_ = seepage_particles.position[i];
+                force_max_push_ = pushes_, force_max_index_ = i;
+            }
+        }
     }
 }
 

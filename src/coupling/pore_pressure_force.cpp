@@ -5,9 +5,12 @@ namespace ehm {
 template <int Dim>
 void pore_pressure_force(const Particles<Dim> &p, const LinkList<Dim> &links, double biot,
                          std::span<const double> pressure, std::span<const std::uint8_t> water,
-                         std::span<Vec<Dim>> force) {
+                         std::span<Vec<Dim>> force, std::span<const Index> only) {
+    const bool all = only.empty();
+    const Index n = all ? p.owned : static_cast<Index>(only.size());
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < p.owned; ++i) {
+    for (Index t = 0; t < n; ++t) {
+        const Index i = all ? t : only[t];
         Vec<Dim> f = Vec<Dim>::Zero();
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
@@ -26,9 +29,13 @@ void pore_pressure_force(const Particles<Dim> &p, const LinkList<Dim> &links, do
 template <int Dim>
 void pore_pressure_link_force(const Particles<Dim> &p, const LinkList<Dim> &links,
                               const MechanicalRows<Dim> &rows, double biot,
-                              std::span<const double> pressure, std::span<Vec<Dim>> force) {
+                              std::span<const double> pressure, std::span<Vec<Dim>> force,
+                              std::span<const Index> only) {
+    const bool all = only.empty();
+    const Index n = all ? p.owned : static_cast<Index>(only.size());
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < p.owned; ++i) {
+    for (Index t = 0; t < n; ++t) {
+        const Index i = all ? t : only[t];
         const MechanicalLink<Dim> *row = rows.row(i);
         Vec<Dim> f = Vec<Dim>::Zero();
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
@@ -45,15 +52,15 @@ void pore_pressure_link_force(const Particles<Dim> &p, const LinkList<Dim> &link
 
 template void pore_pressure_link_force(const Particles<2> &, const LinkList<2> &,
                                        const MechanicalRows<2> &, double, std::span<const double>,
-                                       std::span<Vec<2>>);
+                                       std::span<Vec<2>>, std::span<const Index>);
 template void pore_pressure_link_force(const Particles<3> &, const LinkList<3> &,
                                        const MechanicalRows<3> &, double, std::span<const double>,
-                                       std::span<Vec<3>>);
+                                       std::span<Vec<3>>, std::span<const Index>);
 template void pore_pressure_force(const Particles<2> &, const LinkList<2> &, double,
                                   std::span<const double>, std::span<const std::uint8_t>,
-                                  std::span<Vec<2>>);
+                                  std::span<Vec<2>>, std::span<const Index>);
 template void pore_pressure_force(const Particles<3> &, const LinkList<3> &, double,
                                   std::span<const double>, std::span<const std::uint8_t>,
-                                  std::span<Vec<3>>);
+                                  std::span<Vec<3>>, std::span<const Index>);
 
 } // namespace ehm

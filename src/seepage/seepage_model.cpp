@@ -148,6 +148,12 @@ void SeepageModel<Dim>::darcy_velocity(std::span<double> head, std::span<Vec<Dim
     }
 }
 
+template <int Dim> void SeepageModel<Dim>::refresh_heads(std::span<double> head) const {
+    if (distribution_)
+        distribution_->exchange(head.first(particles_.owned), 1);
+    refresh_ghost_heads(head, false);
+}
+
 template <int Dim> void SeepageModel<Dim>::distribute(Distribution &distribution) {
     distribution_ = &distribution;
     // The stencil's runs and the particles off it: this rank's particles only.

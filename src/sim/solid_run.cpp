@@ -11,6 +11,7 @@
 #include "ehm/sim/probe_output.hpp"
 #include "ehm/sim/run_assembly.hpp"
 #include "ehm/sim/run_control.hpp"
+#include "ehm/sim/seepage_stage.hpp"
 #include "ehm/sim/solid_stage.hpp"
 #include "ehm/time/stepper.hpp"
 
@@ -53,6 +54,32 @@ void plot_curve(const Scenario &sc, const std::filesystem::path &path,
         plot.marks_x.push_back(*first_crack_strain);
     }
     io::write_curve_png(path, plot);
+}
+
+// A distributed run's parts (the same decomposition on every rank, decomposition.hpp,
+// weighted by the links, after the stable step, which needs every particle's operator), or
+// an input error for what does not run distributed yet.
+template <int Dim>
+std::unique_ptr<Distribution> solid_distribution(const Scenario &sc, const RunOptions &opt,
+                                                 const SolidSetup<Dim> &s, bool coupled) {
+    if (coupled && sc.seepage.integration != Integration::Explicit)
+        throw InputError(sc.seepage.integration_place,
+                         fmt::format("key 'seepage.integration': \"{}\" runs on one rank "
+                                     "so far; under mpirun ({} ranks) use \"explicit\"",
+                                     integration_name(sc.seepage.integration), opt.comm.size()));
+    if (coupled && sc.hydraulics.stress_permeability_a != 0.0)
+        throw InputError(sc.hydraulics.stress_permeability_place,
+                         fmt::format("key 'hydraulics.stress_permeability': Eqs 20-22 run on "
+                                     "one rank so far; run without mpirun (this is rank {} "
+                                     "of {})",
+                                     opt.comm.rank(), opt.comm.size()));
+    const auto weights = link_weights(s.links);
+    auto part =
+        bisect<Dim>(std::span<const Vec<Dim>>(s.particles.position).first(s.particles.owned),
+                    std::span<const double>(weights), opt.comm.size());
+    return std::make_unique<Distribution>(
+        opt.comm,
+        make_halo_plan(s.particles, s.links, std::move(part), opt.comm.rank(), opt.comm.size()));
 }
 
 } // namespace
@@ -112,23 +139,8 @@ std::unique_ptr<RunAssembly> assemble_solid_run(const Scenario &sc, const RunOpt
     if (sc.coupled())
         r.coupling = std::make_unique<HydroCoupling<Dim>>(sc, s, dt);
     r.tractions = std::make_unique<EdgeTractions<Dim>>(sc, s); // refuses an edge without rock
-    if (opt.comm.distributed()) {
-        if (r.coupling)
-            throw InputError({sc.source, 0, 0},
-                             fmt::format("a coupled run (a [material] and a [hydraulics] table) "
-                                         "runs on one rank so far; run it without mpirun (this "
-                                         "is rank {} of {})",
-                                         opt.comm.rank(), opt.comm.size()));
-        // The same decomposition on every rank (decomposition.hpp), weighted by the links,
-        // after the stable step (which needs every particle's operator).
-        const auto weights = link_weights(s.links);
-        auto part =
-            bisect<Dim>(std::span<const Vec<Dim>>(s.particles.position).first(s.particles.owned),
-                        std::span<const double>(weights), opt.comm.size());
-        r.distribution = std::make_unique<Distribution>(
-            opt.comm, make_halo_plan(s.particles, s.links, std::move(part), opt.comm.rank(),
-                                     opt.comm.size()));
-    }
+    if (opt.comm.distributed())
+        r.distribution = solid_distribution(sc, opt, s, r.coupling != nullptr);
     const char *kind = r.coupling ? "coupled" : "solid";
     for (const auto &w : s.warnings)
         if (!opt.quiet)
@@ -150,6 +162,8 @@ std::unique_ptr<RunAssembly> assemble_solid_run(const Scenario &sc, const RunOpt
         r.solid->distribute(*r.distribution);
         if (r.fracture)
             r.fracture->distribute(*r.distribution);
+        if (r.coupling)
+            r.coupling->distribute(*r.distribution);
     }
     r.probes = std::make_unique<ProbeOutput<Dim>>(sc, s.particles, r.store, opt.out,
                                                   r.coupling != nullptr);

@@ -3,15 +3,18 @@
 # runs it as
 #     bash tests/mpi/rank_invariance.sh <path-to-ehmsph> <path-to-mpiexec> <project-source-dir>
 # with ranks oversubscribed, one thread each. Checks, for the explicit seepage cases
-# tests/mpi/explicit_seepage.toml (2D) and explicit_seepage_3d.toml with both schemes, and
-# the dry fracture cases tests/mpi/dry_fracture.toml (2D) and dry_fracture_3d.toml:
-#   - np = 2, 3, 4 (3D fracture: 2, 3) write byte-identical history.csv, cracks.csv, lines,
-#     probes, fields.pvd and fields/*.vtu to the plain one-rank run's, and summary.json equal
-#     but for timings and the rank count; so do 2 ranks of 2 threads each;
+# tests/mpi/explicit_seepage.toml (2D) and explicit_seepage_3d.toml with both schemes, the
+# dry fracture cases tests/mpi/dry_fracture.toml (2D) and dry_fracture_3d.toml, and the
+# coupled case tests/mpi/coupled_fracture.toml (explicit seepage, flaw water, to failure):
+#   - np = 2, 3, 4 (3D fracture: 2, 3; the coupled case's variants with the flaw water as a
+#     traction and with the Biot source: 3 and 2) write byte-identical history.csv,
+#     cracks.csv, lines, probes, fields.pvd and fields/*.vtu to the plain one-rank run's, and
+#     summary.json equal but for timings and the rank count; so do 2 ranks of 2 threads each;
 #   - a 2-rank run killed with SIGKILL after its first checkpoint, resumed on 2 and on 3
-#     ranks, ends with the same files as the uninterrupted run (seepage and fracture);
-#   - what does not run distributed yet (implicit seepage, a coupled run) exits 2 naming
-#     why, and writes nothing; a failure on rank 0 alone ends every rank with exit 1.
+#     ranks, ends with the same files as the uninterrupted run (seepage, fracture, coupled);
+#   - what does not run distributed yet (implicit seepage, alone or coupled; Eqs 20-22)
+#     exits 2 naming the key, and writes nothing; a failure on rank 0 alone ends every rank
+#     with exit 1.
 # Every check prints "ok - ..." or "not ok - ..."; the exit status is non-zero when one failed.
 set -u
 if [[ $# -ne 3 ]]; then
@@ -65,8 +68,9 @@ import json, sys
 skip = {"wall_seconds", "setup_seconds", "time_loop_seconds", "particle_steps_per_second",
         "ranks", "threads", "resumed_from_step"}
 a, b = (json.load(open(p)) for p in sys.argv[1:])
-for j in (a, b):  # a timing of its own
+for j in (a, b):  # timings of their own
     j.get("fracture", {}).pop("bookkeeping_seconds", None)
+    j.get("coupling", {}).pop("seconds", None)
 bad = [k for k in set(a) | set(b) if k not in skip and a.get(k) != b.get(k)]
 if bad:
     print("summary.json keys differ:", ", ".join(sorted(bad)))
@@ -121,6 +125,23 @@ for dim in 2d 3d; do
         against "$tag" "$np"
     done
 done
+
+CASE=$SRC/tests/mpi/coupled_fracture.toml
+for variant in paper traction biot; do
+    tag=coupled-$variant
+    args=() nps=(2 3 4)
+    [[ $variant == traction ]] && args=(--set coupling.flaw_water=traction) nps=(3)
+    [[ $variant == biot ]] && args=(--set coupling.biot_source=true) nps=(2)
+    if ! run 1 "one-$tag" "${args[@]}"; then
+        not_ok "$tag: the one-rank run" "$(cat "one-$tag.log")"
+        continue
+    fi
+    python3 -c "import json,sys; j=json.load(open(sys.argv[1])); sys.exit(not (j['coupling']['seepage_steps'] > 100 and j['pore_pressure_peak_Pa'] > 1e6 and j['fracture']['tension_breaks'] > 0))" \
+        "one-$tag/summary.json" || not_ok "$tag: the case steps the seepage, holds water and breaks links"
+    for np in "${nps[@]}"; do
+        against "$tag" "$np" "${args[@]}"
+    done
+done
 CASE=$SRC/tests/mpi/explicit_seepage.toml
 
 # Ranks and threads together: 2 ranks of 2 threads each.
@@ -131,15 +152,17 @@ CASE=$SRC/tests/mpi/explicit_seepage.toml
 
 # SIGKILL of a 2-rank run after its first checkpoint; --resume on 2 and on 3 ranks. The
 # seepage case runs longer than its own (0.1 s of simulated time), so that the kill lands
-# inside the run; the fracture case checkpoints every 100 of its 1600 steps.
-for kind in seepage fracture; do
-    if [[ $kind == seepage ]]; then
+# inside the run; the fracture and coupled cases checkpoint every 100 of their 1600 steps.
+for kind in seepage fracture coupled; do
+    long=(--set output.checkpoint.every=100 --set output.images=false)
+    case $kind in
+    seepage)
         CASE=$SRC/tests/mpi/explicit_seepage.toml
         long=(--set time.end_time="0.1 s" --set output.images=false)
-    else
-        CASE=$SRC/tests/mpi/dry_fracture.toml
-        long=(--set output.checkpoint.every=100 --set output.images=false)
-    fi
+        ;;
+    fracture) CASE=$SRC/tests/mpi/dry_fracture.toml ;;
+    coupled) CASE=$SRC/tests/mpi/coupled_fracture.toml ;;
+    esac
     run 1 "long-one-$kind" "${long[@]}" || not_ok "the long one-rank run" "$(cat "long-one-$kind.log")"
     for resume_np in 2 3; do
         out=killed-$kind-$resume_np
@@ -176,10 +199,17 @@ rc=$?
     not_ok "implicit seepage on 2 ranks is refused" "exit $rc" "$(cat implicit.log)"
 "$MPIEXEC" -n 2 "$EHMSPH" run "$SRC/examples/single_flaw.toml" --out coupled >coupled.log 2>&1
 rc=$?
-[[ $rc -eq 2 && ! -e coupled ]] && grep -q "coupled run .* one rank" coupled.log &&
+[[ $rc -eq 2 && ! -e coupled ]] && grep -q "seepage.integration" coupled.log &&
     [[ $(grep -c '^error:' coupled.log) -eq 1 ]] &&
-    ok "a coupled run on 2 ranks: exit 2, one error, nothing written" ||
-    not_ok "a coupled run on 2 ranks is refused" "exit $rc" "$(cat coupled.log)"
+    ok "an implicit coupled run on 2 ranks: exit 2, one error naming seepage.integration, nothing written" ||
+    not_ok "an implicit coupled run on 2 ranks is refused" "exit $rc" "$(cat coupled.log)"
+"$MPIEXEC" -n 2 "$EHMSPH" run "$SRC/tests/mpi/coupled_fracture.toml" --out eq20 \
+    --set 'hydraulics.stress_permeability={ a = 0.1, biot_modulus = "10 GPa" }' >eq20.log 2>&1
+rc=$?
+[[ $rc -eq 2 && ! -e eq20 ]] && grep -q "hydraulics.stress_permeability" eq20.log &&
+    [[ $(grep -c '^error:' eq20.log) -eq 1 ]] &&
+    ok "Eqs 20-22 on 2 ranks: exit 2, one error naming hydraulics.stress_permeability, nothing written" ||
+    not_ok "Eqs 20-22 on 2 ranks are refused" "exit $rc" "$(cat eq20.log)"
 
 # A failure on rank 0 alone (its folder cannot be made) ends every rank: exit 1, no hang.
 timeout 120 "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out /proc/ehmsph-cannot-write --quiet \

@@ -84,6 +84,7 @@ struct Scenario {
         double biot_coefficient{};     // alpha of Eq 13 (coupled runs)
         // Eqs 20-22: kappa_t(D) exp(a sigma'_m / H'); a = 0 (the default) leaves it alone.
         double stress_permeability_a = 0.0, stress_permeability_modulus = 0.0;
+        SourcePlace stress_permeability_place; // where Eq 20 was asked for
         std::vector<PressureBoundary> boundaries;
     } hydraulics;
 

@@ -26,6 +26,7 @@
 // proportion to their lengths, so the water the skeleton squeezes out is conserved exactly.
 // With Eqs 20-22 (`hydraulics.stress_permeability`) the permeability follows the skeleton's
 // mean effective stress and is refreshed before each call's seepage steps.
+#include "ehm/parallel/halo.hpp"
 #include "ehm/setup/seepage_setup.hpp"
 #include "ehm/setup/solid_setup.hpp"
 #include "ehm/sim/frame_writer.hpp"
@@ -68,6 +69,14 @@ public:
     [[nodiscard]] const SeepageSample<Dim> &model() const { return *model_; }
     [[nodiscard]] double seepage_dt() const { return dt_; }
     [[nodiscard]] double smallest_seepage_dt() const { return dt_smallest_; }
+    // A distributed run (halo.hpp), with the skeleton's distribution: each seepage particle is
+    // the rank's of its skeleton twin (flaw water: of its first partner with one), so that a
+    // rank's seepage steps and pushes read and write its own skeleton particles; the seepage
+    // steps its own particles (SeepageStepper::distribute), and the pushes are made for them.
+    // Explicit seepage only, and without Eqs 20-22 (the permeability is then every rank's,
+    // made from the link factors alone).
+    void distribute(Distribution &solid_distribution);
+    void collect() override;
     // Wall time spent in advance_to and push_skeleton.
     [[nodiscard]] double seconds() const { return seconds_; }
 
@@ -129,6 +138,16 @@ private:
     std::vector<double> kappa_restored_; // the checkpoint's permeability, set by restored()
     double pressure_peak_ = 0.0, force_peak_ = 0.0, force_max_ = 0.0;
     Vec<Dim> force_max_at_ = Vec<Dim>::Zero();
+    // Where force_max_ was first met: the push (counted) and the seepage particle; -1 before
+    // the run (or this process) began. Ties between ranks go to the earlier.
+    long pushes_ = 0, force_max_push_ = -1;
+    Index force_max_index_ = -1;
+    std::unique_ptr<Distribution> seepage_distribution_; // a distributed run's
+    Distribution *solid_distribution_ = nullptr;
+    std::vector<Index> near_water_own_; // near_water_ of this rank (all on one rank)
+    // This rank's seepage particles (empty on one rank: all).
+    [[nodiscard]] std::span<const Index> own_seepage() const;
+    void gather_force_max();
 };
 
 } // namespace ehm

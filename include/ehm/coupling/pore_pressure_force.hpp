@@ -44,7 +44,7 @@ namespace ehm {
 template <int Dim>
 void pore_pressure_force(const Particles<Dim> &particles, const LinkList<Dim> &links, double biot,
                          std::span<const double> pressure, std::span<const std::uint8_t> water,
-                         std::span<Vec<Dim>> force);
+                         std::span<Vec<Dim>> force, std::span<const Index> only = {});
 
 // coupling.flaw_water = "pore_pressure", the paper's reading (Eqs 13, 14, 16 and 27 hold no
 // face load): the pore pressure of the rock enters the total stress sigma' - alpha p I that the
@@ -58,9 +58,11 @@ void pore_pressure_force(const Particles<Dim> &particles, const LinkList<Dim> &l
 // water-filled flaw in dry, impermeable rock exerts nothing. Kept as a particle load (not in
 // the stress) so that its work enters the energy balance like the other loads.
 // pressure: per skeleton particle (Pa; platens 0). force: per skeleton particle (N/m^3).
+// Both functions: for the particles `only` (ascending; empty: every owned particle).
 template <int Dim>
 void pore_pressure_link_force(const Particles<Dim> &particles, const LinkList<Dim> &links,
                               const MechanicalRows<Dim> &rows, double biot,
-                              std::span<const double> pressure, std::span<Vec<Dim>> force);
+                              std::span<const double> pressure, std::span<Vec<Dim>> force,
+                              std::span<const Index> only = {});
 
 } // namespace ehm

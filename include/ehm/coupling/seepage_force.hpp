@@ -28,21 +28,25 @@
 
 namespace ehm {
 
+class Distribution;
+
 // The kernel average of a per-particle vector over each owned particle and its links
 // (ghost partners included: they carry their sources' values), self term included.
 template <int Dim>
 void kernel_average(const Particles<Dim> &particles, const LinkList<Dim> &links,
                     double kernel_at_zero, std::span<const Vec<Dim>> value,
-                    std::span<Vec<Dim>> average);
+                    std::span<Vec<Dim>> average, std::span<const Index> only = {});
 
 // Eq 16 for every owned particle: F_s from the heads (per particle, ghosts current), the
 // skeleton velocity (owned particles only; empty for a still skeleton), the porosity n and the
 // permeabilities (m/s, ghosts included). Sealed particles (zero permeability) get no force.
+// In a distributed run (halo.hpp), for this rank's particles, with their halo's heads
+// current: the halo's head gradients arrive between the two passes.
 template <int Dim>
 void seepage_force(const Particles<Dim> &particles, const LinkList<Dim> &links,
                    double kernel_at_zero, double porosity, std::span<const double> permeability,
                    std::span<const double> head, std::span<const Vec<Dim>> skeleton_velocity,
-                   std::span<Vec<Dim>> force);
+                   std::span<Vec<Dim>> force, Distribution *distribution = nullptr);
 
 // The owned particles next to flaw water, where the summary reads the peak seepage force:
 // those not `excluded` with a link of at most `distance` to an owned `water` particle.

@@ -58,6 +58,9 @@ public:
     // Darcy velocity alone (ghost heads refreshed first); in a distributed run every rank
     // receives every particle's (an output's read).
     void darcy_velocity(std::span<double> head, std::span<Vec<Dim>> darcy) const;
+    // The ghost heads refreshed, after the halo's heads arrived in a distributed run: for a
+    // reader of the heads' partners outside the model (the coupling's forces).
+    void refresh_heads(std::span<double> head) const;
     // A distributed run (halo.hpp): from now on head_rate computes the rates of this rank's
     // particles only, after receiving its halo's heads, and exchanges the Darcy velocities its
     // divergence reads. Call after the stable step is estimated (it needs every particle).

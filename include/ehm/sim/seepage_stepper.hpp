@@ -39,6 +39,11 @@ public:
     [[nodiscard]] std::span<const double> head() const { return head_; }
     // Darcy velocity of the current head (computed on demand, ghosts included).
     [[nodiscard]] std::span<const Vec<Dim>> darcy();
+    // The current head with its ghosts (and in a distributed run its halo) current.
+    std::span<const double> fresh_head() {
+        model_.seepage->refresh_heads(head_);
+        return head_;
+    }
     [[nodiscard]] double stable_dt() const { return stable_.dt; }
     [[nodiscard]] double planned_dt() const { return dt_; }
     [[nodiscard]] double smallest_dt() const { return dt_min_used_; }
