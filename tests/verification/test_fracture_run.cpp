@@ -107,20 +107,31 @@ TEST(FractureRun, BlockInCompressionFailsInShearAtTheMohrCoulombStrength) {
 
 TEST(FractureRun, SameSeedGivesTheSameCrackLogOnOneAndTwoThreads) {
     const std::string file = std::string(EHM_SOURCE_DIR) + "/tests/data/small_crack.toml";
-    std::string logs[2];
+    std::string logs[2], histories[2];
     long breaks = 0;
+    double dissipated = 0.0;
     for (int threads : {1, 2}) {
         omp_set_num_threads(threads);
         nlohmann::json summary;
         const auto out = run_quietly(
             load_scenario(file, {"name=threads-" + std::to_string(threads), "time.steps=2500"}),
             &summary);
-        std::ifstream in(out / "cracks.csv");
-        logs[threads - 1] = std::string(std::istreambuf_iterator<char>(in), {});
+        const auto text = [&](const char *name) {
+            std::ifstream in(out / name);
+            return std::string(std::istreambuf_iterator<char>(in), {});
+        };
+        logs[threads - 1] = text("cracks.csv");
+        // The contacts' energies and counts too: summed per slot in slot order, not by an
+        // OpenMP reduction.
+        histories[threads - 1] = text("history.csv");
         breaks = summary["fracture"]["tension_breaks"].get<long>() +
                  summary["fracture"]["shear_breaks"].get<long>();
+        if (summary.contains("contact"))
+            dissipated = summary["contact"]["dissipated_J"].get<double>();
     }
     omp_set_num_threads(2);
     EXPECT_GT(breaks, 50);
+    EXPECT_GT(dissipated, 0.0) << "the contacts of the broken links never slid";
     EXPECT_EQ(logs[0], logs[1]);
+    EXPECT_EQ(histories[0], histories[1]);
 }
