@@ -99,7 +99,7 @@ void LinkContact<Dim>::add_forces(std::span<const Vec<Dim>> x, std::span<const V
     const double beta = params_.shear_ratio;
     stored_.resize(slots_.size(), 0.0);
     state_.resize(slots_.size(), 0);
-    dissipated_.resize(slots_.size(), 0.0); // a checkpoint of an older layout holds none
+    dissipated_.resize(slots_.size(), 0.0); // (restored with the slots: the same size)
     const bool all = distribution_ == nullptr;
     const Index n = all ? particles_.owned : static_cast<Index>(own_.size());
 #pragma omp parallel for schedule(static)

@@ -306,10 +306,10 @@ double memory_bytes(const Scenario &sc, double particles, double links) {
     }
     if (sc.has_material) {
         per_link += csr + (sc.damage.enabled || sc.platens.contact ? 4 : 0);
-        // + the row shift and flag, and the link pass's runs: P, J F^-T, F, x, v, X and a flag
-        // component by component.
+        // + the row shift and flag, the link pass's runs (P, J F^-T, F, x, v, X and a flag
+        // component by component), and the work of the loads with the step's power.
         per_particle += 8 * 8.0 * sc.dimension * sc.dimension + 6 * vec + 9 +
-                        3 * 8.0 * sc.dimension * sc.dimension + 3 * vec + 8;
+                        3 * 8.0 * sc.dimension * sc.dimension + 3 * vec + 8 + 16;
     }
     if (sc.coupled()) // the seepage model's per-particle arrays
         per_particle += 200;
