@@ -50,10 +50,16 @@ set_tests_properties(cli.end_to_end PROPERTIES LABELS cli)
 # Distributed runs give the files of one rank: np = 1 .. 4 oversubscribed, one thread each;
 # a killed 2-rank run resumed on 2 and 3 ranks.
 if(EHM_MPI)
+    # Under the sanitizers every run is several times slower: a subset (the script's header).
+    set(mpi_scope full)
+    if(CMAKE_CXX_FLAGS MATCHES "fsanitize")
+        set(mpi_scope quick)
+    endif()
     add_test(NAME mpi.rank_invariance
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/rank_invariance.sh
-                     $<TARGET_FILE:ehmsph> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
-    set_tests_properties(mpi.rank_invariance PROPERTIES LABELS mpi)
+                     $<TARGET_FILE:ehmsph> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR} ${mpi_scope})
+    # The longest test: started first, so that the others run beside it.
+    set_tests_properties(mpi.rank_invariance PROPERTIES LABELS mpi COST 10000)
 endif()
 
 # The finite-difference reference as a tool, for the full-resolution validation script.

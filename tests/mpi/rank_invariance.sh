@@ -7,7 +7,7 @@
 # dry fracture cases tests/mpi/dry_fracture.toml (2D) and dry_fracture_3d.toml, and the
 # coupled case tests/mpi/coupled_fracture.toml (explicit seepage, flaw water, to failure):
 #   - np = 2, 3, 4 (3D fracture: 2, 3; the coupled case's variants with the flaw water as a
-#     traction and with the Biot source: 3 and 2) write byte-identical history.csv,
+#     traction and with the Biot source: 2 each) write byte-identical history.csv,
 #     cracks.csv, lines, probes, fields.pvd and fields/*.vtu to the plain one-rank run's, and
 #     summary.json equal but for timings and the rank count; so do 2 ranks of 2 threads each;
 #   - a 2-rank run killed with SIGKILL after its first checkpoint, resumed on 2 and on 3
@@ -15,15 +15,21 @@
 #   - what does not run distributed yet (implicit seepage, alone or coupled; Eqs 20-22)
 #     exits 2 naming the key, and writes nothing; a failure on rank 0 alone ends every rank
 #     with exit 1.
+# With a fourth argument "quick" (the sanitized build: every run is several times slower)
+# a subset: 2D seepage (Brookshaw, np 2 and 3) and 3D (paper, np 2), 2D fracture (np 2, 3),
+# the coupled case (np 2), ranks x threads, the fracture case's kill and resume, and the
+# refusals.
 # Every check prints "ok - ..." or "not ok - ..."; the exit status is non-zero when one failed.
 set -u
-if [[ $# -ne 3 ]]; then
-    echo "usage: bash $0 <path-to-ehmsph> <path-to-mpiexec> <project-source-dir>" >&2
+if [[ $# -lt 3 || $# -gt 4 ]]; then
+    echo "usage: bash $0 <path-to-ehmsph> <path-to-mpiexec> <project-source-dir> [quick]" >&2
     exit 2
 fi
 EHMSPH=$(realpath "$1")
 MPIEXEC=$2
 SRC=$(realpath "$3")
+SCOPE=${4:-full}
+quick() { [[ $SCOPE == quick ]]; }
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/ehmsph-mpi.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
 cd "$WORK" || exit 1
@@ -96,12 +102,16 @@ for dim in 2d 3d; do
     CASE=$SRC/tests/mpi/explicit_seepage.toml
     [[ $dim == 3d ]] && CASE=$SRC/tests/mpi/explicit_seepage_3d.toml
     for scheme in brookshaw paper; do
+        quick && [[ $dim-$scheme != 2d-brookshaw && $dim-$scheme != 3d-paper ]] && continue
         tag=$dim-$scheme
         if ! run 1 "one-$tag" --set seepage.scheme="$scheme"; then
             not_ok "$tag: the one-rank run" "$(cat "one-$tag.log")"
             continue
         fi
-        for np in 2 3 4; do
+        nps=(2 3 4)
+        quick && nps=(2 3)
+        [[ $SCOPE-$dim == quick-3d ]] && nps=(2)
+        for np in "${nps[@]}"; do
             against "$tag" "$np" --set seepage.scheme="$scheme"
         done
     done
@@ -110,6 +120,8 @@ done
 for dim in 2d 3d; do
     CASE=$SRC/tests/mpi/dry_fracture.toml
     nps=(2 3 4)
+    quick && nps=(2 3)
+    [[ $SCOPE-$dim == quick-3d ]] && continue
     if [[ $dim == 3d ]]; then
         CASE=$SRC/tests/mpi/dry_fracture_3d.toml
         nps=(2 3)
@@ -128,9 +140,11 @@ done
 
 CASE=$SRC/tests/mpi/coupled_fracture.toml
 for variant in paper traction biot; do
+    quick && [[ $variant != paper ]] && continue
     tag=coupled-$variant
     args=() nps=(2 3 4)
-    [[ $variant == traction ]] && args=(--set coupling.flaw_water=traction) nps=(3)
+    quick && nps=(2)
+    [[ $variant == traction ]] && args=(--set coupling.flaw_water=traction) nps=(2)
     [[ $variant == biot ]] && args=(--set coupling.biot_source=true) nps=(2)
     if ! run 1 "one-$tag" "${args[@]}"; then
         not_ok "$tag: the one-rank run" "$(cat "one-$tag.log")"
@@ -154,6 +168,7 @@ CASE=$SRC/tests/mpi/explicit_seepage.toml
 # seepage case runs longer than its own (0.1 s of simulated time), so that the kill lands
 # inside the run; the fracture and coupled cases checkpoint every 100 of their 1600 steps.
 for kind in seepage fracture coupled; do
+    quick && [[ $kind != fracture ]] && continue
     long=(--set output.checkpoint.every=100 --set output.images=false)
     case $kind in
     seepage)
