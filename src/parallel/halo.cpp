@@ -1,5 +1,7 @@
 #include "ehm/parallel/halo.hpp"
 
+#include "ehm/parallel/decomposition.hpp"
+
 #include <algorithm>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -159,6 +161,21 @@ void Distribution::gather_set(std::span<const Index> set, std::span<double> valu
         std::copy_n(packed.begin() + q * w, w, values.begin() + set[q] * w);
 }
 
+template <int Dim>
+std::unique_ptr<Distribution> distribute_by_links(const Communicator &comm,
+                                                  const Particles<Dim> &particles,
+                                                  const LinkList<Dim> &links) {
+    const auto weights = link_weights(links);
+    auto part = bisect<Dim>(std::span<const Vec<Dim>>(particles.position).first(particles.owned),
+                            std::span<const double>(weights), comm.size());
+    return std::make_unique<Distribution>(
+        comm, make_halo_plan(particles, links, std::move(part), comm.rank(), comm.size()));
+}
+
+template std::unique_ptr<Distribution>
+distribute_by_links(const Communicator &, const Particles<2> &, const LinkList<2> &);
+template std::unique_ptr<Distribution>
+distribute_by_links(const Communicator &, const Particles<3> &, const LinkList<3> &);
 template HaloPlan make_halo_plan(const Particles<2> &, const LinkList<2> &, std::vector<int>, int,
                                  int);
 template HaloPlan make_halo_plan(const Particles<3> &, const LinkList<3> &, std::vector<int>, int,

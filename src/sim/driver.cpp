@@ -75,13 +75,7 @@ std::unique_ptr<RunAssembly> assemble_seepage_run(const Scenario &sc, const RunO
                                          opt.comm.size()));
         // The same decomposition on every rank (decomposition.hpp), after the stable step
         // (which needs every particle's operator).
-        const auto weights = link_weights(model.links);
-        auto part = bisect<Dim>(
-            std::span<const Vec<Dim>>(model.particles.position).first(model.particles.owned),
-            std::span<const double>(weights), opt.comm.size());
-        r.distribution = std::make_unique<Distribution>(
-            opt.comm, make_halo_plan(model.particles, model.links, std::move(part), opt.comm.rank(),
-                                     opt.comm.size()));
+        r.distribution = distribute_by_links(opt.comm, model.particles, model.links);
         r.stepping->distribute(*r.distribution);
     }
     for (const auto &w : model.warnings)

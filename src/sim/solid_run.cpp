@@ -73,13 +73,7 @@ std::unique_ptr<Distribution> solid_distribution(const Scenario &sc, const RunOp
                                      "one rank so far; run without mpirun (this is rank {} "
                                      "of {})",
                                      opt.comm.rank(), opt.comm.size()));
-    const auto weights = link_weights(s.links);
-    auto part =
-        bisect<Dim>(std::span<const Vec<Dim>>(s.particles.position).first(s.particles.owned),
-                    std::span<const double>(weights), opt.comm.size());
-    return std::make_unique<Distribution>(
-        opt.comm,
-        make_halo_plan(s.particles, s.links, std::move(part), opt.comm.rank(), opt.comm.size()));
+    return distribute_by_links(opt.comm, s.particles, s.links);
 }
 
 } // namespace

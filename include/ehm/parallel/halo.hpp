@@ -14,6 +14,7 @@
 #include "ehm/links/link_list.hpp"
 #include "ehm/parallel/communicator.hpp"
 
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -38,6 +39,15 @@ struct HaloPlan {
 template <int Dim>
 HaloPlan make_halo_plan(const Particles<Dim> &particles, const LinkList<Dim> &links,
                         std::vector<int> part, int rank, int ranks);
+
+class Distribution;
+
+// The run's parts as every rank computes them: `bisect` of the owned particles weighted by
+// their links (decomposition.hpp), and this rank's plan for them.
+template <int Dim>
+std::unique_ptr<Distribution> distribute_by_links(const Communicator &comm,
+                                                  const Particles<Dim> &particles,
+                                                  const LinkList<Dim> &links);
 
 // The plan and the messages that carry it out, for one communicator.
 class Distribution {
