@@ -214,6 +214,8 @@ template <int Dim> void SolidStage<Dim>::register_fields(Registry &registry) {
         f.keep("contact_slot", contact->slot());
         f.keep_growing("contact_slots", contact->slots());
         f.keep_growing("contact_dissipated_per_slot", contact->dissipated_for_restore());
+        f.keep_growing("contact_stored_per_slot", contact->stored_for_restore());
+        f.keep_growing("contact_state_per_slot", contact->state_for_restore());
         h.add_column("contact_energy_J", [contact] { return contact->stored_energy(); });
         h.add_column("contact_dissipated_J", [contact] { return contact->dissipated(); });
         h.add_column("closed_contacts", [contact] { return double(contact->closed()); });

@@ -81,7 +81,9 @@ TEST(Restart, SolidFractureResumesBitIdentically) {
         return load_scenario(file, {"name=" + name, "time.steps=" + std::to_string(steps),
                                     "output.every=300", "output.checkpoint.every=1000"});
     };
-    const auto whole = ehm::testing::run_quietly(scenario("restart-solid-whole", 1800));
+    nlohmann::json whole_summary;
+    const auto whole =
+        ehm::testing::run_quietly(scenario("restart-solid-whole", 1800), &whole_summary);
     nlohmann::json half;
     const auto split = ehm::testing::run_quietly(scenario("restart-solid-split", 900), &half);
     // The checkpoint carries contacts (their sparse slots, link_contact.hpp): closed and
@@ -101,6 +103,14 @@ TEST(Restart, SolidFractureResumesBitIdentically) {
     for (const char *f :
          {"history.csv", "cracks.csv", "probes/tip.csv", "fields/frame_001800.vtu", "fields.pvd"})
         EXPECT_EQ(slurp(whole / f), slurp(split / f)) << f;
+    // Resumed again from its last checkpoint, at the last step, with no step left: the
+    // summary comes from the restored state alone, the contacts' counts and energies
+    // included (their per-slot states are kept, not left to the next force pass).
+    const auto again = run_scenario(scenario("restart-solid-split", 1800), opt);
+    EXPECT_EQ(again["resumed_from_step"].get<long>(), 1800);
+    EXPECT_EQ(again["contact"], whole_summary["contact"]);
+    EXPECT_EQ(again["fracture"]["tension_breaks"], whole_summary["fracture"]["tension_breaks"]);
+    EXPECT_EQ(slurp(whole / "history.csv"), slurp(split / "history.csv"));
 }
 
 // The breakdown of a pressurised hole (fracture.breakdown) is kept in the checkpoint: a run

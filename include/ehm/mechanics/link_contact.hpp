@@ -129,6 +129,10 @@ public:
     [[nodiscard]] std::vector<std::int32_t> &slot() { return slot_; }
     [[nodiscard]] std::vector<ContactSlot<Dim>> &slots() { return slots_; }
     [[nodiscard]] std::vector<double> &dissipated_for_restore() { return dissipated_; }
+    // The stored energies and states of the last force pass: a run resumed at its last step
+    // writes its history row and summary from them before any pass.
+    [[nodiscard]] std::vector<double> &stored_for_restore() { return stored_; }
+    [[nodiscard]] std::vector<std::uint8_t> &state_for_restore() { return state_; }
 
 private:
     const Particles<Dim> &particles_;
