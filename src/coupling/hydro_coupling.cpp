@@ -68,9 +68,7 @@ template <int Dim> void HydroCoupling<Dim>::match_particles() {
                                        j));
     water_.assign(seepage_particles.size(), 0);
     for (Index i = 0; i < seepage_particles.size(); ++i) {
-        const Index source =
-            i < seepage_particles.owned ? i : seepage_particles.ghost[i - seepage_particles.owned].source;
-        water_[i] = solid_of_[source] < 0;
+        water_[i] = solid_of_[seepage_particles.source_of(i)] < 0;
     }
 }
 

@@ -97,7 +97,7 @@ std::vector<PartStats> part_stats(const Particles<Dim> &p, const LinkList<Dim> &
             s.weight += 1.0 + static_cast<double>(links.offset[i + 1] - links.offset[i]);
             for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
                 const Index j = links.partner[k];
-                const Index owner = j < p.owned ? j : p.ghost[j - p.owned].source;
+                const Index owner = p.source_of(j);
                 ++s.links;
                 if (part[owner] == r)
                     continue;

@@ -27,7 +27,7 @@ HaloPlan make_halo_plan(const Particles<Dim> &p, const LinkList<Dim> &links, std
         const int a = plan.part[i];
         for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k) {
             const Index j = links.partner[k];
-            const Index owner = j < p.owned ? j : p.ghost[j - p.owned].source;
+            const Index owner = p.source_of(j);
             const int b = plan.part[owner];
             if (a == b)
                 continue;

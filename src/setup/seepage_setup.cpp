@@ -170,7 +170,7 @@ void hold_boxes_at_their_faces(const Scenario &sc, SeepageSample<Dim> &m,
             continue;
         for (LinkIndex k = L.offset[i]; k < L.offset[i + 1]; ++k) {
             const Index j = L.partner[k];
-            const Index source = j < p.owned ? j : p.ghost[j - p.owned].source;
+            const Index source = p.source_of(j);
             if (held_by[source] < 0)
                 continue;
             std::uint8_t flip = 0;

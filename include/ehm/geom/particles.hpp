@@ -26,6 +26,10 @@ template <int Dim> struct Particles {
 
     [[nodiscard]] Index size() const { return static_cast<Index>(position.size()); }
     [[nodiscard]] Index ghosts() const { return size() - owned; }
+    // The owned particle whose values particle j carries: j itself, or a ghost's source.
+    [[nodiscard]] Index source_of(Index j) const {
+        return j < owned ? j : ghost[static_cast<std::size_t>(j - owned)].source;
+    }
 };
 
 } // namespace ehm
