@@ -55,8 +55,11 @@ if(EHM_MPI)
     if(CMAKE_CXX_FLAGS MATCHES "fsanitize")
         set(mpi_scope quick)
     endif()
+    # The frames' check reads them with numpy: the interpreter the build found.
+    find_package(Python3 COMPONENTS Interpreter)
     add_test(NAME mpi.rank_invariance
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/rank_invariance.sh
+             COMMAND ${CMAKE_COMMAND} -E env EHMSPH_PYTHON=${Python3_EXECUTABLE}
+                     bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/rank_invariance.sh
                      $<TARGET_FILE:ehmsph> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR} ${mpi_scope})
     # The longest test: started first, so that the others run beside it.
     set_tests_properties(mpi.rank_invariance PROPERTIES LABELS mpi COST 10000)

@@ -7,6 +7,7 @@ folder alone, on a machine without the simulator. The folder holds:
     history.csv               one row per logged step
     scenario.resolved.toml    every scenario value after defaults and overrides, in SI units
     fields.pvd                the frame list (ParaView collection) of fields/frame_*.vtu
+                              (a distributed run: fields/frame_*.pvtu, one piece per rank)
     lines/NAME.csv            line samples, one block of rows per output time
     probes/NAME.csv           stress histories at points
 
@@ -40,8 +41,8 @@ class FrameEntry:
 
     @property
     def step(self):
-        """The step in the file name (frame_003000.vtu: 3000); None for other names."""
-        match = re.search(r"(\d+)\.vtu$", self.path.name)
+        """The step in the file name (frame_003000.vtu or .pvtu: 3000); None for other names."""
+        match = re.search(r"(\d+)\.p?vtu$", self.path.name)
         return int(match.group(1)) if match else None
 
 
@@ -164,8 +165,11 @@ def read_vtu(path):
     Reads the one layout the simulator writes (VTK XML UnstructuredGrid, little-endian, every
     array in one raw appended block, each preceded by a UInt64 byte count): a general VTK
     reader is not needed and is not installed everywhere. Arrays of one component are 1-D,
-    others (n, components). Cell arrays (one vertex per point) are left out."""
+    others (n, components). Cell arrays (one vertex per point) are left out. A distributed
+    run's frame (.pvtu) is read as its pieces joined in the one-rank order (read_pvtu)."""
     path = Path(path)
+    if path.suffix == ".pvtu":
+        return read_pvtu(path)
     try:
         data = path.read_bytes()
     except OSError as e:
@@ -182,6 +186,31 @@ def read_vtu(path):
     if "Points" not in arrays:
         raise OutputError(f"{path}: no Points")
     return arrays
+
+
+def read_pvtu(path):
+    """A distributed run's frame: the arrays of its pieces (one per rank) joined and put in
+    the one-rank order by their "particle_id", which is then left out, so the result is the
+    one-rank frame's read_vtu. Raises OutputError unless the ids are 0..n-1, once each."""
+    path = Path(path)
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as e:
+        raise OutputError(f"{path}: {e}") from e
+    sources = [piece.get("Source") for piece in root.iter("Piece")]
+    if not sources or None in sources:
+        raise OutputError(f"{path}: no pieces (Piece elements with a Source)")
+    pieces = [read_vtu(path.parent / source) for source in sources]
+    names = [name for name in pieces[0] if name != "particle_id"]
+    for source, piece in zip(sources, pieces):
+        if "particle_id" not in piece or set(piece) - {"particle_id"} != set(names):
+            raise OutputError(f"{path}: piece {source} does not have the first piece's arrays "
+                              "and a particle_id")
+    ids = np.concatenate([piece["particle_id"] for piece in pieces])
+    order = np.argsort(ids, kind="stable")
+    if not np.array_equal(ids[order], np.arange(ids.size)):
+        raise OutputError(f"{path}: the pieces' particle_id are not 0..{ids.size - 1} once each")
+    return {name: np.concatenate([piece[name] for piece in pieces])[order] for name in names}
 
 
 def _split_appended(path, data):

@@ -73,8 +73,12 @@ void write_file_atomic(const std::filesystem::path &path, std::string_view bytes
 
 void write_file_atomic(const std::filesystem::path &path,
                        const std::function<void(const ByteSink &)> &produce) {
-    if (!writes_output())
-        return;
+    if (writes_output())
+        write_own_file_atomic(path, produce);
+}
+
+void write_own_file_atomic(const std::filesystem::path &path,
+                           const std::function<void(const ByteSink &)> &produce) {
     // The pid keeps two runs writing the same output folder from clobbering each other's
     // temporaries; the same folder keeps the final rename on one file system.
     std::filesystem::path tmp = path;

@@ -133,8 +133,13 @@ void write_vtu(const std::filesystem::path &path, std::span<const std::array<dou
         3, arrays);
 }
 
-void write_vtu(const std::filesystem::path &path, std::span<const double> coordinates,
-               int dimension, std::span<const PointArray> arrays) {
+namespace {
+
+// The .vtu of write_vtu, with "particle_id" when `particle_ids` is not empty (a piece), written
+// by every rank when `own` (a piece) and by the writing rank only otherwise.
+void write_grid(const std::filesystem::path &path, std::span<const double> coordinates,
+                int dimension, std::span<const PointArray> arrays,
+                std::span<const std::int64_t> particle_ids, bool own) {
     if (dimension < 1 || dimension > 3 || coordinates.size() % dimension != 0)
         throw std::invalid_argument(
             fmt::format("write_vtu: {} coordinates are not points of dimension {}",
@@ -161,6 +166,9 @@ void write_vtu(const std::filesystem::path &path, std::span<const double> coordi
         data_array(xml, "Float64", a.name, a.components,
                    block.add(a.values.data(), a.values.size()));
     }
+    if (!particle_ids.empty())
+        data_array(xml, "Int64", "particle_id", 0,
+                   block.add(particle_ids.data(), particle_ids.size()));
     xml += "      </PointData>\n";
 
     xml += "      <Points>\n";
@@ -188,11 +196,56 @@ void write_vtu(const std::filesystem::path &path, std::span<const double> coordi
     xml += "    </Piece>\n";
     xml += "  </UnstructuredGrid>\n";
     xml += "  <AppendedData encoding=\"raw\">\n   _";
-    write_file_atomic(path, [&](const ByteSink &sink) {
+    const auto produce = [&](const ByteSink &sink) {
         sink(xml);
         block.write(sink);
         sink("\n  </AppendedData>\n</VTKFile>\n");
-    });
+    };
+    if (own)
+        write_own_file_atomic(path, produce);
+    else
+        write_file_atomic(path, produce);
+}
+
+} // namespace
+
+void write_vtu(const std::filesystem::path &path, std::span<const double> coordinates,
+               int dimension, std::span<const PointArray> arrays) {
+    write_grid(path, coordinates, dimension, arrays, {}, false);
+}
+
+void write_vtu_piece(const std::filesystem::path &path, std::span<const double> coordinates,
+                     int dimension, std::span<const PointArray> arrays,
+                     std::span<const std::int64_t> particle_ids) {
+    const auto n = coordinates.size() / static_cast<std::size_t>(std::max(dimension, 1));
+    if (particle_ids.size() != n)
+        throw std::invalid_argument(
+            fmt::format("write_vtu_piece: {} particle ids for {} points", particle_ids.size(), n));
+    write_grid(path, coordinates, dimension, arrays, particle_ids, true);
+}
+
+void write_pvtu(const std::filesystem::path &path, std::span<const PointArray> arrays,
+                std::span<const std::string> sources) {
+    std::string xml;
+    xml += "<?xml version=\"1.0\"?>\n";
+    xml += "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+           "header_type=\"UInt64\">\n";
+    xml += "  <PUnstructuredGrid GhostLevel=\"0\">\n";
+    xml += "    <PPointData>\n";
+    for (const PointArray &a : arrays)
+        xml += fmt::format("      <PDataArray type=\"Float64\" Name=\"{}\" "
+                           "NumberOfComponents=\"{}\"/>\n",
+                           xml_escape(a.name), a.components);
+    xml += "      <PDataArray type=\"Int64\" Name=\"particle_id\"/>\n";
+    xml += "    </PPointData>\n";
+    xml += "    <PPoints>\n";
+    xml += "      <PDataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"/>\n";
+    xml += "    </PPoints>\n";
+    for (const std::string &source : sources)
+        xml += fmt::format("    <Piece Source=\"{}\"/>\n", xml_escape(source));
+    xml += "  </PUnstructuredGrid>\n";
+    xml += "</VTKFile>\n";
+    write_file_atomic(path, xml);
 }
 
 void write_pvd(const std::filesystem::path &path, std::span<const PvdEntry> entries) {

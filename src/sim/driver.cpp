@@ -93,6 +93,8 @@ std::unique_ptr<RunAssembly> assemble_seepage_run(const Scenario &sc, const RunO
         FrameWriterOptions{opt.out, sc.output.fields, sc.output.images, false, steady}, r.store,
         model.lattice, model.particles,
         [&model] { return std::span<const Vec<Dim>>(model.particles.position); });
+    if (r.distribution)
+        r.frames->distribute(*r.distribution);
     r.seepage->add_maps(*r.frames);
     r.schedule = std::make_unique<TimeStops>(output_times(sc), sc.end_time, sc.steps,
                                              sc.output.every_steps, steady);

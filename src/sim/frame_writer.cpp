@@ -10,6 +10,31 @@
 
 namespace ehm {
 
+namespace {
+
+// fields/frame_<step>_rank<r>.vtu for the frame `stem` (fields/frame_<step>).
+std::filesystem::path piece_name(const std::string &stem, int rank) {
+    return fmt::format("{}_rank{}.vtu", stem, rank);
+}
+
+// A resumed run may write a frame again in the other form, or with fewer pieces, than the
+// run before it did: rank 0 removes the files of that frame that the new one does not name
+// (`pieces` = 0: a single .vtu), so the folder holds one form of each frame.
+void remove_other_form(const std::filesystem::path &stem, int pieces) {
+    if (!io::writes_output())
+        return;
+    std::error_code ec;
+    std::filesystem::remove(stem.string() + (pieces == 0 ? ".pvtu" : ".vtu"), ec);
+    for (int r = pieces;; ++r) {
+        const auto piece = piece_name(stem.string(), r);
+        if (!std::filesystem::exists(piece, ec))
+            break;
+        std::filesystem::remove(piece, ec);
+    }
+}
+
+} // namespace
+
 std::string human_time(double s) {
     if (s == 0)
         return "0 s";
@@ -61,17 +86,56 @@ template <int Dim> void FrameWriter<Dim>::frame(long step, double time) {
             add(name);
     for (const auto &name : store_.fields_of(""))
         add(name);
-    const auto file = fmt::format("fields/frame_{:06d}{}.vtu", step, suffix());
+    const auto stem = fmt::format("fields/frame_{:06d}{}", step, suffix());
     // Vec<Dim> is Dim packed doubles (Eigen's fixed-size vectors have no padding).
     static_assert(sizeof(Vec<Dim>) == Dim * sizeof(double));
     const auto points = points_();
-    io::write_vtu(options_.out / file,
-                  std::span<const double>(reinterpret_cast<const double *>(points.data()),
-                                          Dim * static_cast<std::size_t>(n)),
-                  Dim, arrays);
-    frames_.add(time, file, store_.steady_frame());
+    const std::span<const double> coordinates(reinterpret_cast<const double *>(points.data()),
+                                              Dim * static_cast<std::size_t>(n));
+    const bool pieces = distribution_ != nullptr && distribution_->comm().distributed();
+    remove_other_form(options_.out / stem, pieces ? distribution_->comm().size() : 0);
+    if (pieces) {
+        write_pieces(stem, arrays, coordinates);
+        frames_.add(time, stem + ".pvtu", store_.steady_frame());
+    } else {
+        io::write_vtu(options_.out / (stem + ".vtu"), coordinates, Dim, arrays);
+        frames_.add(time, stem + ".vtu", store_.steady_frame());
+    }
     if (options_.images)
         write_maps(step, time);
+}
+
+template <int Dim>
+void FrameWriter<Dim>::write_pieces(const std::string &stem, std::span<const io::PointArray> arrays,
+                                    std::span<const double> coordinates) {
+    const auto &comm = distribution_->comm();
+    const auto mine = distribution_->plan().mine();
+    const std::size_t m = mine.size();
+    // Copies of this rank's rows only: 1/ranks of the frame.
+    std::vector<std::vector<double>> values(arrays.size());
+    std::vector<io::PointArray> own;
+    for (std::size_t a = 0; a < arrays.size(); ++a) {
+        const auto c = static_cast<std::size_t>(arrays[a].components);
+        values[a].resize(m * c);
+        for (std::size_t k = 0; k < m; ++k)
+            for (std::size_t d = 0; d < c; ++d)
+                values[a][k * c + d] = arrays[a].values[static_cast<std::size_t>(mine[k]) * c + d];
+        own.push_back({arrays[a].name, arrays[a].components, values[a]});
+    }
+    std::vector<double> xyz(m * Dim);
+    std::vector<std::int64_t> ids(m);
+    for (std::size_t k = 0; k < m; ++k) {
+        ids[k] = mine[k];
+        for (std::size_t d = 0; d < Dim; ++d)
+            xyz[k * Dim + d] = coordinates[static_cast<std::size_t>(mine[k]) * Dim + d];
+    }
+    io::write_vtu_piece(options_.out / piece_name(stem, comm.rank()), xyz, Dim, own, ids);
+    // The .pvtu (and the .pvd after it) name only pieces that are already on disk.
+    comm.barrier();
+    std::vector<std::string> sources;
+    for (int r = 0; r < comm.size(); ++r)
+        sources.push_back(piece_name(stem, r).filename().string());
+    io::write_pvtu(options_.out / (stem + ".pvtu"), arrays, sources);
 }
 
 template <int Dim> std::string FrameWriter<Dim>::suffix() const {

@@ -164,6 +164,8 @@ std::unique_ptr<RunAssembly> assemble_solid_run(const Scenario &sc, const RunOpt
     r.frames = std::make_unique<FrameWriter<Dim>>(
         FrameWriterOptions{opt.out, sc.output.fields, sc.output.images, true}, r.store, s.lattice,
         s.particles, [&s] { return std::span<const Vec<Dim>>(s.solid->position()); });
+    if (r.distribution)
+        r.frames->distribute(*r.distribution);
     r.solid->add_maps(*r.frames);
     if (r.coupling)
         r.coupling->add_maps(*r.frames);

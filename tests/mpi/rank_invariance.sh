@@ -8,17 +8,20 @@
 # coupled case tests/mpi/coupled_fracture.toml (explicit seepage, flaw water, to failure):
 #   - np = 2, 3, 4 (3D fracture: 2, 3; the coupled case's variants with the flaw water as a
 #     traction and with the Biot source: 2 each) write byte-identical history.csv,
-#     cracks.csv, lines, probes, fields.pvd and fields/*.vtu to the plain one-rank run's, and
+#     cracks.csv, lines and probes to the plain one-rank run's, frames that are .pvtu of np
+#     non-empty pieces holding the one-rank frames' arrays bit for bit (frames_match.py), and
 #     summary.json equal but for timings and the rank count; so do 2 ranks of 2 threads each;
 #   - a 2-rank run killed with SIGKILL after its first checkpoint, resumed on 2 and on 3
 #     ranks, ends with the same files as the uninterrupted run (seepage, fracture, coupled);
+#   - the fracture and coupled cases on 2 ranks x 2 threads, and the fracture case stopped
+#     by SIGINT to mpiexec and resumed (the full scope only);
 #   - what does not run distributed yet (implicit seepage, alone or coupled; Eqs 20-22)
 #     exits 2 naming the key, and writes nothing; a failure on rank 0 alone ends every rank
 #     with exit 1.
-# With a fourth argument "quick" (the sanitized build: every run is several times slower)
-# a subset: 2D seepage (Brookshaw, np 2 and 3) and 3D (paper, np 2), 2D fracture (np 2, 3),
-# the coupled case (np 2), ranks x threads, the fracture case's kill and resume, and the
-# refusals.
+# With a fourth argument "quick" (the sanitized build: every run is about 13 times slower)
+# a subset: 2D seepage (Brookshaw, np 3) and 3D (paper, np 2), 2D fracture (np 3), the
+# coupled case (np 2), ranks x threads for the seepage, the fracture case killed on 2 ranks
+# and resumed on 3, and the refusals.
 # Every check prints "ok - ..." or "not ok - ..."; the exit status is non-zero when one failed.
 set -u
 if [[ $# -lt 3 || $# -gt 4 ]]; then
@@ -30,6 +33,8 @@ MPIEXEC=$2
 SRC=$(realpath "$3")
 SCOPE=${4:-full}
 quick() { [[ $SCOPE == quick ]]; }
+# The frames' check needs numpy: the interpreter CTest passes, else Debian's.
+PYTHON=${EHMSPH_PYTHON:-/usr/bin/python3}
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/ehmsph-mpi.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
 cd "$WORK" || exit 1
@@ -41,9 +46,16 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0
 
 passed=0
 failed=0
-ok() { echo "ok - $1"; passed=$((passed + 1)); }
+# Each check's line ends with the seconds since the previous one (for the scope's cost).
+last=$SECONDS
+ok() {
+    echo "ok - $1 ($((SECONDS - last)) s)"
+    last=$SECONDS
+    passed=$((passed + 1))
+}
 not_ok() {
-    echo "not ok - $1"
+    echo "not ok - $1 ($((SECONDS - last)) s)"
+    last=$SECONDS
     shift
     [[ $# -gt 0 ]] && printf '%s\n' "$@" | head -n 30 | sed 's/^/    # /'
     failed=$((failed + 1))
@@ -61,13 +73,16 @@ run() {
     fi
 }
 
-# same_files A B: the files a run writes that must not depend on the rank count.
+# same_files A B PIECES: the files a run writes that must not depend on the rank count, B a
+# distributed run whose frames have PIECES pieces ("2,3": 2 or 3, a run resumed on 3).
 same_files() {
-    local a=$1 b=$2 f diff=""
-    for f in history.csv fields.pvd $(cd "$a" && ls lines/*.csv probes/*.csv cracks.csv \
-        fields/*.vtu 2>/dev/null); do
+    local a=$1 b=$2 pieces=$3 f diff="" frames
+    for f in history.csv $(cd "$a" && ls lines/*.csv probes/*.csv cracks.csv 2>/dev/null); do
         cmp -s "$a/$f" "$b/$f" || diff+="$f differs; "
     done
+    # The frames: B's .pvtu pieces joined hold A's .vtu arrays bit for bit.
+    frames=$("$PYTHON" "$SRC/tests/mpi/frames_match.py" "$SRC" "$a" "$b" "$pieces" 2>&1) ||
+        diff+="frames differ: $frames; "
     # summary.json: equal but for the timings, the throughput and the rank and thread counts.
     python3 - "$a/summary.json" "$b/summary.json" <<'PY' || diff+="summary.json differs; "
 import json, sys
@@ -93,7 +108,7 @@ against() {
         not_ok "$tag: np = $np runs" "$(cat "np$np-$tag.log")"
         return
     fi
-    d=$(same_files "one-$tag" "np$np-$tag")
+    d=$(same_files "one-$tag" "np$np-$tag" "$np")
     [[ -z $d ]] && ok "$tag: np = $np writes the one-rank run's files" ||
         not_ok "$tag: np = $np writes the one-rank run's files" "$d"
 }
@@ -109,7 +124,7 @@ for dim in 2d 3d; do
             continue
         fi
         nps=(2 3 4)
-        quick && nps=(2 3)
+        quick && nps=(3)
         [[ $SCOPE-$dim == quick-3d ]] && nps=(2)
         for np in "${nps[@]}"; do
             against "$tag" "$np" --set seepage.scheme="$scheme"
@@ -120,21 +135,24 @@ done
 for dim in 2d 3d; do
     CASE=$SRC/tests/mpi/dry_fracture.toml
     nps=(2 3 4)
-    quick && nps=(2 3)
+    quick && nps=(3)
     [[ $SCOPE-$dim == quick-3d ]] && continue
     if [[ $dim == 3d ]]; then
         CASE=$SRC/tests/mpi/dry_fracture_3d.toml
         nps=(2 3)
     fi
     tag=$dim-fracture
-    if ! run 1 "one-$tag"; then
+    # quick: the options of the kill-and-resume check below, whose reference this run is then
+    fargs=()
+    quick && fargs=(--set output.checkpoint.every=100 --set output.images=false)
+    if ! run 1 "one-$tag" "${fargs[@]}"; then
         not_ok "$tag: the one-rank run" "$(cat "one-$tag.log")"
         continue
     fi
     grep -q '"tension_breaks": [1-9]' "one-$tag/summary.json" ||
         not_ok "$tag: the case breaks links" "$(cat "one-$tag/summary.json")"
     for np in "${nps[@]}"; do
-        against "$tag" "$np"
+        against "$tag" "$np" "${fargs[@]}"
     done
 done
 
@@ -160,9 +178,57 @@ CASE=$SRC/tests/mpi/explicit_seepage.toml
 
 # Ranks and threads together: 2 ranks of 2 threads each.
 "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out np2x2 --threads 2 --quiet >np2x2.log 2>&1 &&
-    d=$(same_files one-2d-brookshaw np2x2) && [[ -z $d ]] &&
+    d=$(same_files one-2d-brookshaw np2x2 2) && [[ -z $d ]] &&
     ok "2d-brookshaw: 2 ranks x 2 threads write the one-rank run's files" ||
     not_ok "2d-brookshaw: 2 ranks x 2 threads write the one-rank run's files" "$d" "$(cat np2x2.log)"
+
+# Ranks and threads together for the fracture and coupled cases (the full scope only).
+if ! quick; then
+    for kind in fracture coupled; do
+        CASE=$SRC/tests/mpi/dry_fracture.toml one=one-2d-fracture
+        [[ $kind == coupled ]] && CASE=$SRC/tests/mpi/coupled_fracture.toml one=one-coupled-paper
+        "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out "np2x2-$kind" --threads 2 --quiet \
+            >"np2x2-$kind.log" 2>&1 &&
+            d=$(same_files "$one" "np2x2-$kind" 2) && [[ -z $d ]] &&
+            ok "$kind: 2 ranks x 2 threads write the one-rank run's files" ||
+            not_ok "$kind: 2 ranks x 2 threads write the one-rank run's files" "$d" \
+                "$(cat "np2x2-$kind.log")"
+    done
+    CASE=$SRC/tests/mpi/explicit_seepage.toml
+fi
+
+# SIGINT to mpiexec, as a user's Ctrl-C: mpiexec waits odls_base_sigkill_timeout (1 s by
+# default), sends the ranks SIGTERM, and after as long again SIGKILL; the ranks agree on the
+# signal at the end of a step, checkpoint, write an "interrupted" summary and exit before
+# that. --resume on 2 ranks then gives the uninterrupted run's files (the full scope only).
+# The run is made long enough (6000 steps) to be still running when SIGTERM arrives.
+if ! quick; then
+    CASE=$SRC/tests/mpi/dry_fracture.toml
+    long=(--set output.checkpoint.every=100 --set output.images=false --set time.steps=6000)
+    run 1 long-one-interrupt "${long[@]}" || not_ok "the long one-rank run" "$(cat long-one-interrupt.log)"
+    # A script's background job ignores SIGINT; env gives mpiexec the default action back.
+    env --default-signal=INT "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out interrupted \
+        --threads 1 --quiet "${long[@]}" >interrupted.log 2>&1 &
+    pid=$!
+    for _ in $(seq 1 600); do
+        compgen -G "interrupted/checkpoints/step_*.ckpt" >/dev/null && break
+        sleep 0.05
+    done
+    kill -INT "$pid"
+    wait "$pid"
+    rc=$?
+    status=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['status'])" \
+        interrupted/summary.json 2>/dev/null)
+    "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --resume interrupted --threads 1 --quiet "${long[@]}" \
+        >interrupted.resume.log 2>&1
+    rc2=$?
+    d=$(same_files long-one-interrupt interrupted 2)
+    [[ $status == interrupted && $rc2 -eq 0 && -z $d ]] &&
+        ok "fracture: SIGINT to mpiexec stops both ranks with a checkpoint (status $status, exit $rc); --resume gives the uninterrupted run's files" ||
+        not_ok "fracture: SIGINT to mpiexec, then --resume" "status '$status', exit $rc, resume exit $rc2" \
+            "$d" "$(cat interrupted.log interrupted.resume.log)"
+    CASE=$SRC/tests/mpi/explicit_seepage.toml
+fi
 
 # SIGKILL of a 2-rank run after its first checkpoint; --resume on 2 and on 3 ranks. The
 # seepage case runs longer than its own (0.1 s of simulated time), so that the kill lands
@@ -178,8 +244,15 @@ for kind in seepage fracture coupled; do
     fracture) CASE=$SRC/tests/mpi/dry_fracture.toml ;;
     coupled) CASE=$SRC/tests/mpi/coupled_fracture.toml ;;
     esac
-    run 1 "long-one-$kind" "${long[@]}" || not_ok "the long one-rank run" "$(cat "long-one-$kind.log")"
-    for resume_np in 2 3; do
+    reference=long-one-$kind
+    if quick && [[ $kind == fracture ]]; then
+        reference=one-2d-fracture # the same options
+    else
+        run 1 "$reference" "${long[@]}" || not_ok "the long one-rank run" "$(cat "$reference.log")"
+    fi
+    resume_nps=(2 3)
+    quick && resume_nps=(3)
+    for resume_np in "${resume_nps[@]}"; do
         out=killed-$kind-$resume_np
         "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out "$out" --threads 1 --quiet "${long[@]}" \
             >"$out.log" 2>&1 &
@@ -196,7 +269,7 @@ for kind in seepage fracture coupled; do
         "$MPIEXEC" -n "$resume_np" "$EHMSPH" run "$CASE" --resume "$out" --threads 1 --quiet \
             "${long[@]}" >"$out.resume.log" 2>&1
         rc=$?
-        d=$(same_files "long-one-$kind" "$out")
+        d=$(same_files "$reference" "$out" "2,$resume_np")
         what="$kind killed on 2 ranks (completed before the kill: ${finished_before_kill:-0}), resumed on $resume_np"
         [[ $rc -eq 0 && -z $d ]] && ok "$what: the uninterrupted run's files" ||
             not_ok "$what: the uninterrupted run's files" "exit $rc" "$d" "$(cat "$out.resume.log")"

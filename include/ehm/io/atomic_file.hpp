@@ -26,4 +26,9 @@ using ByteSink = std::function<void(std::string_view)>;
 void write_file_atomic(const std::filesystem::path &path,
                        const std::function<void(const ByteSink &)> &produce);
 
+// The same, written by this process whatever writes_output() says: a file that is this
+// rank's own (its piece of a distributed frame), which no other rank could write.
+void write_own_file_atomic(const std::filesystem::path &path,
+                           const std::function<void(const ByteSink &)> &produce);
+
 } // namespace ehm::io

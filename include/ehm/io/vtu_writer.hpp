@@ -2,6 +2,7 @@
 // ParaView output: an unstructured grid of vertices (one per particle) with point data, in
 // VTK XML (.vtu) with raw appended binary data; and the .pvd collection that lists the frames.
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -23,6 +24,19 @@ void write_vtu(const std::filesystem::path &path, std::span<const std::array<dou
 // streamed (no padded copy of the positions is made).
 void write_vtu(const std::filesystem::path &path, std::span<const double> coordinates,
                int dimension, std::span<const PointArray> arrays);
+
+// One rank's piece of a distributed frame: its particles, with an Int64 point array
+// "particle_id" (each particle's index in the whole frame, so the pieces can be put back in
+// the one-rank order), written by this rank (io::write_own_file_atomic).
+void write_vtu_piece(const std::filesystem::path &path, std::span<const double> coordinates,
+                     int dimension, std::span<const PointArray> arrays,
+                     std::span<const std::int64_t> particle_ids);
+
+// The .pvtu that joins the pieces `sources` (file names relative to the .pvtu's folder, in
+// rank order); `arrays` gives the names and components of the pieces' arrays (their values are
+// not read), "particle_id" and the points are added.
+void write_pvtu(const std::filesystem::path &path, std::span<const PointArray> arrays,
+                std::span<const std::string> sources);
 
 struct PvdEntry {
     double time = 0.0;
