@@ -109,11 +109,12 @@ add_executable(ehmsph app/main.cpp)
 target_link_libraries(ehmsph PRIVATE ehm CLI11::CLI11)
 target_compile_options(ehmsph PRIVATE -Wall -Wextra)
 
-# Python: Debian's /usr/bin/python3 (whose numpy is Debian's), unless told otherwise.
+# Python: Debian's /usr/bin/python3 (whose numpy is Debian's), unless told otherwise; for the
+# module and for the tests' scripts, in every build (the sanitized one has no module).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 if(EHM_BUILD_PYTHON)
-    if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-        set(Python3_EXECUTABLE /usr/bin/python3)
-    endif()
     find_package(Python3 COMPONENTS Interpreter Development.Module)
     find_package(pybind11 CONFIG QUIET)
     if(pybind11_FOUND AND Python3_FOUND)

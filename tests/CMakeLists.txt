@@ -55,11 +55,7 @@ if(EHM_MPI)
     if(CMAKE_CXX_FLAGS MATCHES "fsanitize")
         set(mpi_scope quick)
     endif()
-    # The frames' check reads them with numpy: Debian's /usr/bin/python3 (the top-level rule;
-    # a build without the Python module has not applied it), unless told otherwise.
-    if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-        set(Python3_EXECUTABLE /usr/bin/python3)
-    endif()
+    # The frames' check reads them with numpy: the top level's interpreter (Debian's).
     find_package(Python3 COMPONENTS Interpreter)
     add_test(NAME mpi.rank_invariance
              COMMAND ${CMAKE_COMMAND} -E env EHMSPH_PYTHON=${Python3_EXECUTABLE}
