@@ -11,6 +11,7 @@ option(EHM_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(EHM_BUILD_FUZZ "Build the libFuzzer targets (clang only; see fuzz/run.sh)" OFF)
 option(EHM_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
 option(EHM_WITH_MPI "Distributed runs through MPI when an MPI library is found" ON)
+option(EHM_WITH_PETSC "Implicit seepage through PETSc (with MPI) when PETSc is found" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
@@ -40,6 +41,7 @@ add_library(ehm
     src/seepage/stable_step.cpp
     src/seepage/block_cholesky.cpp
     src/seepage/implicit_solver.cpp
+    src/seepage/petsc_solver.cpp
     src/io/atomic_file.cpp
     src/io/vtu_writer.cpp
     src/io/png_writer.cpp
@@ -101,6 +103,23 @@ if(MPI_CXX_FOUND)
     set(EHM_MPI ON)
 else()
     message(STATUS "MPI not found (or EHM_WITH_MPI=OFF): one rank only")
+endif()
+# PETSc (Debian's petsc-dev, through pkg-config: Debian ships no CMake package for it) is
+# included by src/seepage/petsc_solver.cpp alone; it needs the MPI it was built with.
+if(EHM_WITH_PETSC AND MPI_CXX_FOUND)
+    find_package(PkgConfig QUIET)
+    if(PkgConfig_FOUND)
+        pkg_check_modules(PETSC QUIET IMPORTED_TARGET PETSc)
+    endif()
+endif()
+if(PETSC_FOUND)
+    target_link_libraries(ehm PRIVATE PkgConfig::PETSC)
+    set_source_files_properties(src/seepage/petsc_solver.cpp PROPERTIES
+                                COMPILE_DEFINITIONS EHM_HAVE_PETSC)
+    message(STATUS "PETSc ${PETSC_VERSION}: implicit seepage under mpirun")
+else()
+    message(STATUS "PETSc not found (or EHM_WITH_PETSC=OFF, or no MPI): implicit seepage on one "
+                   "rank only")
 endif()
 # The Python module links the library into a shared object.
 set_target_properties(ehm PROPERTIES POSITION_INDEPENDENT_CODE ON)

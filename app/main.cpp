@@ -5,6 +5,7 @@
 #include "ehm/core/error.hpp"
 #include "ehm/io/atomic_file.hpp"
 #include "ehm/parallel/communicator.hpp"
+#include "ehm/seepage/petsc_solver.hpp"
 #include "ehm/sim/driver.hpp"
 
 #include <CLI/CLI.hpp>
@@ -109,12 +110,16 @@ int report_input_error(const ehm::InputError &e) {
 
 int main(int argc, char **argv) {
     const ehm::MpiSession mpi(argc, argv);
+    const ehm::PetscSession petsc; // ends PETSc, if a solve started it, before MPI ends
     const auto world = ehm::Communicator::world();
     ehm::io::set_writes_output(world.root()); // rank 0 writes a distributed run's files
     CLI::App app{
         "ehmsph: hydro-mechanical fracture of rock with total-Lagrangian SPH (EHM-TLF-SPH)"};
-    app.set_version_flag("--version", std::string("ehmsph ") + EHM_VERSION +
-                                          (ehm::built_with_mpi() ? " (MPI)" : ""));
+    app.set_version_flag("--version",
+                         std::string("ehmsph ") + EHM_VERSION +
+                             (ehm::built_with_mpi() && ehm::built_with_petsc() ? " (MPI, PETSc)"
+                              : ehm::built_with_mpi()                          ? " (MPI)"
+                                                                               : ""));
     app.require_subcommand(1);
 
     Arguments args;

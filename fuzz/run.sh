@@ -18,7 +18,7 @@ cxx=${EHM_FUZZ_CXX:-clang++-14}
 if [[ ! -f $build/build.ninja ]]; then
     cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
         -DCMAKE_CXX_COMPILER="$cxx" -DEHM_BUILD_FUZZ=ON -DEHM_BUILD_TESTS=OFF \
-        -DEHM_BUILD_BENCH=OFF -DEHM_BUILD_PYTHON=OFF >/dev/null
+        -DEHM_BUILD_BENCH=OFF -DEHM_BUILD_PYTHON=OFF -DEHM_WITH_PETSC=OFF >/dev/null
 fi
 cmake --build "$build" --target ehm_fuzz_scenario -j 2
 

@@ -4,6 +4,7 @@
 #include "scenario_read.hpp"
 
 #include "ehm/core/types.hpp"
+#include "ehm/seepage/linear_solver_choice.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -168,6 +169,25 @@ void read_seepage(Scenario &sc, const toml::table &doc) {
     if (const auto *m = sp.get("dt_max"))
         sc.seepage.dt_max = si(*m);
     sc.seepage.tolerance = number_of(sp, "seepage.tolerance");
+    {
+        const auto &v = text_of(sp, "seepage.linear_solver");
+        sc.seepage.linear_solver = v == "builtin" ? LinearSolver::Builtin
+                                   : v == "petsc" ? LinearSolver::Petsc
+                                                  : LinearSolver::Auto;
+        sc.seepage.linear_solver_place = place_of(given_or(sp, "linear_solver"));
+        const auto &pc = text_of(sp, "seepage.preconditioner");
+        sc.seepage.preconditioner = pc == "boomeramg" ? PetscPreconditioner::BoomerAmg
+                                    : pc == "jacobi"  ? PetscPreconditioner::Jacobi
+                                                      : PetscPreconditioner::Auto;
+        if (sc.seepage.linear_solver == LinearSolver::Petsc && !built_with_petsc())
+            throw InputError(sc.seepage.linear_solver_place,
+                             "key 'seepage.linear_solver': \"petsc\" needs a build with PETSc "
+                             "(Debian's petsc-dev; ehmsph --version names it)");
+        if (sc.seepage.linear_solver == LinearSolver::Builtin && sp.get("preconditioner"))
+            throw InputError(place_of(*sp.get("preconditioner")),
+                             "key 'seepage.preconditioner': only with linear_solver = "
+                             "\"petsc\" or \"auto\"");
+    }
     check_seepage_integration(sc, doc);
 }
 

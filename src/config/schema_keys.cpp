@@ -252,6 +252,18 @@ constexpr KeySpec keys[] = {
      false, R::Positive},
     {"seepage.tolerance", K::Number, "", "1e-10",
      "Implicit and steady: relative residual of the linear solve.", false, R::Positive},
+    {"seepage.linear_solver", K::String, "", "\"auto\"",
+     "Implicit and steady: builtin = conjugate gradients with block incomplete Cholesky "
+     "(brookshaw) or BiCGSTAB with Jacobi (paper), one rank only; petsc = PETSc's conjugate "
+     "gradients or BiCGSTAB with algebraic multigrid (seepage.preconditioner), on one rank or "
+     "under mpirun; auto = petsc under mpirun, builtin otherwise. PETSC_OPTIONS in the "
+     "environment reaches PETSc with the prefix seepage_ (-seepage_ksp_monitor).",
+     false, R::Any, "auto|builtin|petsc"},
+    {"seepage.preconditioner", K::String, "", "\"auto\"",
+     "With PETSc: boomeramg (hypre's algebraic multigrid), jacobi, or auto = boomeramg for "
+     "scheme brookshaw, jacobi for scheme paper (multigrid fails on the paper's two-pass "
+     "operator, bench/README.md).",
+     false, R::Any, "auto|boomeramg|jacobi"},
 
     {"time", K::Table, "", "", "Simulated time: give end_time or steps."},
     {"time.end_time", K::Quantity, "s", "", "Simulated time to reach.", false, R::Positive},

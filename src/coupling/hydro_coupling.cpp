@@ -505,6 +505,8 @@ template <int Dim> void HydroCoupling<Dim>::summary(nlohmann::json &j) const {
                      {"integration", run.is_implicit() ? "implicit" : "explicit"},
                      {"linear_iterations", run.linear_iterations()},
                      {"seconds", seconds_}};
+    if (run.is_implicit())
+        j["coupling"]["linear_solver"] = run.linear_solver();
 }
 
 template class HydroCoupling<2>;

@@ -374,17 +374,45 @@ void ImplicitSeepage<Dim>::assemble_system(double a, double c, Eigen::VectorXd &
 }
 
 template <int Dim>
+void ImplicitSeepage<Dim>::use_petsc(PetscPreconditioner preconditioner,
+                                     const Distribution *distribution) {
+    petsc_ = true;
+    petsc_preconditioner_ = preconditioner != PetscPreconditioner::Auto ? preconditioner
+                            : symmetric_ ? PetscPreconditioner::BoomerAmg
+                                         : PetscPreconditioner::Jacobi;
+    distribution_ = distribution;
+    petsc_solver_.reset();
+    factored_ = false;
+}
+
+template <int Dim> std::string ImplicitSeepage<Dim>::solver_name() const {
+    if (petsc_solver_)
+        return petsc_solver_->name();
+    if (petsc_)
+        return "petsc (not yet set up)";
+    return symmetric_ ? "builtin cg + block mic" : "builtin bicgstab + jacobi";
+}
+
+template <int Dim>
 void ImplicitSeepage<Dim>::prepare_system(double a, double c, Eigen::VectorXd &rhs) {
-    if (symmetric_ && !(factored_ && factored_a_ == a && factored_c_ == factor_key(c))) {
+    if ((symmetric_ || petsc_) &&
+        !(factored_ && factored_a_ == a && factored_c_ == factor_key(c))) {
         // The preconditioner is that of a I - factor_key(c) L, a function of the operator and
         // the key alone (the same after a resume as in the run that wrote the checkpoint).
         Eigen::VectorXd scratch = rhs;
         assemble_system(a, factor_key(c), scratch);
-        if (!analysed_)
-            preconditioner_.analyse(system_, row_blocks(static_cast<std::int32_t>(system_.rows())),
-                                    mic_relaxation),
-                analysed_ = true;
-        preconditioner_.factorize(system_);
+        if (petsc_ && !petsc_solver_)
+            petsc_solver_ = std::make_unique<PetscLinearSolver>(system_, distribution_, symmetric_,
+                                                                petsc_preconditioner_, tolerance_);
+        else if (petsc_)
+            petsc_solver_->set_preconditioner_values(system_);
+        else {
+            if (!analysed_)
+                preconditioner_.analyse(
+                    system_, row_blocks(static_cast<std::int32_t>(system_.rows())), mic_relaxation),
+                    analysed_ = true;
+            preconditioner_.factorize(system_);
+        }
         factored_ = true, factored_a_ = a, factored_c_ = factor_key(c), ++factorisations_;
     }
     assemble_system(a, c, rhs);
@@ -399,7 +427,14 @@ SolveReport ImplicitSeepage<Dim>::solve(const Eigen::VectorXd &rhs, const Eigen:
     int iterations = 0;
     double error = 0.0;
     bool converged = false;
-    if (symmetric_) {
+    if (petsc_solver_) {
+        sol = guess;
+        const auto report = petsc_solver_->solve(system_, std::span<const double>(rhs.data(), n),
+                                                 std::span<double>(sol.data(), n));
+        iterations = report.iterations;
+        error = report.residual;
+        converged = report.converged;
+    } else if (symmetric_) {
         sol = guess;
         const auto report = block_conjugate_gradient(
             system_, preconditioner_, std::span<const double>(rhs.data(), n),

@@ -67,12 +67,7 @@ std::unique_ptr<RunAssembly> assemble_seepage_run(const Scenario &sc, const RunO
     // Refuses an unstable dt before anything is written.
     r.stepping = std::make_unique<SeepageStepper<Dim>>(sc, model);
     if (opt.comm.distributed()) {
-        if (sc.seepage.integration != Integration::Explicit)
-            throw InputError(sc.seepage.integration_place,
-                             fmt::format("key 'seepage.integration': \"{}\" runs on one rank "
-                                         "so far; under mpirun ({} ranks) use \"explicit\"",
-                                         integration_name(sc.seepage.integration),
-                                         opt.comm.size()));
+        check_distributed_seepage(sc, opt.comm.size());
         // The same decomposition on every rank (decomposition.hpp), after the stable step
         // (which needs every particle's operator).
         r.distribution = distribute_by_links(opt.comm, model.particles, model.links);

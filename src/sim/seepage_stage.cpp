@@ -161,6 +161,8 @@ template <int Dim> void SeepageStage<Dim>::summary(nlohmann::json &s) const {
                     {"largest_dt_s", run_.largest_dt()},
                     {"explicit_stable_dt_s", run_.stable_dt()},
                     {"linear_iterations", run_.linear_iterations()}};
+    if (run_.is_implicit())
+        s["seepage"]["linear_solver"] = run_.linear_solver();
     s["stored_water_m3"] = run_.stored_water();
     if (std::find(sc_.output.fields.begin(), sc_.output.fields.end(), "osmotic_force") !=
         sc_.output.fields.end()) {

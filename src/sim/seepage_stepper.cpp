@@ -1,5 +1,6 @@
 #include "ehm/sim/seepage_stepper.hpp"
 
+#include "ehm/parallel/halo.hpp"
 #include "ehm/time/ramp.hpp"
 
 #include <algorithm>
@@ -34,6 +35,8 @@ SeepageStepper<Dim>::SeepageStepper(const Scenario &sc, SeepageSample<Dim> &mode
         // Only reported with implicit integration: a rougher estimate will do.
         stable_ = explicit_stable_step(*model.seepage, 30);
         implicit_ = std::make_unique<ImplicitSeepage<Dim>>(*model.seepage, sc.seepage.tolerance);
+        if (sc.seepage.linear_solver == LinearSolver::Petsc)
+            implicit_->use_petsc(sc.seepage.preconditioner, nullptr);
         dt_ = sc.seepage.dt.value_or(0.0);
     }
 }
@@ -51,6 +54,7 @@ template <int Dim> double SeepageStepper<Dim>::step(double limit) {
     if (implicit_) {
         const auto report = implicit_->step(head_, dt, source_);
         linear_iterations_ += report.iterations;
+        collect_solution();
         if (dt >= 0.999 * dt_) {
             dt_ *= sc_.seepage.dt_growth;
             if (sc_.seepage.dt_max)
@@ -86,11 +90,38 @@ template <int Dim> double SeepageStepper<Dim>::step(double limit) {
     return dt;
 }
 
+void check_distributed_seepage(const Scenario &sc, int ranks) {
+    if (sc.seepage.integration == Integration::Explicit)
+        return;
+    if (sc.seepage.linear_solver == LinearSolver::Builtin)
+        throw InputError(sc.seepage.linear_solver_place,
+                         fmt::format("key 'seepage.linear_solver': \"builtin\" runs on one "
+                                     "rank; under mpirun ({} ranks) use \"petsc\" or \"auto\"",
+                                     ranks));
+    if (!built_with_petsc())
+        throw InputError(
+            sc.seepage.integration_place,
+            fmt::format("key 'seepage.integration': \"{}\" under mpirun ({} ranks) "
+                        "needs a build with PETSc (Debian's petsc-dev; ehmsph "
+                        "--version names it); use \"explicit\" or one rank",
+                        sc.seepage.integration == Integration::Steady ? "steady" : "implicit",
+                        ranks));
+}
+
 template <int Dim> void SeepageStepper<Dim>::distribute(Distribution &distribution) {
-    if (implicit_)
-        throw std::logic_error("SeepageStepper::distribute: explicit integration only");
+    if (implicit_) {
+        check_distributed_seepage(sc_, distribution.comm().size());
+        implicit_->use_petsc(sc_.seepage.preconditioner, &distribution);
+    }
     distribution_ = &distribution;
     model_.seepage->distribute(distribution);
+}
+
+template <int Dim> void SeepageStepper<Dim>::collect_solution() {
+    // PETSc left each rank its own rows: every rank gets every head, so that the next solve's
+    // guess, the coupling and the outputs read the same state on every rank.
+    if (distribution_ && implicit_)
+        distribution_->gather(std::span<double>(head_).first(model_.particles.owned), 1);
 }
 
 template <int Dim> void SeepageStepper<Dim>::collect() {
@@ -103,6 +134,7 @@ template <int Dim> void SeepageStepper<Dim>::collect() {
 template <int Dim> void SeepageStepper<Dim>::solve_steady() {
     const auto report = implicit_->steady(head_);
     linear_iterations_ += report.iterations;
+    collect_solution();
     darcy_fresh_ = false;
 }
 

@@ -12,6 +12,7 @@
 #include "ehm/sim/run_assembly.hpp"
 #include "ehm/sim/run_control.hpp"
 #include "ehm/sim/seepage_stage.hpp"
+#include "ehm/sim/seepage_stepper.hpp"
 #include "ehm/sim/solid_stage.hpp"
 #include "ehm/time/stepper.hpp"
 
@@ -62,11 +63,8 @@ void plot_curve(const Scenario &sc, const std::filesystem::path &path,
 template <int Dim>
 std::unique_ptr<Distribution> solid_distribution(const Scenario &sc, const RunOptions &opt,
                                                  const SolidSetup<Dim> &s, bool coupled) {
-    if (coupled && sc.seepage.integration != Integration::Explicit)
-        throw InputError(sc.seepage.integration_place,
-                         fmt::format("key 'seepage.integration': \"{}\" runs on one rank "
-                                     "so far; under mpirun ({} ranks) use \"explicit\"",
-                                     integration_name(sc.seepage.integration), opt.comm.size()));
+    if (coupled)
+        check_distributed_seepage(sc, opt.comm.size());
     if (coupled && sc.hydraulics.stress_permeability_a != 0.0)
         throw InputError(sc.hydraulics.stress_permeability_place,
                          fmt::format("key 'hydraulics.stress_permeability': Eqs 20-22 run on "

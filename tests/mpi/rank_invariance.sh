@@ -15,13 +15,18 @@
 #     ranks, ends with the same files as the uninterrupted run (seepage, fracture, coupled);
 #   - the fracture and coupled cases on 2 ranks x 2 threads, and the fracture case stopped
 #     by SIGINT to mpiexec and resumed (the full scope only);
-#   - what does not run distributed yet (implicit seepage, alone or coupled; Eqs 20-22)
-#     exits 2 naming the key, and writes nothing; a failure on rank 0 alone ends every rank
-#     with exit 1.
+#   - in a build with PETSc, implicit seepage (np 2, 3), a steady solve (np 3) and an
+#     implicit coupled run without breaks (np 2), at a linear tolerance of 1e-12, within 1e-9
+#     of the one-rank run of the built-in solvers (close_files); the built-in solvers under
+#     mpirun are refused;
+#   - what does not run distributed (implicit seepage without PETSc; Eqs 20-22) exits 2
+#     naming the key, and writes nothing; a failure on rank 0 alone ends every rank with
+#     exit 1.
 # With a fourth argument "quick" (the sanitized build: every run is about 13 times slower)
 # a subset: 2D seepage (Brookshaw, np 3) and 3D (paper, np 2), 2D fracture (np 3), the
 # coupled case (np 2), ranks x threads for the seepage, the fracture case killed on 2 ranks
-# and resumed on 3, and the refusals.
+# and resumed on 3, implicit seepage (np 3) and coupled (np 2) where PETSc is built, and the
+# refusals.
 # Every check prints "ok - ..." or "not ok - ..."; the exit status is non-zero when one failed.
 set -u
 if [[ $# -lt 3 || $# -gt 4 ]]; then
@@ -98,6 +103,72 @@ if bad:
     sys.exit(1)
 PY
     echo "$diff"
+}
+
+# close_files A B PIECES RTOL: as same_files for runs whose linear solves differ (implicit
+# seepage through PETSc): frames, history.csv, lines and probes within RTOL of each array's or
+# column's largest magnitude, summary.json so too but for the solver's own entries and the
+# places of maxima (*_at_m: a symmetric sample's maximum is a tie that round-off breaks; the
+# maxima themselves are compared).
+close_files() {
+    local a=$1 b=$2 pieces=$3 rtol=$4 diff="" frames
+    frames=$("$PYTHON" "$SRC/tests/mpi/frames_match.py" "$SRC" "$a" "$b" "$pieces" "$rtol" 2>&1) ||
+        diff+="frames differ: $frames; "
+    "$PYTHON" - "$a" "$b" "$rtol" <<'PY' || diff+="files differ; "
+import csv, json, sys
+from pathlib import Path
+import numpy as np
+a, b, rtol = Path(sys.argv[1]), Path(sys.argv[2]), float(sys.argv[3])
+bad = []
+tables = ["history.csv"] + sorted(str(p.relative_to(a)) for p in
+                                  [*a.glob("lines/*.csv"), *a.glob("probes/*.csv")])
+for name in tables:
+    x, y = (list(csv.reader(open(d / name))) for d in (a, b))
+    if x[0] != y[0] or len(x) != len(y):
+        bad.append(f"{name}: header or rows")
+        continue
+    X, Y = (np.array(t[1:], dtype=float) for t in (x, y))
+    scale = np.abs(X).max(axis=0) if len(X) else 0.0
+    far = np.abs(X - Y) > rtol * scale
+    if far.any():
+        r, c = np.argwhere(far)[0]
+        bad.append(f"{name}: {x[0][c]} row {r + 1}: {X[r, c]!r} against {Y[r, c]!r}")
+skip = {"wall_seconds", "setup_seconds", "time_loop_seconds", "particle_steps_per_second",
+        "ranks", "threads", "resumed_from_step", "linear_iterations", "linear_solver",
+        "seconds", "bookkeeping_seconds"}
+def close(p, q, where):
+    if isinstance(p, dict) and isinstance(q, dict):
+        for k in set(p) | set(q):
+            if k not in skip and not k.endswith("_at_m"):
+                close(p.get(k), q.get(k), f"{where}.{k}")
+    elif isinstance(p, list) and isinstance(q, list) and len(p) == len(q):
+        for k, (u, v) in enumerate(zip(p, q)):
+            close(u, v, f"{where}[{k}]")
+    elif isinstance(p, float) and isinstance(q, (int, float)):
+        if abs(p - q) > rtol * max(abs(p), abs(q)):
+            bad.append(f"summary{where}: {p!r} against {q!r}")
+    elif p != q:
+        bad.append(f"summary{where}: {p!r} against {q!r}")
+close(*(json.load(open(d / "summary.json")) for d in (a, b)), "")
+if bad:
+    print("; ".join(bad[:5]))
+    sys.exit(1)
+PY
+    echo "$diff"
+}
+
+# refused WHAT KEY FILE ARGS...: FILE on 2 ranks exits 2 with one error naming KEY and
+# writes nothing.
+refused() {
+    local what=$1 key=$2 file=$3 rc
+    shift 3
+    rm -rf refused
+    "$MPIEXEC" -n 2 "$EHMSPH" run "$file" --out refused "$@" >refused.log 2>&1
+    rc=$?
+    [[ $rc -eq 2 && ! -e refused ]] && grep -q "$key" refused.log &&
+        [[ $(grep -c '^error:' refused.log) -eq 1 ]] &&
+        ok "$what: exit 2, one error naming $key, nothing written" ||
+        not_ok "$what is refused" "exit $rc" "$(cat refused.log)"
 }
 
 # against TAG NP ARGS...: $CASE on NP ranks, compared with the one-rank run one-TAG.
@@ -277,27 +348,71 @@ for kind in seepage fracture coupled; do
 done
 CASE=$SRC/tests/mpi/explicit_seepage.toml
 
-# Not distributed yet: a clear error, exit 2, nothing written.
-"$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out implicit --set seepage.integration=implicit \
-    --set seepage.dt=1e-4 >implicit.log 2>&1
-rc=$?
-[[ $rc -eq 2 && ! -e implicit ]] && grep -q "seepage.integration" implicit.log &&
-    [[ $(grep -c '^error:' implicit.log) -eq 1 ]] &&
-    ok "implicit seepage on 2 ranks: exit 2, one error naming seepage.integration, nothing written" ||
-    not_ok "implicit seepage on 2 ranks is refused" "exit $rc" "$(cat implicit.log)"
-"$MPIEXEC" -n 2 "$EHMSPH" run "$SRC/examples/single_flaw.toml" --out coupled >coupled.log 2>&1
-rc=$?
-[[ $rc -eq 2 && ! -e coupled ]] && grep -q "seepage.integration" coupled.log &&
-    [[ $(grep -c '^error:' coupled.log) -eq 1 ]] &&
-    ok "an implicit coupled run on 2 ranks: exit 2, one error naming seepage.integration, nothing written" ||
-    not_ok "an implicit coupled run on 2 ranks is refused" "exit $rc" "$(cat coupled.log)"
-"$MPIEXEC" -n 2 "$EHMSPH" run "$SRC/tests/mpi/coupled_fracture.toml" --out eq20 \
-    --set 'hydraulics.stress_permeability={ a = 0.1, biot_modulus = "10 GPa" }' >eq20.log 2>&1
-rc=$?
-[[ $rc -eq 2 && ! -e eq20 ]] && grep -q "hydraulics.stress_permeability" eq20.log &&
-    [[ $(grep -c '^error:' eq20.log) -eq 1 ]] &&
-    ok "Eqs 20-22 on 2 ranks: exit 2, one error naming hydraulics.stress_permeability, nothing written" ||
-    not_ok "Eqs 20-22 on 2 ranks are refused" "exit $rc" "$(cat eq20.log)"
+# Implicit seepage, alone and coupled, through PETSc (a build with PETSc: ehmsph --version).
+# Parallel multigrid is not invariant to the rank count: the runs agree with the one-rank run
+# of the built-in solvers (an independent solver) within 1e-9 of each array's or column's
+# largest magnitude, at a linear tolerance of 1e-12. Without PETSc they are refused.
+if "$EHMSPH" --version | grep -q PETSc; then
+    for kind in implicit steady coupled; do
+        quick && [[ $kind == steady ]] && continue
+        case $kind in
+        implicit)
+            CASE=$SRC/tests/mpi/explicit_seepage.toml
+            args=(--set seepage.integration=implicit --set seepage.dt="1e-4 s"
+                --set seepage.tolerance=1e-12)
+            nps=(2 3)
+            ;;
+        steady)
+            CASE=$SRC/tests/mpi/explicit_seepage.toml
+            args=(--set seepage.integration=steady --set flaws.0.water_pressure="0.5 MPa"
+                --set seepage.tolerance=1e-12)
+            nps=(3)
+            ;;
+        coupled)
+            # No breaks (strengths far above the load): the comparison is of the coupling.
+            CASE=$SRC/tests/mpi/coupled_fracture.toml
+            args=(--set seepage.integration=implicit --set coupling.seepage_dt="1e-6 s"
+                --set seepage.tolerance=1e-12 --set material.tensile_strength="4 GPa"
+                --set material.cohesion="20 GPa")
+            nps=(2)
+            ;;
+        esac
+        quick && nps=(3)
+        [[ $SCOPE-$kind == quick-coupled ]] && nps=(2)
+        if ! run 1 "one-$kind" "${args[@]}"; then
+            not_ok "$kind (PETSc): the one-rank run" "$(cat "one-$kind.log")"
+            continue
+        fi
+        for np in "${nps[@]}"; do
+            if ! run "$np" "np$np-$kind" "${args[@]}"; then
+                not_ok "$kind (PETSc): np = $np runs" "$(cat "np$np-$kind.log")"
+                continue
+            fi
+            d=$(close_files "one-$kind" "np$np-$kind" "$np" 1e-9)
+            solver=$(python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print((j.get('seepage') or j['coupling'])['linear_solver'])" "np$np-$kind/summary.json" 2>/dev/null)
+            [[ -z $d && $solver == petsc* ]] &&
+                ok "$kind: np = $np ($solver) within 1e-9 of the one-rank built-in solve" ||
+                not_ok "$kind: np = $np within 1e-9 of the one-rank built-in solve" \
+                    "solver '$solver'" "$d"
+        done
+    done
+    refused "the built-in linear solver on 2 ranks" seepage.linear_solver \
+        "$SRC/tests/mpi/explicit_seepage.toml" --set seepage.integration=implicit \
+        --set seepage.dt=1e-4 --set seepage.linear_solver=builtin
+    refused "a coupled run with the built-in linear solver on 2 ranks" seepage.linear_solver \
+        "$SRC/tests/mpi/coupled_fracture.toml" --set seepage.integration=implicit \
+        --set coupling.seepage_dt="1e-6 s" --set seepage.linear_solver=builtin
+else
+    refused "implicit seepage on 2 ranks without PETSc" seepage.integration \
+        "$SRC/tests/mpi/explicit_seepage.toml" --set seepage.integration=implicit \
+        --set seepage.dt=1e-4
+fi
+
+# Not distributed yet.
+refused "Eqs 20-22 on 2 ranks" hydraulics.stress_permeability \
+    "$SRC/tests/mpi/coupled_fracture.toml" \
+    --set 'hydraulics.stress_permeability={ a = 0.1, biot_modulus = "10 GPa" }'
+CASE=$SRC/tests/mpi/explicit_seepage.toml
 
 # A failure on rank 0 alone (its folder cannot be made) ends every rank: exit 1, no hang.
 timeout 120 "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --out /proc/ehmsph-cannot-write --quiet \

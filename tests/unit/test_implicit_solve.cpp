@@ -95,19 +95,25 @@ TEST(ImplicitSolve, StepsAgreeWithADirectSolveOfTheUnscaledSystem) {
     }
 }
 
-// The steady state: L H = -b on free rows.
-TEST(ImplicitSolve, SteadyStateHasNoResidualInTheUnscaledEquations) {
-    auto m = mixed_sample("brookshaw", 3);
-    const Index n = m->particles.owned;
-    ImplicitSeepage<2> solver(*m->seepage, 1e-13);
-    std::vector<double> head(m->particles.size(), 0.0);
+namespace {
+// The steady state of `solver` (on the sample m): L H = -b on free rows.
+void expect_steady_state(const SeepageSample<2> &m, ImplicitSeepage<2> &solver) {
+    const Index n = m.particles.owned;
+    std::vector<double> head(m.particles.size(), 0.0);
     solver.steady(head);
     const auto &op = solver.op();
     const Eigen::VectorXd rate = op.matrix * Eigen::Map<Eigen::VectorXd>(head.data(), n) + op.shift;
     const double scale = (op.shift.cwiseAbs().maxCoeff());
     for (Index i = 0; i < n; ++i)
-        if (!m->seepage->fixed()[i])
+        if (!m.seepage->fixed()[i])
             EXPECT_NEAR(rate[i], 0.0, 1e-9 * scale) << i;
+}
+} // namespace
+
+TEST(ImplicitSolve, SteadyStateHasNoResidualInTheUnscaledEquations) {
+    auto m = mixed_sample("brookshaw", 3);
+    ImplicitSeepage<2> solver(*m->seepage, 1e-13);
+    expect_steady_state(*m, solver);
 }
 
 // refresh() writes the new permeability's values on the kept pattern: the same bits as the
@@ -157,4 +163,59 @@ TEST(ImplicitSolve, FactorIsMadeAgainOnlyWhenTheSystemChanges) {
     solver.refresh();
     solver.step(head, 1.2);
     EXPECT_EQ(solver.factorisations(), 3);
+}
+
+namespace {
+// Ends PETSc at exit, if a test below started it (as ehmsph's main does).
+const PetscSession petsc_session;
+} // namespace
+
+// The same steps through PETSc (one rank), against the direct solve, as the built-in solvers
+// above: conjugate gradients (Brookshaw) with BoomerAMG or Jacobi, BiCGSTAB (paper) with
+// Jacobi, and the automatic choice (BoomerAMG for Brookshaw, Jacobi for the paper's operator).
+TEST(ImplicitSolve, PetscStepsAgreeWithADirectSolveOfTheUnscaledSystem) {
+    if (!built_with_petsc())
+        GTEST_SKIP() << "built without PETSc";
+    using P = PetscPreconditioner;
+    const std::vector<std::tuple<const char *, P, const char *>> cases{
+        {"brookshaw", P::BoomerAmg, "petsc cg + boomeramg"},
+        {"brookshaw", P::Jacobi, "petsc cg + jacobi"},
+        {"brookshaw", P::Auto, "petsc cg + boomeramg"},
+        {"paper", P::Jacobi, "petsc bcgs + jacobi"},
+        {"paper", P::Auto, "petsc bcgs + jacobi"}};
+    for (const auto &[scheme, preconditioner, name] : cases) {
+        auto m = mixed_sample(scheme, 2);
+        const Index n = m->particles.owned;
+        ImplicitSeepage<2> solver(*m->seepage, 1e-13);
+        solver.use_petsc(preconditioner, nullptr);
+        SCOPED_TRACE(solver.solver_name());
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<double> u(-50, 50);
+        std::vector<double> head(m->particles.size());
+        for (Index i = 0; i < n; ++i)
+            head[i] = m->seepage->fixed()[i] ? m->seepage->fixed_head()[i] : u(rng);
+        for (double dt : {1e-4, 1.0, 1.0, 1e4}) {
+            SCOPED_TRACE(dt);
+            const Eigen::VectorXd before = Eigen::Map<Eigen::VectorXd>(head.data(), n);
+            const Eigen::VectorXd expected = direct_step(*m->seepage, before, dt);
+            const auto report = solver.step(head, dt);
+            const Eigen::Map<Eigen::VectorXd> got(head.data(), n);
+            EXPECT_LT((got - expected).norm(), 1e-9 * expected.norm())
+                << solver.solver_name() << " dt " << dt;
+            EXPECT_GT(report.iterations, 0);
+            EXPECT_LE(report.residual, 1e-13);
+        }
+        EXPECT_EQ(solver.solver_name(), name);
+        // Steps of 1e-4, 1 (twice) and 1e4 s: a multigrid set-up for each power of two.
+        EXPECT_EQ(solver.factorisations(), 3);
+    }
+}
+
+TEST(ImplicitSolve, PetscSteadyStateHasNoResidualInTheUnscaledEquations) {
+    if (!built_with_petsc())
+        GTEST_SKIP() << "built without PETSc";
+    auto m = mixed_sample("brookshaw", 3);
+    ImplicitSeepage<2> solver(*m->seepage, 1e-13);
+    solver.use_petsc(PetscPreconditioner::Auto, nullptr);
+    expect_steady_state(*m, solver);
 }

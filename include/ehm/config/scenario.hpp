@@ -2,6 +2,7 @@
 // A validated scenario in SI units. Independent of the dimension: points carry three
 // coordinates, of which the first `dimension` are used.
 #include "ehm/core/error.hpp"
+#include "ehm/seepage/linear_solver_choice.hpp"
 #include "ehm/seepage/seepage_scheme.hpp"
 
 #include <array>
@@ -169,6 +170,9 @@ struct Scenario {
         double dt_growth{};
         std::optional<double> dt_max;
         double tolerance{};
+        LinearSolver linear_solver{};
+        SourcePlace linear_solver_place;
+        PetscPreconditioner preconditioner{};
     } seepage;
 
     std::optional<double> end_time;

@@ -16,8 +16,17 @@
 //  - The paper's scheme is not symmetric (two passes of corrected gradients): BiCGSTAB with a
 //    Jacobi preconditioner. Measured on the five-spot, incomplete LU cost 2.5-6 s to factor and
 //    broke down (NaN) at dt = 1 d, while Jacobi costs 2.5 ms per iteration.
+//  - Either form can go to PETSc instead (use_petsc: conjugate gradients or BiCGSTAB with
+//    algebraic multigrid, petsc_solver.hpp), on one rank or distributed: every rank keeps the
+//    whole operator (the replicated state of a distributed run, halo.hpp) and PETSc solves
+//    each rank's rows; the multigrid is set up again where the built-in preconditioner would
+//    be factored again.
 #include "ehm/seepage/block_cholesky.hpp"
+#include "ehm/seepage/petsc_solver.hpp"
 #include "ehm/seepage/seepage_model.hpp"
+
+#include <memory>
+#include <string>
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
@@ -53,8 +62,16 @@ public:
     void refresh();
     // Whether the solves use the symmetric form (conjugate gradients).
     [[nodiscard]] bool symmetric() const { return symmetric_; }
-    // Incomplete Cholesky factorisations so far (the symmetric form).
+    // Preconditioner set-ups so far: incomplete Cholesky factorisations (the symmetric
+    // form) or PETSc multigrid hierarchies.
     [[nodiscard]] long factorisations() const { return factorisations_; }
+    // Solve through PETSc from the next step on, over `distribution`'s ranks (null: this
+    // rank alone), with `preconditioner` (Auto: linear_solver_choice.hpp). Each solve leaves this
+    // rank's rows of the heads; the caller gathers them.
+    void use_petsc(PetscPreconditioner preconditioner, const Distribution *distribution);
+    // What solves the systems, for the summary ("builtin cg + block mic", "petsc cg +
+    // boomeramg", ...).
+    [[nodiscard]] std::string solver_name() const;
 
     // The previous state the next initial guess extrapolates from (checkpoints).
     [[nodiscard]] std::span<const double> previous() const {
@@ -90,6 +107,10 @@ private:
     double factored_a_ = 0.0, factored_c_ = 0.0;
     long factorisations_ = 0;
     BlockCholesky preconditioner_;
+    bool petsc_ = false; // use_petsc was called
+    PetscPreconditioner petsc_preconditioner_{};
+    const Distribution *distribution_ = nullptr;
+    std::unique_ptr<PetscLinearSolver> petsc_solver_; // made on the first solve
     Eigen::VectorXd previous_; // H^{n-1}, for the initial guess
     double previous_dt_ = 0.0;
 };

@@ -12,6 +12,10 @@
 
 namespace ehm {
 
+// InputError where the scenario's seepage cannot run on `ranks` ranks: implicit or steady
+// integration needs PETSc (seepage.linear_solver "petsc" or "auto").
+void check_distributed_seepage(const Scenario &sc, int ranks);
+
 template <int Dim> class SeepageStepper {
 public:
     // Validates the step against the stability limit (InputError at seepage.dt if above).
@@ -53,16 +57,23 @@ public:
     // restore, restored().
     void register_fields(FieldStore &store);
     void restored() { darcy_fresh_ = false; }
-    // A distributed run (explicit integration only): each rank steps its own particles
-    // (SeepageModel::distribute); collect() gives every rank every particle's head, before
-    // an output or a checkpoint reads them.
+    // A distributed run: each rank steps its own particles (SeepageModel::distribute), or
+    // with implicit integration PETSc solves each rank's rows (InputError where this build or
+    // seepage.linear_solver cannot); collect() gives every rank every particle's head, before
+    // an output or a checkpoint reads them (after an implicit step every rank has them).
     void distribute(Distribution &distribution);
     void collect();
+    // What solves the implicit systems (the summary's "linear_solver"); empty if explicit.
+    [[nodiscard]] std::string linear_solver() const {
+        return implicit_ ? implicit_->solver_name() : std::string();
+    }
 
     // Water stored relative to t = 0, sum S_i V_i (H_i - H_i(0)) over owned particles (m^3).
     [[nodiscard]] double stored_water() const;
 
 private:
+    void collect_solution();
+
     const Scenario &sc_;
     SeepageSample<Dim> &model_;
     StableStep stable_;

@@ -1,0 +1,74 @@
+#pragma once
+// The implicit seepage's linear solve through PETSc (Debian's petsc-dev, built with hypre):
+// KSP with BoomerAMG or Jacobi, on one rank or distributed over MPI_COMM_WORLD. The rest of the
+// code does not include petsc.h. Without PETSc in the build built_with_petsc() says false and
+// the constructor throws a RunError; the scenario reader refuses the choice before that
+// (seepage.linear_solver).
+//
+// The system is the implicit solver's own, a I - c L (implicit_solver.hpp), given as the
+// replicated owned x owned CSR matrix. Each rank hands PETSc the rows of its own particles
+// (`rows`, ascending), numbered rank-contiguously: rank r's particles, in ascending order,
+// after those of ranks 0 .. r - 1. The pattern is given once (MatSetPreallocationCOO) and the
+// values refreshed on it (MatSetValuesCOO) whenever they change. Two matrices share the
+// pattern: the operator of this solve, and the one the preconditioner is built from, so
+// that the multigrid hierarchy is set up again only when the caller says its values changed
+// (as the built-in incomplete Cholesky is factored again).
+//
+// Parallel AMG is not invariant to the rank count: the heads of 1, 2 or 3 ranks agree to the
+// solver's tolerance, not bit for bit (docs/developer.md, "Distributed runs").
+#include "ehm/core/types.hpp"
+#include "ehm/parallel/halo.hpp"
+#include "ehm/seepage/block_cholesky.hpp"
+#include "ehm/seepage/linear_solver_choice.hpp"
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace ehm {
+
+struct PetscSolveReport {
+    int iterations = 0;
+    double residual = 0.0; // ||b - A x|| / ||b||
+    bool converged = false;
+};
+
+class PetscLinearSolver {
+public:
+    // `system` is the owned x owned matrix whose pattern is fixed from now on; `distribution`
+    // is the run's (null: one rank, every row). symmetric: conjugate gradients, else BiCGSTAB
+    // preconditioned from the right (so both test the true residual against `tolerance`).
+    // `preconditioner` is BoomerAmg or Jacobi (the caller resolves Auto).
+    PetscLinearSolver(const SparseMatrix &system, const Distribution *distribution, bool symmetric,
+                      PetscPreconditioner preconditioner, double tolerance);
+    ~PetscLinearSolver();
+    PetscLinearSolver(const PetscLinearSolver &) = delete;
+    PetscLinearSolver &operator=(const PetscLinearSolver &) = delete;
+
+    // The values the preconditioner is built from (same pattern as the constructor's).
+    void set_preconditioner_values(const SparseMatrix &system);
+    // Solves system x = rhs for this rank's rows, from `x` as the initial guess; afterwards
+    // `x` (every owned particle) holds this rank's rows of the solution, the rest untouched.
+    PetscSolveReport solve(const SparseMatrix &system, std::span<const double> rhs,
+                           std::span<double> x);
+    // "petsc cg + boomeramg" and the like, for the summary: the KSP and PC types as set up,
+    // PETSC_OPTIONS included.
+    [[nodiscard]] std::string name() const;
+
+private:
+    struct State;
+    std::unique_ptr<State> state_;
+};
+
+// Finalises PETSc at the end of main if a solver initialised it (PETSc initialises itself
+// lazily, on the first solver, so runs that never use it never start it).
+class PetscSession {
+public:
+    PetscSession() = default;
+    ~PetscSession();
+    PetscSession(const PetscSession &) = delete;
+    PetscSession &operator=(const PetscSession &) = delete;
+};
+
+} // namespace ehm
