@@ -179,10 +179,6 @@ void read_seepage(Scenario &sc, const toml::table &doc) {
         sc.seepage.preconditioner = pc == "boomeramg" ? PetscPreconditioner::BoomerAmg
                                     : pc == "jacobi"  ? PetscPreconditioner::Jacobi
                                                       : PetscPreconditioner::Auto;
-        if (sc.seepage.linear_solver == LinearSolver::Petsc && !built_with_petsc())
-            throw InputError(sc.seepage.linear_solver_place,
-                             "key 'seepage.linear_solver': \"petsc\" needs a build with PETSc "
-                             "(Debian's petsc-dev; ehmsph --version names it)");
         if (sc.seepage.linear_solver == LinearSolver::Builtin && sp.get("preconditioner"))
             throw InputError(place_of(*sp.get("preconditioner")),
                              "key 'seepage.preconditioner': only with linear_solver = "

@@ -256,13 +256,13 @@ constexpr KeySpec keys[] = {
      "Implicit and steady: builtin = conjugate gradients with block incomplete Cholesky "
      "(brookshaw) or BiCGSTAB with Jacobi (paper), one rank only; petsc = PETSc's conjugate "
      "gradients or BiCGSTAB with algebraic multigrid (seepage.preconditioner), on one rank or "
-     "under mpirun; auto = petsc under mpirun, builtin otherwise. PETSC_OPTIONS in the "
+     "more; auto = petsc on more than one rank, builtin on one. PETSC_OPTIONS in the "
      "environment reaches PETSc with the prefix seepage_ (-seepage_ksp_monitor).",
      false, R::Any, "auto|builtin|petsc"},
     {"seepage.preconditioner", K::String, "", "\"auto\"",
      "With PETSc: boomeramg (hypre's algebraic multigrid), jacobi, or auto = boomeramg for "
-     "scheme brookshaw, jacobi for scheme paper (multigrid fails on the paper's two-pass "
-     "operator, bench/README.md).",
+     "the symmetric form of scheme brookshaw, jacobi for scheme paper (multigrid fails on the "
+     "paper's two-pass operator, bench/README.md).",
      false, R::Any, "auto|boomeramg|jacobi"},
 
     {"time", K::Table, "", "", "Simulated time: give end_time or steps."},

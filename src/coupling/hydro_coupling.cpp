@@ -122,21 +122,32 @@ template <int Dim> void HydroCoupling<Dim>::refresh_permeability() {
                                  ? 1.0 + elastic.lambda / (2.0 * (elastic.shear + elastic.lambda))
                                  : 1.0;
         const auto sigma = solid_.solid->cauchy();
-        for (Index i = 0; i < n; ++i) {
+        // A distributed run's skeleton stress is current for each rank's own particles (and
+        // its halo): each rank makes its own particles' permeability, and every rank gets
+        // every one (the operator and the stable step read them all).
+        const bool distributed = seepage_distribution_ != nullptr;
+        const auto own = own_seepage();
+        const Index count = distributed ? static_cast<Index>(own.size()) : n;
+        for (Index t = 0; t < count; ++t) {
+            const Index i = distributed ? own[t] : t;
             double factor = 1.0;
             if (solid_of_[i] >= 0 && !sigma.empty())
-                factor =
-                    stress_permeability(1.0, sc_.hydraulics.stress_permeability_a, sc_.hydraulics.stress_permeability_modulus,
-                                        plane * sigma[solid_of_[i]].trace() / 3.0, 0.0, 0.0);
-            if (!std::isfinite(factor))
-                throw RunError(
-                    fmt::format("Eq 20: the permeability factor of seepage particle "
-                                "{} is not finite (mean effective stress {:.4g} Pa, "
-                                "a / H' = {:.4g} 1/Pa)",
-                                i, plane * sigma[solid_of_[i]].trace() / 3.0,
-                                sc_.hydraulics.stress_permeability_a / sc_.hydraulics.stress_permeability_modulus));
+                factor = stress_permeability(1.0, sc_.hydraulics.stress_permeability_a,
+                                             sc_.hydraulics.stress_permeability_modulus,
+                                             plane * sigma[solid_of_[i]].trace() / 3.0, 0.0, 0.0);
             kappa[i] = factor * law(damage_[i]); // Eqs 6-7, 20-22
         }
+        if (distributed)
+            seepage_distribution_->gather(kappa, 1);
+        // Checked on the gathered values, so that every rank stops at the same particle.
+        for (Index i = 0; i < n; ++i)
+            if (!std::isfinite(kappa[i]))
+                throw RunError(fmt::format(
+                    "Eq 20: the permeability of seepage particle {} is not finite (its factor "
+                    "exp(a sigma'_m / H') overflowed; a / H' = {:.4g} 1/Pa)",
+                    i,
+                    sc_.hydraulics.stress_permeability_a /
+                        sc_.hydraulics.stress_permeability_modulus));
     }
     model_->seepage->set_permeability(kappa);
     run_->permeability_changed();

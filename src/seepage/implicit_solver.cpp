@@ -388,8 +388,10 @@ void ImplicitSeepage<Dim>::use_petsc(PetscPreconditioner preconditioner,
 template <int Dim> std::string ImplicitSeepage<Dim>::solver_name() const {
     if (petsc_solver_)
         return petsc_solver_->name();
-    if (petsc_)
-        return "petsc (not yet set up)";
+    if (petsc_) // no solve yet (a run resumed at its end): the solver as it will be set up
+        return fmt::format("petsc {} + {}", symmetric_ ? "cg" : "bcgs",
+                           petsc_preconditioner_ == PetscPreconditioner::BoomerAmg ? "boomeramg"
+                                                                                   : "jacobi");
     return symmetric_ ? "builtin cg + block mic" : "builtin bicgstab + jacobi";
 }
 

@@ -125,7 +125,7 @@ PetscLinearSolver::PetscLinearSolver(const SparseMatrix &system, const Distribut
     check(KSPSetType(s.ksp, symmetric ? KSPCG : KSPBCGS), "KSPSetType");
     if (!symmetric)
         check(KSPSetPCSide(s.ksp, PC_RIGHT), "KSPSetPCSide");
-    // The true residual against ||b||, as the built-in solvers test it.
+    // The unpreconditioned residual norm against ||b||, as the built-in solvers test it.
     check(KSPSetNormType(s.ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
     check(KSPSetTolerances(s.ksp, tolerance, PETSC_DEFAULT, PETSC_DEFAULT, 20000),
           "KSPSetTolerances");

@@ -35,8 +35,13 @@ SeepageStepper<Dim>::SeepageStepper(const Scenario &sc, SeepageSample<Dim> &mode
         // Only reported with implicit integration: a rougher estimate will do.
         stable_ = explicit_stable_step(*model.seepage, 30);
         implicit_ = std::make_unique<ImplicitSeepage<Dim>>(*model.seepage, sc.seepage.tolerance);
-        if (sc.seepage.linear_solver == LinearSolver::Petsc)
+        if (sc.seepage.linear_solver == LinearSolver::Petsc) {
+            if (!built_with_petsc())
+                throw InputError(sc.seepage.linear_solver_place,
+                                 "key 'seepage.linear_solver': \"petsc\" needs a build with "
+                                 "PETSc (Debian's petsc-dev; ehmsph --version names it)");
             implicit_->use_petsc(sc.seepage.preconditioner, nullptr);
+        }
         dt_ = sc.seepage.dt.value_or(0.0);
     }
 }

@@ -59,18 +59,12 @@ void plot_curve(const Scenario &sc, const std::filesystem::path &path,
 
 // A distributed run's parts (the same decomposition on every rank, decomposition.hpp,
 // weighted by the links, after the stable step, which needs every particle's operator), or
-// an input error for what does not run distributed yet.
+// an input error for a seepage that cannot run distributed in this build.
 template <int Dim>
 std::unique_ptr<Distribution> solid_distribution(const Scenario &sc, const RunOptions &opt,
                                                  const SolidSetup<Dim> &s, bool coupled) {
     if (coupled)
         check_distributed_seepage(sc, opt.comm.size());
-    if (coupled && sc.hydraulics.stress_permeability_a != 0.0)
-        throw InputError(sc.hydraulics.stress_permeability_place,
-                         fmt::format("key 'hydraulics.stress_permeability': Eqs 20-22 run on "
-                                     "one rank so far; run without mpirun (this is rank {} "
-                                     "of {})",
-                                     opt.comm.rank(), opt.comm.size()));
     return distribute_by_links(opt.comm, s.particles, s.links);
 }
 

@@ -33,8 +33,10 @@ def differ(x, y):
         return True
     if rtol is None or x.dtype.kind != "f":
         return x.tobytes() != y.tobytes()
-    scale = float(np.abs(x).max()) if x.size else 0.0
-    return bool(np.abs(x - y).max() > rtol * scale) if x.size else False
+    if not x.size:
+        return False
+    # Written as "not within", so that a NaN on either side is a difference.
+    return not bool((np.abs(x - y) <= rtol * np.abs(x).max()).all())
 
 
 if not (one / "fields.pvd").exists() and not (dist / "fields.pvd").exists():

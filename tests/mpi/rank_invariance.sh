@@ -7,7 +7,8 @@
 # dry fracture cases tests/mpi/dry_fracture.toml (2D) and dry_fracture_3d.toml, and the
 # coupled case tests/mpi/coupled_fracture.toml (explicit seepage, flaw water, to failure):
 #   - np = 2, 3, 4 (3D fracture: 2, 3; the coupled case's variants with the flaw water as a
-#     traction and with the Biot source: 2 each) write byte-identical history.csv,
+#     traction and with the Biot source: 2 each; with the stress-dependent permeability of
+#     Eqs 20-22: 2 and 3) write byte-identical history.csv,
 #     cracks.csv, lines and probes to the plain one-rank run's, frames that are .pvtu of np
 #     non-empty pieces holding the one-rank frames' arrays bit for bit (frames_match.py), and
 #     summary.json equal but for timings and the rank count; so do 2 ranks of 2 threads each;
@@ -15,13 +16,13 @@
 #     ranks, ends with the same files as the uninterrupted run (seepage, fracture, coupled);
 #   - the fracture and coupled cases on 2 ranks x 2 threads, and the fracture case stopped
 #     by SIGINT to mpiexec and resumed (the full scope only);
-#   - in a build with PETSc, implicit seepage (np 2, 3), a steady solve (np 3) and an
-#     implicit coupled run without breaks (np 2), at a linear tolerance of 1e-12, within 1e-9
-#     of the one-rank run of the built-in solvers (close_files); the built-in solvers under
-#     mpirun are refused;
-#   - what does not run distributed (implicit seepage without PETSc; Eqs 20-22) exits 2
-#     naming the key, and writes nothing; a failure on rank 0 alone ends every rank with
-#     exit 1.
+#   - in a build with PETSc, implicit seepage (np 2, 3; growing steps), a steady solve (np 3)
+#     and an implicit coupled run without breaks but with Eqs 20-22 (np 2), at a linear
+#     tolerance of 1e-12, within 1e-9 of the one-rank run of the built-in solvers
+#     (close_files), and so an implicit run killed on 2 ranks and resumed on 2 and 3; the
+#     built-in solvers under mpirun are refused;
+#   - what does not run distributed (implicit seepage without PETSc) exits 2 naming the
+#     key, and writes nothing; a failure on rank 0 alone ends every rank with exit 1.
 # With a fourth argument "quick" (the sanitized build: every run is about 13 times slower)
 # a subset: 2D seepage (Brookshaw, np 3) and 3D (paper, np 2), 2D fracture (np 3), the
 # coupled case (np 2), ranks x threads for the seepage, the fracture case killed on 2 ranks
@@ -107,7 +108,7 @@ PY
 
 # close_files A B PIECES RTOL: as same_files for runs whose linear solves differ (implicit
 # seepage through PETSc): frames, history.csv, lines and probes within RTOL of each array's or
-# column's largest magnitude, summary.json so too but for the solver's own entries and the
+# column's largest magnitude (the CSV files also within their last printed digit), summary.json so too but for the solver's own entries and the
 # places of maxima (*_at_m: a symmetric sample's maximum is a tie that round-off breaks; the
 # maxima themselves are compared).
 close_files() {
@@ -129,7 +130,10 @@ for name in tables:
         continue
     X, Y = (np.array(t[1:], dtype=float) for t in (x, y))
     scale = np.abs(X).max(axis=0) if len(X) else 0.0
-    far = np.abs(X - Y) > rtol * scale
+    # The CSV files print 9 significant digits: they agree no closer than their last digit
+    # (the frames, full doubles, are held to RTOL alone). A NaN on either side is far.
+    digit = 1e-8 * np.maximum(np.abs(X), np.abs(Y))
+    far = ~(np.abs(X - Y) <= rtol * scale + digit)
     if far.any():
         r, c = np.argwhere(far)[0]
         bad.append(f"{name}: {x[0][c]} row {r + 1}: {X[r, c]!r} against {Y[r, c]!r}")
@@ -145,7 +149,7 @@ def close(p, q, where):
         for k, (u, v) in enumerate(zip(p, q)):
             close(u, v, f"{where}[{k}]")
     elif isinstance(p, float) and isinstance(q, (int, float)):
-        if abs(p - q) > rtol * max(abs(p), abs(q)):
+        if not abs(p - q) <= rtol * max(abs(p), abs(q)):
             bad.append(f"summary{where}: {p!r} against {q!r}")
     elif p != q:
         bad.append(f"summary{where}: {p!r} against {q!r}")
@@ -228,19 +232,25 @@ for dim in 2d 3d; do
 done
 
 CASE=$SRC/tests/mpi/coupled_fracture.toml
-for variant in paper traction biot; do
+for variant in paper traction biot eq20; do
     quick && [[ $variant != paper ]] && continue
     tag=coupled-$variant
     args=() nps=(2 3 4)
     quick && nps=(2)
     [[ $variant == traction ]] && args=(--set coupling.flaw_water=traction) nps=(2)
     [[ $variant == biot ]] && args=(--set coupling.biot_source=true) nps=(2)
+    # Eqs 20-22: the permeability follows the skeleton's mean effective stress.
+    [[ $variant == eq20 ]] && nps=(2 3) &&
+        args=(--set 'hydraulics.stress_permeability={ a = 0.1, biot_modulus = "10 GPa" }')
     if ! run 1 "one-$tag" "${args[@]}"; then
         not_ok "$tag: the one-rank run" "$(cat "one-$tag.log")"
         continue
     fi
     python3 -c "import json,sys; j=json.load(open(sys.argv[1])); sys.exit(not (j['coupling']['seepage_steps'] > 100 and j['pore_pressure_peak_Pa'] > 1e6 and j['fracture']['tension_breaks'] > 0))" \
         "one-$tag/summary.json" || not_ok "$tag: the case steps the seepage, holds water and breaks links"
+    [[ $variant == eq20 ]] && { [[ ! -f one-coupled-paper/history.csv ]] ||
+        cmp -s one-coupled-paper/history.csv "one-$tag/history.csv"; } &&
+        not_ok "$tag: the stress-dependent permeability changes the run"
     for np in "${nps[@]}"; do
         against "$tag" "$np" "${args[@]}"
     done
@@ -304,13 +314,23 @@ fi
 # SIGKILL of a 2-rank run after its first checkpoint; --resume on 2 and on 3 ranks. The
 # seepage case runs longer than its own (0.1 s of simulated time), so that the kill lands
 # inside the run; the fracture and coupled cases checkpoint every 100 of their 1600 steps.
-for kind in seepage fracture coupled; do
+# Implicit seepage through PETSc (a build with it) resumes too, within its tolerance of the
+# one-rank built-in solve (close_files below).
+kinds=(seepage fracture coupled)
+"$EHMSPH" --version | grep -q PETSc && kinds+=(implicit)
+for kind in "${kinds[@]}"; do
     quick && [[ $kind != fracture ]] && continue
     long=(--set output.checkpoint.every=100 --set output.images=false)
     case $kind in
     seepage)
         CASE=$SRC/tests/mpi/explicit_seepage.toml
         long=(--set time.end_time="0.1 s" --set output.images=false)
+        ;;
+    implicit)
+        CASE=$SRC/tests/mpi/explicit_seepage.toml
+        long=(--set time.end_time="0.1 s" --set output.images=false
+            --set seepage.integration=implicit --set seepage.dt="1e-4 s"
+            --set seepage.tolerance=1e-12)
         ;;
     fracture) CASE=$SRC/tests/mpi/dry_fracture.toml ;;
     coupled) CASE=$SRC/tests/mpi/coupled_fracture.toml ;;
@@ -340,7 +360,11 @@ for kind in seepage fracture coupled; do
         "$MPIEXEC" -n "$resume_np" "$EHMSPH" run "$CASE" --resume "$out" --threads 1 --quiet \
             "${long[@]}" >"$out.resume.log" 2>&1
         rc=$?
-        d=$(same_files "$reference" "$out" "2,$resume_np")
+        if [[ $kind == implicit ]]; then
+            d=$(close_files "$reference" "$out" "2,$resume_np" 1e-9)
+        else
+            d=$(same_files "$reference" "$out" "2,$resume_np")
+        fi
         what="$kind killed on 2 ranks (completed before the kill: ${finished_before_kill:-0}), resumed on $resume_np"
         [[ $rc -eq 0 && -z $d ]] && ok "$what: the uninterrupted run's files" ||
             not_ok "$what: the uninterrupted run's files" "exit $rc" "$d" "$(cat "$out.resume.log")"
@@ -358,7 +382,9 @@ if "$EHMSPH" --version | grep -q PETSc; then
         case $kind in
         implicit)
             CASE=$SRC/tests/mpi/explicit_seepage.toml
-            args=(--set seepage.integration=implicit --set seepage.dt="1e-4 s"
+            # Steps growing through six powers of two: the multigrid is set up six times.
+            args=(--set seepage.integration=implicit --set seepage.dt="1e-5 s"
+                --set seepage.dt_growth=1.25 --set seepage.dt_max="5e-4 s"
                 --set seepage.tolerance=1e-12)
             nps=(2 3)
             ;;
@@ -370,10 +396,12 @@ if "$EHMSPH" --version | grep -q PETSc; then
             ;;
         coupled)
             # No breaks (strengths far above the load): the comparison is of the coupling.
+            # With Eqs 20-22 the operator changes at every seepage step, and so the multigrid.
             CASE=$SRC/tests/mpi/coupled_fracture.toml
             args=(--set seepage.integration=implicit --set coupling.seepage_dt="1e-6 s"
                 --set seepage.tolerance=1e-12 --set material.tensile_strength="4 GPa"
-                --set material.cohesion="20 GPa")
+                --set material.cohesion="20 GPa"
+                --set 'hydraulics.stress_permeability={ a = 0.1, biot_modulus = "10 GPa" }')
             nps=(2)
             ;;
         esac
@@ -407,11 +435,6 @@ else
         "$SRC/tests/mpi/explicit_seepage.toml" --set seepage.integration=implicit \
         --set seepage.dt=1e-4
 fi
-
-# Not distributed yet.
-refused "Eqs 20-22 on 2 ranks" hydraulics.stress_permeability \
-    "$SRC/tests/mpi/coupled_fracture.toml" \
-    --set 'hydraulics.stress_permeability={ a = 0.1, biot_modulus = "10 GPa" }'
 CASE=$SRC/tests/mpi/explicit_seepage.toml
 
 # A failure on rank 0 alone (its folder cannot be made) ends every rank: exit 1, no hang.

@@ -73,8 +73,8 @@ public:
     // the rank's of its skeleton twin (flaw water: of its first partner with one), so that a
     // rank's seepage steps and pushes read and write its own skeleton particles; the seepage
     // steps its own particles (SeepageStepper::distribute), and the pushes are made for them.
-    // Explicit seepage only, and without Eqs 20-22 (the permeability is then every rank's,
-    // made from the link factors alone).
+    // Implicit seepage goes through PETSc (seepage_stepper.hpp); with Eqs 20-22 each rank
+    // makes its own particles' permeability from their stress and every rank gathers all.
     void distribute(Distribution &solid_distribution);
     void collect() override;
     // Wall time spent in advance_to and push_skeleton.

@@ -38,7 +38,8 @@ class PetscLinearSolver {
 public:
     // `system` is the owned x owned matrix whose pattern is fixed from now on; `distribution`
     // is the run's (null: one rank, every row). symmetric: conjugate gradients, else BiCGSTAB
-    // preconditioned from the right (so both test the true residual against `tolerance`).
+    // preconditioned from the right (so both test the unpreconditioned residual norm, as
+    // their recurrences update it, against `tolerance` times ||b||).
     // `preconditioner` is BoomerAmg or Jacobi (the caller resolves Auto).
     PetscLinearSolver(const SparseMatrix &system, const Distribution *distribution, bool symmetric,
                       PetscPreconditioner preconditioner, double tolerance);
