@@ -426,40 +426,29 @@ SolveReport ImplicitSeepage<Dim>::solve(const Eigen::VectorXd &rhs, const Eigen:
     const Index n = model_.particles().owned;
     Eigen::Map<Eigen::VectorXd> x(head.data(), n);
     Eigen::VectorXd sol;
-    int iterations = 0;
-    double error = 0.0;
-    bool converged = false;
-    if (petsc_solver_) {
+    CgReport report;
+    if (petsc_solver_ || symmetric_) {
         sol = guess;
-        const auto report = petsc_solver_->solve(system_, std::span<const double>(rhs.data(), n),
-                                                 std::span<double>(sol.data(), n));
-        iterations = report.iterations;
-        error = report.residual;
-        converged = report.converged;
-    } else if (symmetric_) {
-        sol = guess;
-        const auto report = block_conjugate_gradient(
-            system_, preconditioner_, std::span<const double>(rhs.data(), n),
-            std::span<double>(sol.data(), n), tolerance_, 20000);
-        iterations = report.iterations;
-        error = report.error;
-        converged = report.converged;
+        const std::span<const double> b(rhs.data(), n);
+        const std::span<double> s(sol.data(), n);
+        report = petsc_solver_
+                     ? petsc_solver_->solve(system_, b, s)
+                     : block_conjugate_gradient(system_, preconditioner_, b, s, tolerance_, 20000);
     } else {
         Eigen::BiCGSTAB<SparseMatrix, Eigen::DiagonalPreconditioner<double>> solver;
         solver.setTolerance(tolerance_);
         solver.setMaxIterations(20000);
         solver.compute(system_);
         sol = solver.solveWithGuess(rhs, guess);
-        iterations = static_cast<int>(solver.iterations());
-        error = solver.error();
-        converged = solver.info() == Eigen::Success;
+        report = {static_cast<int>(solver.iterations()), solver.error(),
+                  solver.info() == Eigen::Success};
     }
-    if (!converged || !sol.allFinite())
+    if (!report.converged || !sol.allFinite())
         throw RunError(
             fmt::format("seepage: linear solve did not converge ({} iterations, residual {:.3g})",
-                        iterations, error));
+                        report.iterations, report.error));
     x = sol;
-    return {iterations, error};
+    return {report.iterations, report.error};
 }
 
 template <int Dim>

@@ -3,6 +3,7 @@
 #include "ehm/core/error.hpp"
 
 #include <fmt/format.h>
+#include <numeric>
 
 #ifdef EHM_HAVE_PETSC
 #include <petscksp.h>
@@ -86,11 +87,9 @@ PetscLinearSolver::PetscLinearSolver(const SparseMatrix &system, const Distribut
         const auto mine = distribution->plan().mine();
         s.rows.assign(mine.begin(), mine.end());
     } else {
-        for (Index i = 0; i < n; ++i)
-            number[i] = static_cast<PetscInt>(i);
+        std::iota(number.begin(), number.end(), PetscInt{0});
         s.rows.resize(n);
-        for (Index i = 0; i < n; ++i)
-            s.rows[i] = i;
+        std::iota(s.rows.begin(), s.rows.end(), Index{0});
     }
     const auto *start = system.outerIndexPtr();
     const auto *column = system.innerIndexPtr();
@@ -150,8 +149,8 @@ void PetscLinearSolver::set_preconditioner_values(const SparseMatrix &system) {
     state_->rebuild = true;
 }
 
-PetscSolveReport PetscLinearSolver::solve(const SparseMatrix &system, std::span<const double> rhs,
-                                          std::span<double> x) {
+CgReport PetscLinearSolver::solve(const SparseMatrix &system, std::span<const double> rhs,
+                                  std::span<double> x) {
     auto &s = *state_;
     s.load(s.operator_matrix, system);
     // The multigrid hierarchy is set up again only when the preconditioner's values changed.
@@ -219,8 +218,8 @@ PetscLinearSolver::PetscLinearSolver(const SparseMatrix &, const Distribution *,
 }
 PetscLinearSolver::~PetscLinearSolver() = default;
 void PetscLinearSolver::set_preconditioner_values(const SparseMatrix &) {}
-PetscSolveReport PetscLinearSolver::solve(const SparseMatrix &, std::span<const double>,
-                                          std::span<double>) {
+CgReport PetscLinearSolver::solve(const SparseMatrix &, std::span<const double>,
+                                  std::span<double>) {
     return {};
 }
 std::string PetscLinearSolver::name() const {

@@ -67,7 +67,6 @@ std::unique_ptr<RunAssembly> assemble_seepage_run(const Scenario &sc, const RunO
     // Refuses an unstable dt before anything is written.
     r.stepping = std::make_unique<SeepageStepper<Dim>>(sc, model);
     if (opt.comm.distributed()) {
-        check_distributed_seepage(sc, opt.comm.size());
         // The same decomposition on every rank (decomposition.hpp), after the stable step
         // (which needs every particle's operator).
         r.distribution = distribute_by_links(opt.comm, model.particles, model.links);

@@ -12,11 +12,6 @@ namespace ehm {
 const char *scheme_name(SeepageScheme s) {
     return s == SeepageScheme::Paper ? "paper" : "brookshaw";
 }
-const char *integration_name(Integration i) {
-    return i == Integration::Explicit   ? "explicit"
-           : i == Integration::Implicit ? "implicit"
-                                        : "steady";
-}
 
 namespace {
 

@@ -95,6 +95,12 @@ template <int Dim> double SeepageStepper<Dim>::step(double limit) {
     return dt;
 }
 
+const char *integration_name(Integration i) {
+    return i == Integration::Explicit   ? "explicit"
+           : i == Integration::Implicit ? "implicit"
+                                        : "steady";
+}
+
 void check_distributed_seepage(const Scenario &sc, int ranks) {
     if (sc.seepage.integration == Integration::Explicit)
         return;
@@ -104,13 +110,11 @@ void check_distributed_seepage(const Scenario &sc, int ranks) {
                                      "rank; under mpirun ({} ranks) use \"petsc\" or \"auto\"",
                                      ranks));
     if (!built_with_petsc())
-        throw InputError(
-            sc.seepage.integration_place,
-            fmt::format("key 'seepage.integration': \"{}\" under mpirun ({} ranks) "
-                        "needs a build with PETSc (Debian's petsc-dev; ehmsph "
-                        "--version names it); use \"explicit\" or one rank",
-                        sc.seepage.integration == Integration::Steady ? "steady" : "implicit",
-                        ranks));
+        throw InputError(sc.seepage.integration_place,
+                         fmt::format("key 'seepage.integration': \"{}\" under mpirun ({} ranks) "
+                                     "needs a build with PETSc (Debian's petsc-dev; ehmsph "
+                                     "--version names it); use \"explicit\" or one rank",
+                                     integration_name(sc.seepage.integration), ranks));
 }
 
 template <int Dim> void SeepageStepper<Dim>::distribute(Distribution &distribution) {

@@ -2,8 +2,8 @@
 // The implicit seepage's linear solve through PETSc (Debian's petsc-dev, built with hypre):
 // KSP with BoomerAMG or Jacobi, on one rank or distributed over MPI_COMM_WORLD. The rest of the
 // code does not include petsc.h. Without PETSc in the build built_with_petsc() says false and
-// the constructor throws a RunError; the scenario reader refuses the choice before that
-// (seepage.linear_solver).
+// the constructor throws a RunError; the seepage stepper refuses the choice before that, as an
+// input error at seepage.linear_solver (seepage_stepper.cpp).
 //
 // The system is the implicit solver's own, a I - c L (implicit_solver.hpp), given as the
 // replicated owned x owned CSR matrix. Each rank hands PETSc the rows of its own particles
@@ -28,12 +28,6 @@
 
 namespace ehm {
 
-struct PetscSolveReport {
-    int iterations = 0;
-    double residual = 0.0; // ||b - A x|| / ||b||
-    bool converged = false;
-};
-
 class PetscLinearSolver {
 public:
     // `system` is the owned x owned matrix whose pattern is fixed from now on; `distribution`
@@ -51,8 +45,9 @@ public:
     void set_preconditioner_values(const SparseMatrix &system);
     // Solves system x = rhs for this rank's rows, from `x` as the initial guess; afterwards
     // `x` (every owned particle) holds this rank's rows of the solution, the rest untouched.
-    PetscSolveReport solve(const SparseMatrix &system, std::span<const double> rhs,
-                           std::span<double> x);
+    // The report is the built-in CG's (block_cholesky.hpp): error = the final residual norm
+    // over ||b||.
+    CgReport solve(const SparseMatrix &system, std::span<const double> rhs, std::span<double> x);
     // "petsc cg + boomeramg" and the like, for the summary: the KSP and PC types as set up,
     // PETSC_OPTIONS included.
     [[nodiscard]] std::string name() const;

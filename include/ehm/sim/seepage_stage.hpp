@@ -10,7 +10,6 @@
 namespace ehm {
 
 const char *scheme_name(SeepageScheme s);
-const char *integration_name(Integration i);
 
 template <int Dim> class SeepageStage final : public Stage {
 public:

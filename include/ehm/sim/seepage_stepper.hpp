@@ -12,6 +12,9 @@
 
 namespace ehm {
 
+// "explicit", "implicit" or "steady", as seepage.integration spells it.
+const char *integration_name(Integration i);
+
 // InputError where the scenario's seepage cannot run on `ranks` ranks: implicit or steady
 // integration needs PETSc (seepage.linear_solver "petsc" or "auto").
 void check_distributed_seepage(const Scenario &sc, int ranks);
