@@ -48,6 +48,7 @@ add_library(ehm
     src/io/bitmap_font.cpp
     src/io/curve_plot.cpp
     src/io/checkpoint.cpp
+    src/io/checkpoint_pieces.cpp
     src/io/csv_log.cpp
     src/core/field_store.cpp
     src/time/schedule.cpp

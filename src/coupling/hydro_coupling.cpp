@@ -440,9 +440,10 @@ template <int Dim> void HydroCoupling<Dim>::register_fields(Registry &registry) 
             kappa_restored_.resize(model_->particles.owned);
             r.fill<double>("coupling_permeability", std::span<double>(kappa_restored_));
         });
-    f.keep<Dim, 1>("coupling_seepage_force", seepage_force_);
-    f.keep<Dim, 1>("coupling_load", load_);
-    f.keep("coupling_volume_seen", volume_seen_);
+    const auto seepage_rows = kept_rows(seepage_distribution_.get());
+    f.keep<Dim, 1>("coupling_seepage_force", seepage_force_, seepage_rows);
+    f.keep<Dim, 1>("coupling_load", load_, kept_rows(solid_distribution_));
+    f.keep("coupling_volume_seen", volume_seen_, seepage_rows);
     f.keep("coupling_rebase", rebase_);
     f.keep_value("coupling_dt", dt_);
     f.keep_value("coupling_stable_times_rate", stable_times_rate_);

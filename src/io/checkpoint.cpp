@@ -17,7 +17,7 @@ template <class T> void put(std::string &out, T v) {
     out.append(reinterpret_cast<const char *>(&v), sizeof(T));
 }
 
-std::uint32_t crc(const std::string &bytes) {
+std::uint32_t crc32_of(const std::string &bytes) {
     uLong c = crc32(0L, Z_NULL, 0);
     std::size_t at = 0;
     while (at < bytes.size()) { // zlib takes uInt lengths
@@ -32,21 +32,33 @@ std::uint32_t crc(const std::string &bytes) {
 
 void CheckpointWriter::add_bytes(const std::string &name, std::size_t size, std::size_t count,
                                  const void *data) {
-    put<std::uint32_t>(body_, static_cast<std::uint32_t>(name.size()));
-    body_ += name;
-    put<std::uint32_t>(body_, static_cast<std::uint32_t>(size));
-    put<std::uint64_t>(body_, static_cast<std::uint64_t>(count));
-    body_.append(static_cast<const char *>(data), size * count);
-    ++sections_;
+    sections_.push_back(
+        {name, size, count, std::string(static_cast<const char *>(data), size * count)});
 }
 
-void CheckpointWriter::write(const std::filesystem::path &path) const {
-    std::string out(magic, sizeof(magic));
-    put<std::uint32_t>(out, checkpoint_version);
-    put<std::uint32_t>(out, sections_);
-    put<std::uint32_t>(out, crc(body_));
-    out += body_;
-    write_file_atomic(path, out);
+std::uint32_t CheckpointWriter::write(const std::filesystem::path &path, bool own) const {
+    std::string body;
+    for (const auto &s : sections_) {
+        put<std::uint32_t>(body, static_cast<std::uint32_t>(s.name.size()));
+        body += s.name;
+        put<std::uint32_t>(body, static_cast<std::uint32_t>(s.size));
+        put<std::uint64_t>(body, static_cast<std::uint64_t>(s.count));
+        body += s.bytes;
+    }
+    const std::uint32_t sum = crc32_of(body);
+    std::string header(magic, sizeof(magic));
+    put<std::uint32_t>(header, checkpoint_version);
+    put<std::uint32_t>(header, static_cast<std::uint32_t>(sections_.size()));
+    put<std::uint32_t>(header, sum);
+    const auto produce = [&](const ByteSink &sink) {
+        sink(header);
+        sink(body);
+    };
+    if (own)
+        write_own_file_atomic(path, produce);
+    else
+        write_file_atomic(path, produce);
+    return sum;
 }
 
 CheckpointReader::CheckpointReader(const std::filesystem::path &path) : path_(path) {
@@ -69,8 +81,9 @@ CheckpointReader::CheckpointReader(const std::filesystem::path &path) : path_(pa
     const auto count = read_u32(sizeof(magic) + 4);
     const auto expected = read_u32(sizeof(magic) + 8);
     const std::string body = all.substr(header);
-    if (crc(body) != expected)
+    if (crc32_of(body) != expected)
         throw RunError(fmt::format("checkpoint {} is damaged (checksum mismatch)", path.string()));
+    crc_ = expected;
     std::size_t at = 0;
     auto need = [&](std::size_t n) {
         if (n > body.size() - at)
@@ -95,6 +108,7 @@ CheckpointReader::CheckpointReader(const std::filesystem::path &path) : path_(pa
         sections_[name] = Section{size, n, body.substr(at, size * n)};
         at += size * n;
     }
+    merge_pieces();
 }
 
 const CheckpointReader::Section &CheckpointReader::section(const std::string &name,

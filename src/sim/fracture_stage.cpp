@@ -52,8 +52,8 @@ FractureStage<Dim>::FractureStage(const Scenario &sc, SolidSetup<Dim> &setup,
 
 template <int Dim> void FractureStage<Dim>::register_fields(Registry &registry) {
     auto &f = registry.fields;
-    f.keep("tension_breaks", tension_breaks_);
-    f.keep("shear_breaks", shear_breaks_);
+    f.keep("tension_breaks", tension_breaks_, kept_rows(distribution_));
+    f.keep("shear_breaks", shear_breaks_, kept_rows(distribution_));
     f.keep_custom(
         "crack_analysis",
         [this](io::CheckpointWriter &w) { w.add<double>("crack_analysis", cracks_.state()); },

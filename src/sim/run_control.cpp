@@ -2,6 +2,7 @@
 
 #include "ehm/core/error.hpp"
 #include "ehm/io/atomic_file.hpp"
+#include "ehm/io/checkpoint_pieces.hpp"
 #include "ehm/sim/driver.hpp"
 #include "ehm/sim/run_assembly.hpp"
 
@@ -234,23 +235,72 @@ std::optional<io::CheckpointReader> open_output_folder(const RunOptions &opt, co
 CheckpointFiles::CheckpointFiles(fs::path out, long every, long keep)
     : dir_(std::move(out) / "checkpoints"), every_(every), keep_(std::max(1L, keep)) {}
 
+namespace {
+
+// The step of a checkpoint's name (step_NNNNNNNNNNNN.ckpt or .pieces), or -1.
+long step_of(const fs::path &p) {
+    const auto name = p.filename().string();
+    if (name.rfind("step_", 0) != 0 || (p.extension() != ".ckpt" && p.extension() != ".pieces"))
+        return -1;
+    try {
+        return std::stol(name.substr(5, p.stem().string().size() - 5));
+    } catch (const std::exception &) {
+        return -1;
+    }
+}
+
+} // namespace
+
 void CheckpointFiles::write(const io::CheckpointWriter &writer, long step) const {
     if (!io::writes_output())
         return;
     std::error_code ec;
     fs::create_directories(dir_, ec);
     writer.write(dir_ / fmt::format("step_{:012d}.ckpt", step));
-    std::vector<fs::path> files;
+    prune(step);
+}
+
+void CheckpointFiles::write_pieces(const io::CheckpointWriter &whole,
+                                   std::span<const io::DistributedSection> distributed, long step,
+                                   const Communicator &comm) const {
+    const auto manifest = dir_ / fmt::format("step_{:012d}.ckpt", step);
+    std::error_code ec;
+    fs::create_directories(io::pieces_folder(manifest), ec); // every rank: any may be first
+    const auto crc = io::checkpoint_piece(whole, distributed, comm.rank())
+                         .write(io::piece_path(manifest, comm.rank()), true);
+    // Every piece is in place before the manifest names it (CRC-32s are exact in a double).
+    const double mine = crc;
+    const auto all = comm.allgatherv(std::span<const double>(&mine, 1));
+    if (!io::writes_output())
+        return;
+    std::vector<std::uint32_t> crcs;
+    for (const double c : all)
+        crcs.push_back(static_cast<std::uint32_t>(c));
+    io::checkpoint_manifest(whole, distributed, crcs).write(manifest);
+    prune(step);
+}
+
+void CheckpointFiles::prune(long step) const {
+    std::error_code ec;
+    std::vector<fs::path> manifests;
     for (const auto &e : fs::directory_iterator(dir_, ec))
-        if (e.path().extension() == ".ckpt" && e.path().filename().string().rfind("step_", 0) == 0)
-            files.push_back(e.path());
-    std::sort(files.rbegin(), files.rend());
-    for (std::size_t k = static_cast<std::size_t>(keep_); k < files.size(); ++k)
-        fs::remove(files[k], ec);
-    // Temporaries of writes a killed run left half done.
-    for (const auto &e : fs::directory_iterator(dir_, ec))
-        if (e.path().filename().string().find(".tmp-") != std::string::npos)
-            fs::remove(e.path(), ec);
+        if (e.path().extension() == ".ckpt" && step_of(e.path()) >= 0)
+            manifests.push_back(e.path());
+    std::sort(manifests.rbegin(), manifests.rend()); // zero-padded: newest first
+    for (std::size_t k = static_cast<std::size_t>(keep_); k < manifests.size(); ++k) {
+        fs::remove(manifests[k], ec); // the manifest first: its pieces are then unused
+        fs::remove_all(io::pieces_folder(manifests[k]), ec);
+    }
+    // What a killed run left half done: pieces of an earlier step without a manifest (other
+    // ranks may already be writing a later step's), and temporaries of writes.
+    for (const auto &e : fs::directory_iterator(dir_, ec)) {
+        const auto &p = e.path();
+        if (p.extension() == ".pieces" && step_of(p) >= 0 && step_of(p) < step &&
+            !fs::exists(fs::path(p).replace_extension(".ckpt"), ec))
+            fs::remove_all(p, ec);
+        else if (p.filename().string().find(".tmp-") != std::string::npos)
+            fs::remove(p, ec);
+    }
 }
 
 void CheckpointFiles::write_named(const io::CheckpointWriter &writer,

@@ -155,7 +155,7 @@ template <int Dim> std::span<const Vec<Dim>> SeepageStepper<Dim>::darcy() {
 }
 
 template <int Dim> void SeepageStepper<Dim>::register_fields(FieldStore &store) {
-    store.keep("head", head_);
+    store.keep("head", head_, kept_rows(distribution_));
     store.keep_value("dt", dt_);
     store.keep_value("time", time_);
     store.keep_value("steps", steps_);

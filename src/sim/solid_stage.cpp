@@ -194,24 +194,27 @@ template <int Dim> double SolidStage<Dim>::external_work() const {
 
 template <int Dim> void SolidStage<Dim>::register_fields(Registry &registry) {
     auto &f = registry.fields;
-    f.keep("external_work_per_particle", work_);
+    // A distributed run's checkpoint pieces take each rank's particles (and their links).
+    const auto rows = kept_rows(distribution_);
+    const auto link_rows = kept_rows(distribution_, setup_.links.offset);
+    f.keep("external_work_per_particle", work_, rows);
     f.keep_value("initial_kinetic_energy", kinetic0_);
     f.keep_growing("curve_strain", curve_strain_);
     f.keep_growing("curve_stress", curve_stress_);
     f.keep_growing("curve_gauge_strain", curve_gauge_);
-    f.keep<Dim, 1>("position", solid_.position());
-    f.keep<Dim, 1>("velocity", solid_.velocity());
-    f.keep<Dim, 1>("force", solid_.force_for_restore());
+    f.keep<Dim, 1>("position", solid_.position(), rows);
+    f.keep<Dim, 1>("velocity", solid_.velocity(), rows);
+    f.keep<Dim, 1>("force", solid_.force_for_restore(), rows);
     // F and the stresses of the last evaluation, which the coupling reads before the first
     // step (Eq 20 without the Biot source; the detached count of the summary): after breaks
     // they belong to the gradients before them, so they are restored, not evaluated again.
-    f.keep<Dim, Dim>("deformation", solid_.deformation_for_restore());
-    f.keep<Dim, Dim>("cauchy", solid_.cauchy_for_restore());
-    f.keep("link_factor", setup_.links.factor);
+    f.keep<Dim, Dim>("deformation", solid_.deformation_for_restore(), rows);
+    f.keep<Dim, Dim>("cauchy", solid_.cauchy_for_restore(), rows);
+    f.keep("link_factor", setup_.links.factor, link_rows);
     register_frame_fields(f);
     auto &h = registry.history;
     if (auto *contact = setup_.contact.get()) {
-        f.keep("contact_slot", contact->slot());
+        f.keep("contact_slot", contact->slot(), link_rows);
         f.keep_growing("contact_slots", contact->slots());
         f.keep_growing("contact_dissipated_per_slot", contact->dissipated_for_restore());
         f.keep_growing("contact_stored_per_slot", contact->stored_for_restore());

@@ -128,10 +128,12 @@ void Stepper::save_checkpoint(const std::string &name) {
     w.add_value<long>("step", step_);
     w.add_value<double>("clock_time", time_);
     store_.save(w);
-    if (name.empty())
-        checkpoints_.write(w, step_);
-    else
+    if (!name.empty()) // a failed state, for diagnosis: whole, from the gathered state
         checkpoints_.write_named(w, name);
+    else if (options_.comm.distributed())
+        checkpoints_.write_pieces(w, store_.distributed(), step_, options_.comm);
+    else
+        checkpoints_.write(w, step_);
 }
 
 nlohmann::json Stepper::summary(const std::string &status) const {

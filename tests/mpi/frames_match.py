@@ -3,9 +3,10 @@
     python3 frames_match.py SOURCE ONE DIST PIECES [RTOL]
 
 ONE and DIST are output folders; PIECES the piece counts a frame of DIST may have ("2", or
-"2,3" for a run killed on 2 ranks and resumed on 3; "1": DIST is a one-rank run too). Checks
-that both fields.pvd list the same times in the same order, that each frame of DIST is a
-.pvtu of an allowed number of non-empty pieces named like the one-rank .vtu, and that its
+"2,3" for a run killed on 2 ranks and resumed on 3; "1": DIST is a one-rank run too; "2,1"
+resumed on one). Checks that both fields.pvd list the same times in the same order, that
+each frame of DIST is a .pvtu of an allowed number of non-empty pieces (or, where 1 is
+allowed, a .vtu) named like the one-rank .vtu, and that its
 pieces, joined in the one-rank order by their particle_id, hold the one-rank frame's arrays
 bit for bit; with RTOL (implicit seepage, whose parallel multigrid is not invariant to the
 rank count), floating-point arrays within RTOL times the array's largest magnitude instead.
@@ -48,10 +49,11 @@ if [(f.time, f.steady) for f in frames_one] != [(f.time, f.steady) for f in fram
     problems.append(f"fields.pvd: times {[f.time for f in frames_one]} against "
                     f"{[f.time for f in frames_dist]}")
 for a, b in zip(frames_one, frames_dist):
-    one_rank = allowed == {1}
+    # A frame of one rank is a .vtu (a run resumed on one rank: "2,1"), of more a .pvtu.
+    one_rank = b.path.suffix == ".vtu" and 1 in allowed
     if a.path.suffix != ".vtu" or b.path.suffix != (".vtu" if one_rank else ".pvtu") or \
             a.path.stem != b.path.stem:
-        problems.append(f"{b.path.name}: not the {'.vtu' if one_rank else '.pvtu'} of "
+        problems.append(f"{b.path.name}: not the {'.vtu' if allowed == {1} else '.pvtu'} of "
                         f"{a.path.name}")
         continue
     sizes = [len(outputs.read_vtu(b.path.parent / piece.get("Source"))["Points"])

@@ -12,14 +12,15 @@
 #     cracks.csv, lines and probes to the plain one-rank run's, frames that are .pvtu of np
 #     non-empty pieces holding the one-rank frames' arrays bit for bit (frames_match.py), and
 #     summary.json equal but for timings and the rank count; so do 2 ranks of 2 threads each;
-#   - a 2-rank run killed with SIGKILL after its first checkpoint, resumed on 2 and on 3
-#     ranks, ends with the same files as the uninterrupted run (seepage, fracture, coupled);
+#   - a 2-rank run killed with SIGKILL after its first checkpoint, resumed on 1, 2 and 3
+#     ranks, ends with the same files as the uninterrupted run (seepage, fracture, coupled),
+#     and its checkpoints are a manifest with a piece per rank (io/checkpoint_pieces.hpp);
 #   - the fracture and coupled cases on 2 ranks x 2 threads, and the fracture case stopped
 #     by SIGINT to mpiexec and resumed (the full scope only);
 #   - in a build with PETSc, implicit seepage (np 2, 3; growing steps), a steady solve (np 3)
 #     and an implicit coupled run without breaks but with Eqs 20-22 (np 2), at a linear
 #     tolerance of 1e-12, within 1e-9 of the one-rank run of the built-in solvers
-#     (close_files), and so an implicit run killed on 2 ranks and resumed on 2 and 3; the
+#     (close_files), and so an implicit run killed on 2 ranks and resumed on 1, 2 and 3; the
 #     built-in solvers under mpirun are refused;
 #   - what does not run distributed (implicit seepage without PETSc) exits 2 naming the
 #     key, and writes nothing; a failure on rank 0 alone ends every rank with exit 1.
@@ -77,6 +78,14 @@ run() {
         "$MPIEXEC" -n "$np" "$EHMSPH" run "$CASE" --out "$out" --threads 1 --quiet "$@" \
             >"$out.log" 2>&1
     fi
+}
+
+# newest_pieces OUT: the pieces of the newest checkpoint in OUT (0: one file, a one-rank run's).
+newest_pieces() {
+    local manifest
+    manifest=$(compgen -G "$1/checkpoints/step_*.ckpt" | sort | tail -n 1)
+    [[ -n $manifest ]] || { echo none; return; }
+    compgen -G "${manifest%.ckpt}.pieces/rank_*.ckpt" | wc -l
 }
 
 # same_files A B PIECES: the files a run writes that must not depend on the rank count, B a
@@ -341,7 +350,7 @@ for kind in "${kinds[@]}"; do
     else
         run 1 "$reference" "${long[@]}" || not_ok "the long one-rank run" "$(cat "$reference.log")"
     fi
-    resume_nps=(2 3)
+    resume_nps=(1 2 3)
     quick && resume_nps=(3)
     for resume_np in "${resume_nps[@]}"; do
         out=killed-$kind-$resume_np
@@ -357,18 +366,48 @@ for kind in "${kinds[@]}"; do
         kill -KILL "$pid" 2>/dev/null
         wait "$pid" 2>/dev/null
         finished_before_kill=$(grep -c '"completed"' "$out/summary.json" 2>/dev/null)
-        "$MPIEXEC" -n "$resume_np" "$EHMSPH" run "$CASE" --resume "$out" --threads 1 --quiet \
-            "${long[@]}" >"$out.resume.log" 2>&1
+        killed_pieces=$(newest_pieces "$out")
+        if [[ $resume_np -eq 1 ]]; then
+            "$EHMSPH" run "$CASE" --resume "$out" --threads 1 --quiet "${long[@]}" \
+                >"$out.resume.log" 2>&1
+        else
+            "$MPIEXEC" -n "$resume_np" "$EHMSPH" run "$CASE" --resume "$out" --threads 1 --quiet \
+                "${long[@]}" >"$out.resume.log" 2>&1
+        fi
         rc=$?
         if [[ $kind == implicit ]]; then
             d=$(close_files "$reference" "$out" "2,$resume_np" 1e-9)
         else
             d=$(same_files "$reference" "$out" "2,$resume_np")
         fi
+        # The checkpoints: a manifest with one piece per rank (one file on one rank).
+        resumed_pieces=$(newest_pieces "$out")
+        [[ $killed_pieces == 2 ]] || d+="the killed run's newest checkpoint has $killed_pieces pieces; "
+        want=$resume_np
+        [[ $resume_np -eq 1 ]] && want=0
+        [[ $resumed_pieces == "$want" ]] ||
+            d+="the resumed run's newest checkpoint has $resumed_pieces pieces, not $want; "
         what="$kind killed on 2 ranks (completed before the kill: ${finished_before_kill:-0}), resumed on $resume_np"
         [[ $rc -eq 0 && -z $d ]] && ok "$what: the uninterrupted run's files" ||
             not_ok "$what: the uninterrupted run's files" "exit $rc" "$d" "$(cat "$out.resume.log")"
     done
+    # A damaged piece of the newest checkpoint (the finished run's last step, on 2 ranks):
+    # --resume warns, resumes from the checkpoint before it and ends with the same files.
+    if [[ $kind == fracture ]] && ! quick; then
+        out=killed-$kind-2
+        manifest=$(compgen -G "$out/checkpoints/step_*.ckpt" | sort | tail -n 1)
+        piece=${manifest%.ckpt}.pieces/rank_0001.ckpt
+        printf '\xff' | dd of="$piece" bs=1 seek=100 conv=notrunc status=none
+        "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --resume "$out" --threads 1 "${long[@]}" \
+            >"$out.damaged.log" 2>&1
+        rc=$?
+        d=$(same_files "$reference" "$out" "2")
+        grep -q "warning: skipped .*rank_0001.ckpt" "$out.damaged.log" || d+="no warning naming the piece; "
+        grep -q "resuming at step 1500" "$out.damaged.log" || d+="not resumed from step 1500; "
+        [[ $rc -eq 0 && -z $d ]] &&
+            ok "fracture: a damaged piece of the newest checkpoint is skipped with a warning; --resume from the one before gives the same files" ||
+            not_ok "fracture: a damaged piece, then --resume" "exit $rc" "$d" "$(cat "$out.damaged.log")"
+    fi
 done
 CASE=$SRC/tests/mpi/explicit_seepage.toml
 

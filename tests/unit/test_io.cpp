@@ -5,6 +5,7 @@
 #include "ehm/geom/lattice.hpp"
 #include "ehm/io/atomic_file.hpp"
 #include "ehm/io/checkpoint.hpp"
+#include "ehm/io/checkpoint_pieces.hpp"
 #include "ehm/io/csv_log.hpp"
 #include "ehm/io/png_writer.hpp"
 #include "ehm/io/vtu_writer.hpp"
@@ -334,6 +335,120 @@ TEST(Checkpoint, RoundTripsValuesAndDetectsDamage) {
     write_bytes(version);
     EXPECT_NE(message().find("format version 9"), std::string::npos);
     std::filesystem::remove(path);
+}
+
+// A distributed run's checkpoint: each rank's piece holds its particles' entries (rows of
+// per-particle arrays, links of per-link arrays, matrices' doubles), rank 0's also the
+// ghosts' tail; the manifest the rest. Read back through the manifest, the pieces of three
+// ranks with interleaved parts give the arrays whole (an empty one too), as one rank's file
+// does; a missing
+// piece, a piece of another checkpoint and pieces that overlap or leave a gap are refused.
+TEST(Checkpoint, PiecesOfThreeRanksGiveTheWholeStateBack) {
+    const auto dir = std::filesystem::temp_directory_path() / "ehm-test-pieces";
+    std::filesystem::remove_all(dir);
+    const auto manifest = dir / "step_000000000010.ckpt";
+    std::filesystem::create_directories(ehm::io::pieces_folder(manifest));
+    constexpr ehm::Index n = 7;                                        // owned particles
+    const std::vector<std::int64_t> offsets{0, 2, 2, 5, 6, 9, 10, 13}; // links per particle
+    const std::vector<std::vector<ehm::Index>> parts{{0, 3, 6}, {1, 4}, {2, 5}};
+    std::vector<double> head{1, 2, 3, 4, 5, 6, 7, -8, -9}; // two ghosts after the owned
+    std::vector<std::uint8_t> factor(13);
+    for (std::size_t k = 0; k < factor.size(); ++k)
+        factor[k] = static_cast<std::uint8_t>(100 + k);
+    std::vector<Eigen::Matrix2d> stress(n);
+    for (ehm::Index i = 0; i < n; ++i)
+        stress[i] << i, 10 * i, 100 * i, 1000 * i;
+    long step = 10;
+    std::vector<double> unused;
+    const auto original_head = head;
+    const auto original_factor = factor;
+    const auto original_stress = stress;
+
+    auto register_all = [&](ehm::FieldStore &store, const std::vector<ehm::Index> *mine) {
+        ehm::io::KeptRows rows, link_rows;
+        if (mine) {
+            rows = {*mine, n, {}};
+            link_rows = {*mine, n, offsets};
+        }
+        store.keep("head", head, rows);
+        store.keep("link_factor", factor, link_rows);
+        store.keep<2, 2>("stress", stress, rows);
+        store.keep("unused", unused, rows); // an array the run does not use: empty
+        store.keep_value("step", step);
+    };
+    auto write_pieces = [&](const std::vector<std::vector<ehm::Index>> &owners) {
+        std::vector<std::uint32_t> crcs;
+        for (int r = 0; r < int(owners.size()); ++r) {
+            ehm::FieldStore store;
+            register_all(store, &owners[r]);
+            ehm::io::CheckpointWriter whole;
+            store.save(whole);
+            crcs.push_back(ehm::io::checkpoint_piece(whole, store.distributed(), r)
+                               .write(ehm::io::piece_path(manifest, r), true));
+        }
+        ehm::FieldStore store0;
+        register_all(store0, &owners[0]);
+        ehm::io::CheckpointWriter whole;
+        store0.save(whole);
+        ehm::io::checkpoint_manifest(whole, store0.distributed(), crcs).write(manifest);
+    };
+    auto restore = [&] {
+        std::fill(head.begin(), head.end(), 0.0);
+        std::fill(factor.begin(), factor.end(), 0);
+        std::fill(stress.begin(), stress.end(), Eigen::Matrix2d::Zero());
+        step = 0;
+        ehm::FieldStore store;
+        register_all(store, nullptr);
+        const ehm::io::CheckpointReader reader(manifest);
+        store.restore(reader);
+        return reader.pieces();
+    };
+    auto refusal = [&] {
+        try {
+            restore();
+        } catch (const ehm::RunError &e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+
+    write_pieces(parts);
+    EXPECT_TRUE(std::filesystem::exists(dir / "step_000000000010.pieces" / "rank_0002.ckpt"));
+    {
+        const ehm::io::CheckpointReader m(dir / "step_000000000010.pieces" / "rank_0001.ckpt");
+        EXPECT_EQ(m.get<double>("head"), (std::vector<double>{2, 5})); // rank 1's rows only
+        EXPECT_EQ(m.get<std::uint8_t>("link_factor"),
+                  (std::vector<std::uint8_t>{106, 107, 108})); // particle 1 has none
+    }
+    EXPECT_EQ(restore(), 3);
+    EXPECT_EQ(head, original_head); // the ghosts' tail from rank 0's piece
+    EXPECT_EQ(factor, original_factor);
+    EXPECT_EQ(stress, original_stress);
+    EXPECT_EQ(step, 10);
+
+    // A piece of another checkpoint (rank 1's with other values) is not this manifest's.
+    const auto rank1 = ehm::io::piece_path(manifest, 1);
+    std::filesystem::copy_file(rank1, dir / "keep.ckpt");
+    head[1] = 42.0;
+    {
+        ehm::FieldStore store;
+        register_all(store, &parts[1]);
+        ehm::io::CheckpointWriter whole;
+        store.save(whole);
+        (void)ehm::io::checkpoint_piece(whole, store.distributed(), 1).write(rank1, true);
+    }
+    EXPECT_NE(refusal().find("belongs to another checkpoint"), std::string::npos) << refusal();
+    std::filesystem::remove(rank1);
+    EXPECT_NE(refusal().find("rank_0001.ckpt"), std::string::npos) << refusal();
+    std::filesystem::copy_file(dir / "keep.ckpt", rank1);
+    EXPECT_EQ(restore(), 3);
+
+    // Parts that overlap, and parts that leave particle 6 out.
+    write_pieces({{0, 3, 6}, {1, 4, 6}, {2, 5}});
+    EXPECT_NE(refusal().find("repeats entry"), std::string::npos) << refusal();
+    write_pieces({{0, 3}, {1, 4}, {2, 5}});
+    EXPECT_NE(refusal().find("is not covered"), std::string::npos) << refusal();
+    std::filesystem::remove_all(dir);
 }
 
 // A frame field that fills fewer values than particles x components is a stage's bug: the

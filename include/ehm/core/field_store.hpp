@@ -11,6 +11,7 @@
 // A new field is one registration: nothing else has to learn its name.
 #include "ehm/core/types.hpp"
 #include "ehm/io/checkpoint.hpp"
+#include "ehm/io/checkpoint_pieces.hpp"
 
 #include <deque>
 #include <functional>
@@ -60,12 +61,17 @@ class FieldStore {
 public:
     // Kept state, referred to in place. Arrays must keep their length between save and
     // restore, except `keep_growing` ones (the curve of a run), which are read back whole.
-    template <class T> void keep(const std::string &name, std::vector<T> &values);
+    // `rows` of a distributed run: the entries this rank writes into its checkpoint piece
+    // (checkpoint_pieces.hpp); without them the array goes whole into the manifest.
+    template <class T>
+    void keep(const std::string &name, std::vector<T> &values, io::KeptRows rows = {});
     template <class T> void keep_growing(const std::string &name, std::vector<T> &values);
     template <int R, int C>
-    void keep(const std::string &name, std::vector<Eigen::Matrix<double, R, C>> &values);
+    void keep(const std::string &name, std::vector<Eigen::Matrix<double, R, C>> &values,
+              io::KeptRows rows = {});
     template <int R, int C>
-    void keep(const std::string &name, std::span<Eigen::Matrix<double, R, C>> values);
+    void keep(const std::string &name, std::span<Eigen::Matrix<double, R, C>> values,
+              io::KeptRows rows = {});
     template <class T> void keep_value(const std::string &name, T &value);
     void keep_text(const std::string &name, std::function<std::string()> get,
                    std::function<void(std::string)> set);
@@ -89,6 +95,10 @@ public:
     // Fills every kept entry; throws RunError naming a missing or mismatched section.
     void restore(const io::CheckpointReader &r) const;
     [[nodiscard]] std::vector<std::string> kept_names() const;
+    // The kept arrays registered with rows (a distributed run's checkpoint pieces).
+    [[nodiscard]] std::span<const io::DistributedSection> distributed() const {
+        return distributed_;
+    }
 
     // Frame fields.
     void add_frame_field(std::string key, std::string name, int components,
@@ -118,7 +128,13 @@ private:
         std::function<void(io::CheckpointWriter &)> save;
         std::function<void(const io::CheckpointReader &)> restore;
     };
+    void mark_distributed(const std::string &name, io::KeptRows rows, int width) {
+        if (rows.distributed())
+            distributed_.push_back({name, rows, width});
+    }
+
     std::vector<Kept> kept_;
+    std::vector<io::DistributedSection> distributed_;
     std::deque<FrameField> fields_; // stable addresses
     long frame_ = 0;
     bool steady_frame_ = false;
@@ -126,7 +142,9 @@ private:
 
 // ---- templates ----
 
-template <class T> void FieldStore::keep(const std::string &name, std::vector<T> &values) {
+template <class T>
+void FieldStore::keep(const std::string &name, std::vector<T> &values, io::KeptRows rows) {
+    mark_distributed(name, rows, 1);
     kept_.push_back({name,
                      [&values, name](io::CheckpointWriter &w) {
                          w.add<T>(name, std::span<const T>(values));
@@ -145,8 +163,10 @@ template <class T> void FieldStore::keep_growing(const std::string &name, std::v
 }
 
 template <int R, int C>
-void FieldStore::keep(const std::string &name, std::vector<Eigen::Matrix<double, R, C>> &values) {
+void FieldStore::keep(const std::string &name, std::vector<Eigen::Matrix<double, R, C>> &values,
+                      io::KeptRows rows) {
     using M = Eigen::Matrix<double, R, C>;
+    mark_distributed(name, rows, R * C);
     // The vector, not a span of it: it may be resized between registration and use.
     kept_.push_back({name,
                      [&values, name](io::CheckpointWriter &w) {
@@ -158,8 +178,10 @@ void FieldStore::keep(const std::string &name, std::vector<Eigen::Matrix<double,
 }
 
 template <int R, int C>
-void FieldStore::keep(const std::string &name, std::span<Eigen::Matrix<double, R, C>> values) {
+void FieldStore::keep(const std::string &name, std::span<Eigen::Matrix<double, R, C>> values,
+                      io::KeptRows rows) {
     using M = Eigen::Matrix<double, R, C>;
+    mark_distributed(name, rows, R * C);
     kept_.push_back({name,
                      [values, name](io::CheckpointWriter &w) {
                          w.add_matrices<R, C>(name, std::span<const M>(values));

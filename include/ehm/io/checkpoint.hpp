@@ -6,6 +6,10 @@
 //
 //   "EHMSPHCK" (8 bytes) | format version u32 | section count u32 | CRC-32 of the rest u32
 //   per section: name length u32, name, element size u32, element count u64, bytes
+//
+// A distributed run's checkpoint is a manifest and one piece per rank (checkpoint_pieces.hpp);
+// the reader of a manifest reads its pieces too and gives the sections whole, so whoever
+// restores a run sees one checkpoint whatever the rank count that wrote it.
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdint>
@@ -46,19 +50,34 @@ public:
     void add_text(const std::string &name, const std::string &text) {
         add_bytes(name, 1, text.size(), text.data());
     }
-    // Written atomically (temporary name, then rename).
-    void write(const std::filesystem::path &path) const;
+    // `count` values of `size` bytes each.
+    void add_bytes(const std::string &name, std::size_t size, std::size_t count, const void *data);
+
+    // Written atomically (temporary name, then rename) by rank 0 (io::writes_output), or by
+    // this process whatever the rank with `own`; returns the CRC-32 written in its header.
+    std::uint32_t write(const std::filesystem::path &path, bool own = false) const;
+
+    struct Section {
+        std::string name;
+        std::size_t size = 0, count = 0;
+        std::string bytes;
+    };
+    [[nodiscard]] const std::vector<Section> &sections() const { return sections_; }
 
 private:
-    void add_bytes(const std::string &name, std::size_t size, std::size_t count, const void *data);
-    std::string body_;
-    std::uint32_t sections_ = 0;
+    std::vector<Section> sections_;
 };
 
 class CheckpointReader {
 public:
-    // Reads and verifies the file; throws RunError naming the file and what is wrong.
+    // Reads and verifies the file, and a manifest's pieces; throws RunError naming the file
+    // and what is wrong.
     explicit CheckpointReader(const std::filesystem::path &path);
+
+    // The CRC-32 of the file's sections (its header's).
+    [[nodiscard]] std::uint32_t crc() const { return crc_; }
+    // The pieces a manifest was read from (0 for a checkpoint in one file).
+    [[nodiscard]] int pieces() const { return pieces_; }
 
     [[nodiscard]] bool has(const std::string &name) const { return sections_.count(name) != 0; }
     template <class T> [[nodiscard]] std::vector<T> get(const std::string &name) const {
@@ -108,8 +127,13 @@ private:
     };
     [[nodiscard]] const Section &section(const std::string &name, std::size_t size) const;
     [[noreturn]] void fail(const std::string &name, const std::string &what) const;
+    // Reads the pieces a manifest lists and puts each distributed section together
+    // (checkpoint_pieces.cpp).
+    void merge_pieces();
     std::filesystem::path path_;
     std::map<std::string, Section> sections_;
+    std::uint32_t crc_ = 0;
+    int pieces_ = 0;
 };
 
 } // namespace ehm::io

@@ -11,6 +11,7 @@
 // per particle, in link order), so the state is bitwise the state of one rank.
 #include "ehm/core/types.hpp"
 #include "ehm/geom/particles.hpp"
+#include "ehm/io/checkpoint_pieces.hpp"
 #include "ehm/links/link_list.hpp"
 #include "ehm/parallel/communicator.hpp"
 
@@ -88,5 +89,14 @@ private:
     };
     mutable Scratch scratch_;
 };
+
+// The entries of a kept array over the owned particles (with `offsets`, over their links)
+// that this rank writes into its checkpoint piece; none (the array whole in the manifest) on
+// one rank.
+inline io::KeptRows kept_rows(const Distribution *d, std::span<const std::int64_t> offsets = {}) {
+    if (!d || !d->comm().distributed())
+        return {};
+    return {d->plan().mine(), static_cast<Index>(d->plan().part.size()), offsets};
+}
 
 } // namespace ehm

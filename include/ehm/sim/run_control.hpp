@@ -4,13 +4,15 @@
 // scenario comparison of --resume, SIGINT/SIGTERM handling and the memory check.
 #include "ehm/config/scenario.hpp"
 #include "ehm/io/checkpoint.hpp"
+#include "ehm/io/checkpoint_pieces.hpp"
 #include "ehm/parallel/communicator.hpp"
 
 #include <csignal>
-#include <signal.h> // sigaction (POSIX)
 #include <filesystem>
 #include <initializer_list>
 #include <optional>
+#include <signal.h> // sigaction (POSIX)
+#include <span>
 #include <string>
 #include <vector>
 
@@ -64,11 +66,20 @@ public:
     CheckpointFiles(std::filesystem::path out, long every, long keep);
     [[nodiscard]] bool due(long step) const { return every_ > 0 && step % every_ == 0; }
     void write(const io::CheckpointWriter &writer, long step) const;
+    // A distributed run's: every rank writes its piece of `whole`, then rank 0 the manifest
+    // (io/checkpoint_pieces.hpp). Collective.
+    void write_pieces(const io::CheckpointWriter &whole,
+                      std::span<const io::DistributedSection> distributed, long step,
+                      const Communicator &comm) const;
     // A checkpoint outside the schedule under its own name (failed_step_N.ckpt), never pruned
     // and never picked by --resume.
     void write_named(const io::CheckpointWriter &writer, const std::string &name) const;
 
 private:
+    // Keeps the newest `keep` checkpoints (with their pieces) and removes what a killed run
+    // left half written before `step`.
+    void prune(long step) const;
+
     std::filesystem::path dir_;
     long every_, keep_;
 };
