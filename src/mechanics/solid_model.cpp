@@ -57,6 +57,8 @@ template <int Dim> void SolidModel<Dim>::keep_own_runs() {
 }
 
 template <int Dim> void SolidModel<Dim>::distribute(Distribution &distribution) {
+    if (distribution_ == &distribution) // already (before the stable step)
+        return;
     distribution_ = &distribution;
     const auto &plan = distribution.plan();
     own_.assign(plan.mine().begin(), plan.mine().end());
@@ -209,13 +211,24 @@ template <int Dim> double SolidModel<Dim>::stable_step(int iterations) const {
     const Index n = particles_.owned;
     std::vector<Vec<Dim>> u(n), x(n), force(n);
     std::vector<Mat<Dim>> f(n), sigma(n), piola(n), cofactor(n);
-    const LinkForceInputs<Dim> in = elastic_inputs(piola, f, x);
+    LinkForceInputs<Dim> in = elastic_inputs(piola, f, x);
     for (Index i = 0; i < n; ++i)
         for (int d = 0; d < Dim; ++d) {
             const auto h = (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) ^
                            (0xBF58476D1CE4E5B9ull * (d + 1));
             u[i][d] = static_cast<double>((h >> 11) % 1000003) / 1000003.0 - 0.5;
         }
+    // A distributed run's ranks each evaluate their own particles (the halo's F from its
+    // owners), as a step does, and then every rank holds every u: the sums below add the same
+    // numbers in the same order on any rank count, so the step is one rank's to the bit.
+    in.own = own_;
+    in.reads = reads_;
+    const auto each = [](std::span<const Index> list, Index all, auto &&body) {
+        const auto m = static_cast<std::ptrdiff_t>(list.empty() ? all : Index(list.size()));
+#pragma omp parallel for schedule(static)
+        for (std::ptrdiff_t t = 0; t < m; ++t)
+            body(list.empty() ? Index(t) : list[t]);
+    };
     double omega2 = 0.0;
     const double amplitude = 1e-9 * std::sqrt(particles_.volume[0]);
     for (int it = 0; it < iterations; ++it) {
@@ -226,16 +239,17 @@ template <int Dim> double SolidModel<Dim>::stable_step(int iterations) const {
         for (Index i = 0; i < n; ++i)
             x[i] = particles_.position[i] + amplitude * u[i] / norm;
         deformation_gradient(particles_, links_, rows_, std::span<const Vec<Dim>>(x),
-                             std::span<Mat<Dim>>(f));
-#pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i)
-            stress_of(f[i], sigma[i], piola[i], cofactor[i]);
+                             std::span<Mat<Dim>>(f), std::span<const Index>(own_));
+        if (distribution_)
+            distribution_->exchange(std::span<double>(f.data()->data(), Dim * Dim * n), Dim * Dim);
+        each(reads_, n, [&](Index i) { stress_of(f[i], sigma[i], piola[i], cofactor[i]); });
         link_forces(particles_, links_, in, std::span<Vec<Dim>>(force));
+        each(own_, n, [&](Index i) { u[i] = -force[i] / (params_.density * amplitude); });
+        if (distribution_)
+            distribution_->gather(std::span<double>(u.data()->data(), Dim * n), Dim);
         double out = 0.0;
-        for (Index i = 0; i < n; ++i) {
-            u[i] = -force[i] / (params_.density * amplitude);
+        for (Index i = 0; i < n; ++i)
             out += u[i].squaredNorm();
-        }
         omega2 = std::sqrt(out);
     }
     if (omega2 <= 0)

@@ -58,8 +58,8 @@ void plot_curve(const Scenario &sc, const std::filesystem::path &path,
 }
 
 // A distributed run's parts (the same decomposition on every rank, decomposition.hpp,
-// weighted by the links, after the stable step, which needs every particle's operator), or
-// an input error for a seepage that cannot run distributed in this build.
+// weighted by the links), or an input error for a seepage that cannot run distributed in
+// this build.
 template <int Dim>
 std::unique_ptr<Distribution> solid_distribution(const Scenario &sc, const RunOptions &opt,
                                                  const SolidSetup<Dim> &s, bool coupled) {
@@ -119,14 +119,18 @@ std::unique_ptr<RunAssembly> assemble_solid_run(const Scenario &sc, const RunOpt
     auto &s = *r.setup;
     if (auto w = paper_scheme_warning(sc); w && sc.coupled())
         s.warnings.push_back(*w);
+    // A distributed run's parts first: each rank then evaluates its own particles in the
+    // stable step's probe too.
+    if (opt.comm.distributed()) {
+        r.distribution = solid_distribution(sc, opt, s, sc.coupled());
+        s.solid->distribute(*r.distribution);
+    }
     const auto [dt, stable] = mechanical_step(sc, *s.solid);
     // Coupled: the seepage model of the same sample (refuses an unstable seepage step here,
     // before anything is written).
     if (sc.coupled())
         r.coupling = std::make_unique<HydroCoupling<Dim>>(sc, s, dt);
     r.tractions = std::make_unique<EdgeTractions<Dim>>(sc, s); // refuses an edge without rock
-    if (opt.comm.distributed())
-        r.distribution = solid_distribution(sc, opt, s, r.coupling != nullptr);
     const char *kind = r.coupling ? "coupled" : "solid";
     for (const auto &w : s.warnings)
         if (!opt.quiet)

@@ -93,7 +93,8 @@ public:
     // Largest stable step: omega_max from power iteration on the linearised stiffness (small
     // displacements about the reference state, hourglass term included), reduced for the
     // damping and the artificial viscosity (see the .cpp); with contact, no longer than the
-    // step of a closed contact lattice.
+    // step of a closed contact lattice. Distributed (after distribute()), each rank evaluates
+    // its own particles and the result is one rank's to the bit.
     [[nodiscard]] double stable_step(int iterations = 100) const;
 
     [[nodiscard]] std::span<Vec<Dim>> position() { return x_; }
