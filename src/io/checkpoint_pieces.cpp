@@ -32,6 +32,16 @@ std::vector<std::uint64_t> ranges_of(const DistributedSection &d, std::size_t en
         else
             out.insert(out.end(), {first, count});
     };
+    if (r.items) {
+        for (const Index q : r.items()) {
+            if (std::uint64_t(q + 1) * w > entries)
+                throw RunError(fmt::format("checkpoint: section '{}' has {} values, item {} "
+                                           "needs {}",
+                                           d.name, entries, q, std::uint64_t(q + 1) * w));
+            add(std::uint64_t(q) * w, w);
+        }
+        return out;
+    }
     for (const Index i : r.mine) {
         const auto a = r.offsets.empty() ? std::uint64_t(i) : std::uint64_t(r.offsets[i]);
         const auto b = r.offsets.empty() ? std::uint64_t(i + 1) : std::uint64_t(r.offsets[i + 1]);

@@ -212,6 +212,17 @@ template <int Dim> void LinkContact<Dim>::collect() {
     }
 }
 
+template <int Dim> std::vector<Index> LinkContact<Dim>::own_slots() const {
+    std::vector<Index> mine;
+    for (std::size_t q = 0; q < slots_.size(); ++q) {
+        const LinkIndex k = slots_[q].link;
+        if (!distribution_ || distribution_->plan().part[links_.partner[links_.reverse[k]]] ==
+                                  distribution_->plan().rank)
+            mine.push_back(static_cast<Index>(q));
+    }
+    return mine;
+}
+
 template <int Dim> double LinkContact<Dim>::stable_step(double density) const {
     double omega2 = 0.0;
     for (Index i = 0; i < particles_.owned; ++i) {

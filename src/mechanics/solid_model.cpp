@@ -134,21 +134,41 @@ LinkForceInputs<Dim> SolidModel<Dim>::elastic_inputs(std::span<const Mat<Dim>> p
 
 template <int Dim> void SolidModel<Dim>::evaluate_forces(double dt) {
     const Index n = particles_.owned;
-    if (distribution_) { // the halo's positions and velocities (the drift moved them there)
-        distribution_->exchange(std::span<double>(x_.data()->data(), Dim * n), Dim);
-        distribution_->exchange(std::span<double>(v_.data()->data(), Dim * n), Dim);
-    }
-    deformation_gradient(particles_, links_, rows_, std::span<const Vec<Dim>>(x_),
-                         std::span<Mat<Dim>>(f_), std::span<const Index>(own_));
     if (distribution_) {
-        distribution_->exchange(std::span<double>(f_.data()->data(), Dim * Dim * n), Dim * Dim);
-        const auto m = static_cast<std::ptrdiff_t>(reads_.size());
+        // The halo's positions and velocities (the drift moved them there) are in flight
+        // while F is made for the particles that read none of them, then F of the rest; the
+        // halo's F while the own particles' stresses are made. Every value is the arithmetic
+        // of one rank's run, in whichever order the particles come.
+        auto &d = *distribution_;
+        const auto &plan = d.plan();
+        const std::span<double> x(x_.data()->data(), Dim * n), v(v_.data()->data(), Dim * n),
+            f(f_.data()->data(), Dim * Dim * n);
+        const auto gradient = [&](std::span<const Index> list) {
+            if (!list.empty()) // (an empty list would mean every particle)
+                deformation_gradient(particles_, links_, rows_, std::span<const Vec<Dim>>(x_),
+                                     std::span<Mat<Dim>>(f_), list);
+        };
+        const auto stresses = [&](std::span<const Index> list) {
+            const auto m = static_cast<std::ptrdiff_t>(list.size());
 #pragma omp parallel for schedule(static)
-        for (std::ptrdiff_t t = 0; t < m; ++t) {
-            const Index i = reads_[t];
-            stress_of(f_[i], sigma_[i], piola_[i], cofactor_[i]);
-        }
+            for (std::ptrdiff_t t = 0; t < m; ++t) {
+                const Index i = list[t];
+                stress_of(f_[i], sigma_[i], piola_[i], cofactor_[i]);
+            }
+        };
+        d.begin_exchange(x, Dim, 0);
+        d.begin_exchange(v, Dim, 1);
+        gradient(plan.interior);
+        d.end_exchange(x, Dim, 0);
+        gradient(plan.border);
+        d.begin_exchange(f, Dim * Dim);
+        stresses(own_);
+        d.end_exchange(v, Dim, 1);
+        d.end_exchange(f, Dim * Dim);
+        stresses(plan.halo);
     } else {
+        deformation_gradient(particles_, links_, rows_, std::span<const Vec<Dim>>(x_),
+                             std::span<Mat<Dim>>(f_));
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i)
             stress_of(f_[i], sigma_[i], piola_[i], cofactor_[i]);

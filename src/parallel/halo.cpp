@@ -42,8 +42,16 @@ HaloPlan make_halo_plan(const Particles<Dim> &p, const LinkList<Dim> &links, std
             std::sort(list->begin(), list->end());
             list->erase(std::unique(list->begin(), list->end()), list->end());
         }
+        plan.halo.insert(plan.halo.end(), reads[q].begin(), reads[q].end());
         if (!reads[q].empty() || !read_by[q].empty())
             plan.neighbours.push_back({q, std::move(read_by[q]), std::move(reads[q])});
+    }
+    std::sort(plan.halo.begin(), plan.halo.end());
+    for (const Index i : plan.members[rank]) {
+        bool inside = true;
+        for (LinkIndex k = links.offset[i]; k < links.offset[i + 1] && inside; ++k)
+            inside = plan.part[p.source_of(links.partner[k])] == rank;
+        (inside ? plan.interior : plan.border).push_back(i);
     }
     return plan;
 }
@@ -54,13 +62,16 @@ Distribution::Distribution(Communicator comm, HaloPlan plan) : comm_(comm), plan
                                            plan_.rank, plan_.ranks, comm_.rank(), comm_.size()));
 }
 
-Distribution::Channel &Distribution::channel(int width) {
+Distribution::Channel &Distribution::channel(int width, int slot) {
     for (auto &c : channels_)
-        if (c.width == width)
+        if (c.width == width && c.slot == slot)
             return c;
-    // The buffers are made once per width; the persistent requests are bound to them.
+    // The buffers are made once per width and slot; the persistent requests are bound to
+    // them, with a tag of their own (two exchanges of one width may be in flight together).
     auto &c = channels_.emplace_back();
     c.width = width;
+    c.slot = slot;
+    const int tag = width + 64 * slot;
     for (const auto &n : plan_.neighbours) {
         c.send.emplace_back(n.send.size() * width);
         c.receive.emplace_back(n.receive.size() * width);
@@ -68,17 +79,22 @@ Distribution::Channel &Distribution::channel(int width) {
     for (std::size_t q = 0; q < plan_.neighbours.size(); ++q) {
         const int other = plan_.neighbours[q].rank;
         if (!c.receive[q].empty())
-            c.messages.receive(other, c.receive[q], width);
+            c.messages.receive(other, c.receive[q], tag);
         if (!c.send[q].empty())
-            c.messages.send(other, c.send[q], width);
+            c.messages.send(other, c.send[q], tag);
     }
     return c;
 }
 
 void Distribution::exchange(std::span<double> values, int width) {
+    begin_exchange(values, width);
+    end_exchange(values, width);
+}
+
+void Distribution::begin_exchange(std::span<const double> values, int width, int slot) {
     if (!comm_.distributed())
         return;
-    auto &c = channel(width);
+    auto &c = channel(width, slot);
     const auto w = static_cast<std::size_t>(width);
     for (std::size_t q = 0; q < plan_.neighbours.size(); ++q) {
         const auto &list = plan_.neighbours[q].send;
@@ -87,6 +103,13 @@ void Distribution::exchange(std::span<double> values, int width) {
                 c.send[q][t * w + d] = values[static_cast<std::size_t>(list[t]) * w + d];
     }
     c.messages.start();
+}
+
+void Distribution::end_exchange(std::span<double> values, int width, int slot) {
+    if (!comm_.distributed())
+        return;
+    auto &c = channel(width, slot);
+    const auto w = static_cast<std::size_t>(width);
     c.messages.wait();
     for (std::size_t q = 0; q < plan_.neighbours.size(); ++q) {
         const auto &list = plan_.neighbours[q].receive;

@@ -215,10 +215,14 @@ template <int Dim> void SolidStage<Dim>::register_fields(Registry &registry) {
     auto &h = registry.history;
     if (auto *contact = setup_.contact.get()) {
         f.keep("contact_slot", contact->slot(), link_rows);
-        f.keep_growing("contact_slots", contact->slots());
-        f.keep_growing("contact_dissipated_per_slot", contact->dissipated_for_restore());
-        f.keep_growing("contact_stored_per_slot", contact->stored_for_restore());
-        f.keep_growing("contact_state_per_slot", contact->state_for_restore());
+        // The slots of this rank's links (they come with breaks), in its piece too.
+        io::KeptRows slot_rows;
+        if (rows.distributed())
+            slot_rows.items = [contact] { return contact->own_slots(); };
+        f.keep_growing("contact_slots", contact->slots(), slot_rows);
+        f.keep_growing("contact_dissipated_per_slot", contact->dissipated_for_restore(), slot_rows);
+        f.keep_growing("contact_stored_per_slot", contact->stored_for_restore(), slot_rows);
+        f.keep_growing("contact_state_per_slot", contact->state_for_restore(), slot_rows);
         h.add_column("contact_energy_J", [contact] { return contact->stored_energy(); });
         h.add_column("contact_dissipated_J", [contact] { return contact->dissipated(); });
         h.add_column("closed_contacts", [contact] { return double(contact->closed()); });

@@ -106,7 +106,9 @@ TEST(Decomposition, IsAPureFunctionOfItsInput) {
 
 // The halo plans of all ranks fit together: a rank receives exactly the owners of its
 // particles' partners that other ranks own (no more, no fewer), from their owners, and what
-// rank q sends to rank r is what r receives from q, in the same order.
+// rank q sends to rank r is what r receives from q, in the same order; its interior (the
+// particles with every partner its own) and border split its particles, and its halo is
+// every receive.
 TEST(Decomposition, HaloPlansReceiveExactlyThePartnersAndMatchEachOthersSends) {
     const auto p = lattice_of<2>(Vec<2>(29, 17));
     const auto links = build_links(p, 3.015, {}, Box<2>{});
@@ -141,6 +143,23 @@ TEST(Decomposition, HaloPlansReceiveExactlyThePartnersAndMatchEachOthersSends) {
                 EXPECT_EQ(sent, receive) << "rank " << q << " to " << r;
             }
             EXPECT_TRUE(std::is_sorted(plan.mine().begin(), plan.mine().end()));
+            // Interior: every partner this rank's; border: the others; halo: every receive.
+            std::vector<Index> interior, border, halo;
+            for (const Index i : plan.mine()) {
+                bool inside = true;
+                for (LinkIndex k = links.offset[i]; k < links.offset[i + 1]; ++k)
+                    inside = inside && part[links.partner[k]] == r;
+                (inside ? interior : border).push_back(i);
+            }
+            for (const auto &v : wanted)
+                halo.insert(halo.end(), v.begin(), v.end());
+            std::sort(halo.begin(), halo.end());
+            EXPECT_EQ(plan.interior, interior) << "rank " << r;
+            EXPECT_EQ(plan.border, border) << "rank " << r;
+            EXPECT_EQ(plan.halo, halo) << "rank " << r;
+            EXPECT_FALSE(plan.border.empty());
+            if (ranks == 2) // halves of 29 x 17 are wider than two horizons
+                EXPECT_FALSE(plan.interior.empty());
         }
     }
 }

@@ -338,11 +338,11 @@ TEST(Checkpoint, RoundTripsValuesAndDetectsDamage) {
 }
 
 // A distributed run's checkpoint: each rank's piece holds its particles' entries (rows of
-// per-particle arrays, links of per-link arrays, matrices' doubles), rank 0's also the
-// ghosts' tail; the manifest the rest. Read back through the manifest, the pieces of three
-// ranks with interleaved parts give the arrays whole (an empty one too), as one rank's file
-// does; a missing
-// piece, a piece of another checkpoint and pieces that overlap or leave a gap are refused.
+// per-particle arrays, links of per-link arrays, matrices' doubles, its items of an array
+// of items such as contact slots), rank 0's also the ghosts' tail; the manifest the rest. Read back
+// through the manifest, the pieces of three ranks with interleaved parts give the arrays whole (an
+// empty one too), as one rank's file does; a missing piece, a piece of another checkpoint and
+// pieces that overlap or leave a gap are refused.
 TEST(Checkpoint, PiecesOfThreeRanksGiveTheWholeStateBack) {
     const auto dir = std::filesystem::temp_directory_path() / "ehm-test-pieces";
     std::filesystem::remove_all(dir);
@@ -360,16 +360,27 @@ TEST(Checkpoint, PiecesOfThreeRanksGiveTheWholeStateBack) {
         stress[i] << i, 10 * i, 100 * i, 1000 * i;
     long step = 10;
     std::vector<double> unused;
+    std::vector<std::int32_t> slots{50, 51, 52, 53, 54}; // items: slot q is rank q % 3's
+    const auto original_slots = slots;
     const auto original_head = head;
     const auto original_factor = factor;
     const auto original_stress = stress;
 
-    auto register_all = [&](ehm::FieldStore &store, const std::vector<ehm::Index> *mine) {
-        ehm::io::KeptRows rows, link_rows;
+    auto register_all = [&](ehm::FieldStore &store, const std::vector<ehm::Index> *mine,
+                            int rank = -1) {
+        ehm::io::KeptRows rows, link_rows, slot_rows;
         if (mine) {
-            rows = {*mine, n, {}};
-            link_rows = {*mine, n, offsets};
+            rows = {*mine, n, {}, {}};
+            link_rows = {*mine, n, offsets, {}};
+            slot_rows.items = [rank, &slots] {
+                std::vector<ehm::Index> own;
+                for (std::size_t q = 0; q < slots.size(); ++q)
+                    if (int(q % 3) == rank)
+                        own.push_back(ehm::Index(q));
+                return own;
+            };
         }
+        store.keep_growing("slots", slots, slot_rows);
         store.keep("head", head, rows);
         store.keep("link_factor", factor, link_rows);
         store.keep<2, 2>("stress", stress, rows);
@@ -380,14 +391,14 @@ TEST(Checkpoint, PiecesOfThreeRanksGiveTheWholeStateBack) {
         std::vector<std::uint32_t> crcs;
         for (int r = 0; r < int(owners.size()); ++r) {
             ehm::FieldStore store;
-            register_all(store, &owners[r]);
+            register_all(store, &owners[r], r);
             ehm::io::CheckpointWriter whole;
             store.save(whole);
             crcs.push_back(ehm::io::checkpoint_piece(whole, store.distributed(), r)
                                .write(ehm::io::piece_path(manifest, r), true));
         }
         ehm::FieldStore store0;
-        register_all(store0, &owners[0]);
+        register_all(store0, &owners[0], 0);
         ehm::io::CheckpointWriter whole;
         store0.save(whole);
         ehm::io::checkpoint_manifest(whole, store0.distributed(), crcs).write(manifest);
@@ -396,6 +407,7 @@ TEST(Checkpoint, PiecesOfThreeRanksGiveTheWholeStateBack) {
         std::fill(head.begin(), head.end(), 0.0);
         std::fill(factor.begin(), factor.end(), 0);
         std::fill(stress.begin(), stress.end(), Eigen::Matrix2d::Zero());
+        slots.clear();
         step = 0;
         ehm::FieldStore store;
         register_all(store, nullptr);
@@ -417,6 +429,7 @@ TEST(Checkpoint, PiecesOfThreeRanksGiveTheWholeStateBack) {
     {
         const ehm::io::CheckpointReader m(dir / "step_000000000010.pieces" / "rank_0001.ckpt");
         EXPECT_EQ(m.get<double>("head"), (std::vector<double>{2, 5})); // rank 1's rows only
+        EXPECT_EQ(m.get<std::int32_t>("slots"), (std::vector<std::int32_t>{51, 54}));
         EXPECT_EQ(m.get<std::uint8_t>("link_factor"),
                   (std::vector<std::uint8_t>{106, 107, 108})); // particle 1 has none
     }
@@ -424,6 +437,7 @@ TEST(Checkpoint, PiecesOfThreeRanksGiveTheWholeStateBack) {
     EXPECT_EQ(head, original_head); // the ghosts' tail from rank 0's piece
     EXPECT_EQ(factor, original_factor);
     EXPECT_EQ(stress, original_stress);
+    EXPECT_EQ(slots, original_slots); // items that come and go, read back whole
     EXPECT_EQ(step, 10);
 
     // A piece of another checkpoint (rank 1's with other values) is not this manifest's.
@@ -432,7 +446,7 @@ TEST(Checkpoint, PiecesOfThreeRanksGiveTheWholeStateBack) {
     head[1] = 42.0;
     {
         ehm::FieldStore store;
-        register_all(store, &parts[1]);
+        register_all(store, &parts[1], 1);
         ehm::io::CheckpointWriter whole;
         store.save(whole);
         (void)ehm::io::checkpoint_piece(whole, store.distributed(), 1).write(rank1, true);

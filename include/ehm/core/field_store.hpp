@@ -65,7 +65,8 @@ public:
     // (checkpoint_pieces.hpp); without them the array goes whole into the manifest.
     template <class T>
     void keep(const std::string &name, std::vector<T> &values, io::KeptRows rows = {});
-    template <class T> void keep_growing(const std::string &name, std::vector<T> &values);
+    template <class T>
+    void keep_growing(const std::string &name, std::vector<T> &values, io::KeptRows rows = {});
     template <int R, int C>
     void keep(const std::string &name, std::vector<Eigen::Matrix<double, R, C>> &values,
               io::KeptRows rows = {});
@@ -154,7 +155,9 @@ void FieldStore::keep(const std::string &name, std::vector<T> &values, io::KeptR
                      }});
 }
 
-template <class T> void FieldStore::keep_growing(const std::string &name, std::vector<T> &values) {
+template <class T>
+void FieldStore::keep_growing(const std::string &name, std::vector<T> &values, io::KeptRows rows) {
+    mark_distributed(name, rows, 1);
     kept_.push_back({name,
                      [&values, name](io::CheckpointWriter &w) {
                          w.add<T>(name, std::span<const T>(values));

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -27,12 +28,15 @@ namespace ehm::io {
 // out of `particles`, and for an array over links their offsets (the links of particle i are
 // offsets[i] .. offsets[i + 1], offsets.size() = particles + 1). Entries after the last
 // particle's (a mirror's ghosts) go with rank 0's piece. particles = 0: not distributed.
+// An array of items that come and go (contact slots) gives its rank's items when it is
+// saved instead (`items`, ascending; every item is some rank's, so there is no tail).
 struct KeptRows {
     std::span<const Index> mine;
     Index particles = 0;
     std::span<const std::int64_t> offsets;
+    std::function<std::vector<Index>()> items;
 
-    [[nodiscard]] bool distributed() const { return particles > 0; }
+    [[nodiscard]] bool distributed() const { return particles > 0 || items; }
 };
 
 // A section of the whole checkpoint that goes into the pieces, `width` values per entry

@@ -120,6 +120,9 @@ public:
     // the slots of their links; collect() gives every rank every slot's state.
     void distribute(const Distribution &distribution);
     void collect();
+    // The slots whose link starts at this rank's particles (ascending): its checkpoint
+    // piece's (every slot when not distributed).
+    [[nodiscard]] std::vector<Index> own_slots() const;
     // Largest stable explicit step if every eligible link were a closed contact (Gershgorin:
     // omega^2 <= max_i 2 sum_j k_ij / (rho V_i); the tangential spring is no stiffer, beta <= 1).
     [[nodiscard]] double stable_step(double density) const;

@@ -31,6 +31,10 @@ struct HaloPlan {
         std::vector<Index> receive; // `rank`'s particles that this rank reads, ascending
     };
     std::vector<Neighbour> neighbours; // ascending rank
+    // This rank's particles with no partner on another rank (a pass over them needs no halo
+    // value, so it runs while the halo is in flight) and the rest, both ascending; the halo
+    // (every neighbour's receive), ascending.
+    std::vector<Index> interior, border, halo;
 
     [[nodiscard]] std::span<const Index> mine() const { return members[rank]; }
 };
@@ -61,6 +65,11 @@ public:
     // The halo's values arrive from their owners: `values` holds `width` doubles per particle
     // (owned particles first, by global index); only the halo's entries change.
     void exchange(std::span<double> values, int width);
+    // The same in two halves, for work that reads no halo value in between (the plan's
+    // `interior`): begin sends this rank's values that neighbours read, end receives the
+    // halo's. `slot` tells apart exchanges of one width in flight together.
+    void begin_exchange(std::span<const double> values, int width, int slot = 0);
+    void end_exchange(std::span<double> values, int width, int slot = 0);
     // Every rank's own values reach every rank: afterwards `values` (width per particle) is
     // the same everywhere for all owned particles.
     void gather(std::span<double> values, int width) const;
@@ -73,11 +82,11 @@ public:
 
 private:
     struct Channel {
-        int width = 0;
+        int width = 0, slot = 0;
         std::vector<std::vector<double>> send, receive; // per neighbour
         Communicator::Exchange messages;
     };
-    Channel &channel(int width);
+    Channel &channel(int width, int slot);
 
     Communicator comm_;
     HaloPlan plan_;
@@ -96,7 +105,7 @@ private:
 inline io::KeptRows kept_rows(const Distribution *d, std::span<const std::int64_t> offsets = {}) {
     if (!d || !d->comm().distributed())
         return {};
-    return {d->plan().mine(), static_cast<Index>(d->plan().part.size()), offsets};
+    return {d->plan().mine(), static_cast<Index>(d->plan().part.size()), offsets, {}};
 }
 
 } // namespace ehm
