@@ -154,7 +154,7 @@ void prepare_output_folder(const fs::path &out, const Scenario &sc, bool force,
         throw RunError(fmt::format("cannot create {}: {}", out.string(), ec.message()));
 }
 
-fs::path latest_checkpoint(const fs::path &out, std::vector<std::string> *skipped) {
+io::CheckpointReader latest_checkpoint(const fs::path &out, std::vector<std::string> *skipped) {
     const auto dir = out / "checkpoints";
     std::vector<fs::path> files;
     std::error_code ec;
@@ -166,8 +166,7 @@ fs::path latest_checkpoint(const fs::path &out, std::vector<std::string> *skippe
     std::sort(files.rbegin(), files.rend()); // zero-padded step numbers: newest first
     for (const auto &f : files) {
         try {
-            io::CheckpointReader probe(f);
-            return f;
+            return io::CheckpointReader(f);
         } catch (const RunError &e) {
             if (skipped)
                 skipped->push_back(e.what());
@@ -197,7 +196,7 @@ void check_resume_scenario(const io::CheckpointReader &ck, const Scenario &sc) {
 }
 
 Scenario scenario_of_run(const fs::path &out) {
-    const io::CheckpointReader ck(latest_checkpoint(out, nullptr));
+    const auto ck = latest_checkpoint(out, nullptr);
     if (!ck.has("scenario_document") || !ck.has("scenario_source"))
         throw InputError({out.string(), 0, 0},
                          "its checkpoint does not keep the scenario it was loaded from (an "
@@ -213,11 +212,10 @@ std::optional<io::CheckpointReader> open_output_folder(const RunOptions &opt, co
         return std::nullopt;
     }
     std::vector<std::string> skipped;
-    const auto path = latest_checkpoint(opt.out, &skipped);
+    std::optional<io::CheckpointReader> ck(latest_checkpoint(opt.out, &skipped));
     for (const auto &w : skipped)
         if (!opt.quiet)
             fmt::print(stderr, "warning: skipped {}\n", w);
-    std::optional<io::CheckpointReader> ck(std::in_place, path);
     check_resume_scenario(*ck, sc);
     if (ck->text("kind") != kind)
         throw InputError({"--resume " + opt.out.string(), 0, 0},

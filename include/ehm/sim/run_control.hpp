@@ -35,10 +35,11 @@ std::vector<std::string> scenario_differences(const std::string &before, const s
 void prepare_output_folder(const std::filesystem::path &out, const Scenario &sc, bool force,
                            const Communicator &comm = Communicator{});
 
-// The newest checkpoint in out/checkpoints that reads back whole; damaged ones are skipped
-// and named in `skipped`. Throws InputError when there is none.
-std::filesystem::path latest_checkpoint(const std::filesystem::path &out,
-                                        std::vector<std::string> *skipped);
+// The newest checkpoint in out/checkpoints that reads back whole (a manifest with its
+// pieces), as read; damaged ones are skipped and named in `skipped`. Throws InputError when
+// there is none.
+io::CheckpointReader latest_checkpoint(const std::filesystem::path &out,
+                                       std::vector<std::string> *skipped);
 
 // The scenario of the run in `out`, as loaded for it (overrides applied), from its latest
 // checkpoint: resuming needs the folder alone. Throws InputError when there is no checkpoint,
