@@ -143,7 +143,8 @@ int main(int argc, char **argv) {
             fmt::print(stderr, "{}\n", e.what());
         return 128 + e.signal();
     } catch (const ehm::RunError &e) {
-        // A failed guard is every rank's, a failed write rank 0's alone: end them all.
+        // A failed guard or checkpoint is every rank's, a failed write of the run's files
+        // rank 0's alone (a rank whose checkpoint piece failed said why): end them all.
         if (world.root())
             fmt::print(stderr, "error: run failed: {}\n", e.what());
         if (world.distributed())

@@ -428,7 +428,7 @@ template <int Dim> double HydroCoupling<Dim>::permeability(Index j) const {
 template <int Dim> void HydroCoupling<Dim>::register_fields(Registry &registry) {
     auto &f = registry.fields;
     run_->register_fields(f);
-    f.keep("coupling_damage", damage_);
+    f.keep("coupling_damage", damage_, kept_rows(seepage_distribution_.get()));
     f.keep_custom(
         "coupling_permeability",
         [this](io::CheckpointWriter &w) {
@@ -444,7 +444,7 @@ template <int Dim> void HydroCoupling<Dim>::register_fields(Registry &registry) 
     f.keep<Dim, 1>("coupling_seepage_force", seepage_force_, seepage_rows);
     f.keep<Dim, 1>("coupling_load", load_, kept_rows(solid_distribution_));
     f.keep("coupling_volume_seen", volume_seen_, seepage_rows);
-    f.keep("coupling_rebase", rebase_);
+    f.keep("coupling_rebase", rebase_, kept_rows(solid_distribution_));
     f.keep_value("coupling_dt", dt_);
     f.keep_value("coupling_stable_times_rate", stable_times_rate_);
     f.keep_value("coupling_dt_smallest", dt_smallest_);

@@ -68,6 +68,9 @@ Distribution::Channel &Distribution::channel(int width, int slot) {
             return c;
     // The buffers are made once per width and slot; the persistent requests are bound to
     // them, with a tag of their own (two exchanges of one width may be in flight together).
+    if (width <= 0 || width >= 64 || slot < 0)
+        throw std::logic_error(
+            fmt::format("Distribution: no channel of width {} and slot {}", width, slot));
     auto &c = channels_.emplace_back();
     c.width = width;
     c.slot = slot;
@@ -102,15 +105,24 @@ void Distribution::begin_exchange(std::span<const double> values, int width, int
             for (std::size_t d = 0; d < w; ++d)
                 c.send[q][t * w + d] = values[static_cast<std::size_t>(list[t]) * w + d];
     }
+    if (c.started)
+        throw std::logic_error(
+            fmt::format("Distribution: exchange of width {} slot {} begun twice", width, slot));
     c.messages.start();
+    c.started = true;
 }
 
 void Distribution::end_exchange(std::span<double> values, int width, int slot) {
     if (!comm_.distributed())
         return;
     auto &c = channel(width, slot);
+    if (!c.started)
+        throw std::logic_error(fmt::format("Distribution: exchange of width {} slot {} ended "
+                                           "without a begin",
+                                           width, slot));
     const auto w = static_cast<std::size_t>(width);
     c.messages.wait();
+    c.started = false;
     for (std::size_t q = 0; q < plan_.neighbours.size(); ++q) {
         const auto &list = plan_.neighbours[q].receive;
         for (std::size_t t = 0; t < list.size(); ++t)

@@ -67,8 +67,8 @@ std::unique_ptr<RunAssembly> assemble_seepage_run(const Scenario &sc, const RunO
     // Refuses an unstable dt before anything is written.
     r.stepping = std::make_unique<SeepageStepper<Dim>>(sc, model);
     if (opt.comm.distributed()) {
-        // The same decomposition on every rank (decomposition.hpp), after the stable step
-        // (which needs every particle's operator).
+        // The same decomposition on every rank (decomposition.hpp), after the seepage's
+        // stable step, which every rank computes whole (the solid's is shared: solid_run.cpp).
         r.distribution = distribute_by_links(opt.comm, model.particles, model.links);
         r.stepping->distribute(*r.distribution);
     }

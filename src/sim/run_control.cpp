@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
@@ -254,7 +255,9 @@ void CheckpointFiles::write(const io::CheckpointWriter &writer, long step) const
         return;
     std::error_code ec;
     fs::create_directories(dir_, ec);
-    writer.write(dir_ / fmt::format("step_{:012d}.ckpt", step));
+    const auto path = dir_ / fmt::format("step_{:012d}.ckpt", step);
+    writer.write(path);
+    fs::remove_all(io::pieces_folder(path), ec); // a killed distributed run's, of this step
     prune(step);
 }
 
@@ -264,17 +267,34 @@ void CheckpointFiles::write_pieces(const io::CheckpointWriter &whole,
     const auto manifest = dir_ / fmt::format("step_{:012d}.ckpt", step);
     std::error_code ec;
     fs::create_directories(io::pieces_folder(manifest), ec); // every rank: any may be first
-    const auto crc = io::checkpoint_piece(whole, distributed, comm.rank())
-                         .write(io::piece_path(manifest, comm.rank()), true);
-    // Every piece is in place before the manifest names it (CRC-32s are exact in a double).
-    const double mine = crc;
+    // A piece that cannot be written (a full disk) is one rank's failure: it says why, and
+    // every rank learns it from the gather below and stops, so none waits for the others.
+    double mine = -1.0; // the piece's CRC-32 (exact in a double), or -1: not written
+    try {
+        mine = io::checkpoint_piece(whole, distributed, comm.rank())
+                   .write(io::piece_path(manifest, comm.rank()), true);
+    } catch (const RunError &e) {
+        fmt::print(stderr, "error: rank {}: {}\n", comm.rank(), e.what());
+    }
+    // Every piece is in place before the manifest names it.
     const auto all = comm.allgatherv(std::span<const double>(&mine, 1));
+    std::vector<std::uint32_t> crcs;
+    for (std::size_t r = 0; r < all.size(); ++r) {
+        if (all[r] < 0)
+            throw RunError(fmt::format("rank {} could not write its checkpoint piece {}", r,
+                                       io::piece_path(manifest, static_cast<int>(r)).string()));
+        crcs.push_back(static_cast<std::uint32_t>(all[r]));
+    }
     if (!io::writes_output())
         return;
-    std::vector<std::uint32_t> crcs;
-    for (const double c : all)
-        crcs.push_back(static_cast<std::uint32_t>(c));
     io::checkpoint_manifest(whole, distributed, crcs).write(manifest);
+    // Pieces of more ranks that a killed run left in this step's folder.
+    for (const auto &e : fs::directory_iterator(io::pieces_folder(manifest), ec)) {
+        const auto name = e.path().filename().string();
+        int r = -1;
+        if (std::sscanf(name.c_str(), "rank_%d.ckpt", &r) == 1 && r >= comm.size())
+            fs::remove(e.path(), ec);
+    }
     prune(step);
 }
 

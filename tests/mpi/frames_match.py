@@ -50,7 +50,7 @@ if [(f.time, f.steady) for f in frames_one] != [(f.time, f.steady) for f in fram
                     f"{[f.time for f in frames_dist]}")
 for a, b in zip(frames_one, frames_dist):
     # A frame of one rank is a .vtu (a run resumed on one rank: "2,1"), of more a .pvtu.
-    one_rank = b.path.suffix == ".vtu" and 1 in allowed
+    one_rank = allowed == {1} or (b.path.suffix == ".vtu" and 1 in allowed)
     if a.path.suffix != ".vtu" or b.path.suffix != (".vtu" if one_rank else ".pvtu") or \
             a.path.stem != b.path.stem:
         problems.append(f"{b.path.name}: not the {'.vtu' if allowed == {1} else '.pvtu'} of "

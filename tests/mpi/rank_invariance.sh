@@ -14,7 +14,10 @@
 #     summary.json equal but for timings and the rank count; so do 2 ranks of 2 threads each;
 #   - a 2-rank run killed with SIGKILL after its first checkpoint, resumed on 1, 2 and 3
 #     ranks, ends with the same files as the uninterrupted run (seepage, fracture, coupled),
-#     and its checkpoints are a manifest with a piece per rank (io/checkpoint_pieces.hpp);
+#     and its checkpoints are a manifest with a piece per rank (io/checkpoint_pieces.hpp),
+#     at most the newest two kept, no piece folder without its manifest; a damaged piece of the
+#     newest checkpoint is skipped with a warning, and a piece one rank cannot write stops
+#     every rank (fracture, the full scope only);
 #   - the fracture and coupled cases on 2 ranks x 2 threads, and the fracture case stopped
 #     by SIGINT to mpiexec and resumed (the full scope only);
 #   - in a build with PETSc, implicit seepage (np 2, 3; growing steps), a steady solve (np 3)
@@ -387,6 +390,11 @@ for kind in "${kinds[@]}"; do
         [[ $resume_np -eq 1 ]] && want=0
         [[ $resumed_pieces == "$want" ]] ||
             d+="the resumed run's newest checkpoint has $resumed_pieces pieces, not $want; "
+        manifests=$(compgen -G "$out/checkpoints/step_*.ckpt" | wc -l)
+        [[ $manifests -ge 1 && $manifests -le 2 ]] || d+="$manifests checkpoints kept (keep = 2); "
+        for folder in $(compgen -G "$out/checkpoints/step_*.pieces"); do
+            [[ -f ${folder%.pieces}.ckpt ]] || d+="$folder has no manifest; "
+        done
         what="$kind killed on 2 ranks (completed before the kill: ${finished_before_kill:-0}), resumed on $resume_np"
         [[ $rc -eq 0 && -z $d ]] && ok "$what: the uninterrupted run's files" ||
             not_ok "$what: the uninterrupted run's files" "exit $rc" "$d" "$(cat "$out.resume.log")"
@@ -407,6 +415,22 @@ for kind in "${kinds[@]}"; do
         [[ $rc -eq 0 && -z $d ]] &&
             ok "fracture: a damaged piece of the newest checkpoint is skipped with a warning; --resume from the one before gives the same files" ||
             not_ok "fracture: a damaged piece, then --resume" "exit $rc" "$d" "$(cat "$out.damaged.log")"
+        # A piece that one rank cannot write (a folder where its file goes): every rank
+        # stops with exit 1, the error names that rank, and no manifest names the piece.
+        out=killed-$kind-1 # finished on one rank: its last checkpoint removed, resumed on 2
+        rm -f "$out/checkpoints/step_000000001600.ckpt"
+        mkdir -p "$out/checkpoints/step_000000001600.pieces/rank_0001.ckpt"
+        "$MPIEXEC" -n 2 "$EHMSPH" run "$CASE" --resume "$out" --threads 1 --quiet "${long[@]}" \
+            >"$out.unwritable.log" 2>&1
+        rc=$?
+        d=""
+        grep -q "error: rank 1: " "$out.unwritable.log" || d+="no error from rank 1; "
+        grep -q "rank 1 could not write its checkpoint piece" "$out.unwritable.log" ||
+            d+="rank 0 does not name rank 1; "
+        [[ -e $out/checkpoints/step_000000001600.ckpt ]] && d+="a manifest was written; "
+        [[ $rc -eq 1 && -z $d ]] &&
+            ok "fracture: a checkpoint piece that rank 1 cannot write stops both ranks (exit 1), named, with no manifest" ||
+            not_ok "fracture: an unwritable piece" "exit $rc" "$d" "$(cat "$out.unwritable.log")"
     fi
 done
 CASE=$SRC/tests/mpi/explicit_seepage.toml

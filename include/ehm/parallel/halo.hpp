@@ -15,6 +15,7 @@
 #include "ehm/links/link_list.hpp"
 #include "ehm/parallel/communicator.hpp"
 
+#include <deque>
 #include <memory>
 #include <span>
 #include <vector>
@@ -83,6 +84,7 @@ public:
 private:
     struct Channel {
         int width = 0, slot = 0;
+        bool started = false;                           // begun and not yet ended
         std::vector<std::vector<double>> send, receive; // per neighbour
         Communicator::Exchange messages;
     };
@@ -90,7 +92,7 @@ private:
 
     Communicator comm_;
     HaloPlan plan_;
-    std::vector<Channel> channels_;
+    std::deque<Channel> channels_; // stable addresses: a channel may be in flight
     // The gathers' buffers, kept between calls: fresh ones of this size are new pages,
     // zeroed by the kernel on first touch, every time.
     struct Scratch {
