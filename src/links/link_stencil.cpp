@@ -39,6 +39,18 @@ template <int Dim> void LinkStencil<Dim>::keep_part(std::span<const int> part, i
     make_runs();
 }
 
+template <int Dim> void LinkStencil<Dim>::keep_only(std::span<const Index> kept) {
+    std::vector<std::uint8_t> keep(member.size(), 0);
+    for (const Index i : kept)
+        keep[i] = 1;
+    if (foreign.empty())
+        foreign.assign(member.size(), 0);
+    for (std::size_t i = 0; i < member.size(); ++i)
+        if (!keep[i])
+            foreign[i] = 1, member[i] = 0;
+    make_runs();
+}
+
 namespace {
 
 // The particle's pattern: link count, row and partner offsets, hashed; 0 when a partner is a

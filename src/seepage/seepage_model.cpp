@@ -85,11 +85,11 @@ using Block = StencilBlock;
 } // namespace
 
 template <int Dim>
-void SeepageModel<Dim>::darcy_pass(std::span<const double> head, std::span<Vec<Dim>> darcy) const {
+void SeepageModel<Dim>::darcy_pass(std::span<const double> head, std::span<Vec<Dim>> darcy,
+                                   const LinkStencil<Dim> &st) const {
     const auto &L = links_;
     const auto &V = particles_.volume;
     const auto &kappa = permeability_;
-    const auto &st = stencil_;
     const Index owned = particles_.owned;
     double *soa = darcy_soa_.data();
     const auto one = [&](Index i) {
@@ -125,15 +125,16 @@ void SeepageModel<Dim>::darcy_pass(std::span<const double> head, std::span<Vec<D
         }
     };
     sweep_stencil(st, block, one);
-    if (distribution_) { // the divergence reads the halo's velocities, as arrays and as runs
-        distribution_->exchange(std::span<double>(darcy.data()->data(), Dim * owned), Dim);
-        if (soa)
-            for (const auto &n : distribution_->plan().neighbours)
-                for (const Index j : n.receive)
-                    for (int c = 0; c < Dim; ++c)
-                        soa[c * owned + j] = darcy[j][c];
-    }
-    update_ghost_vectors(particles_, darcy);
+}
+
+template <int Dim>
+void SeepageModel<Dim>::halo_velocities_as_runs(std::span<const Vec<Dim>> darcy) const {
+    if (darcy_soa_.empty())
+        return;
+    const Index owned = particles_.owned;
+    for (const Index j : distribution_->plan().halo)
+        for (int c = 0; c < Dim; ++c)
+            darcy_soa_[c * owned + j] = darcy[j][c];
 }
 
 template <int Dim>
@@ -141,11 +142,10 @@ void SeepageModel<Dim>::darcy_velocity(std::span<double> head, std::span<Vec<Dim
     if (distribution_)
         distribution_->exchange(head.first(particles_.owned), 1);
     refresh_ghost_heads(head, false);
-    darcy_pass(head, darcy);
-    if (distribution_) {
+    darcy_pass(head, darcy, stencil_);
+    if (distribution_)
         distribution_->gather(std::span<double>(darcy.data()->data(), Dim * particles_.owned), Dim);
-        update_ghost_vectors(particles_, darcy);
-    }
+    update_ghost_vectors(particles_, darcy);
 }
 
 template <int Dim> void SeepageModel<Dim>::refresh_heads(std::span<double> head) const {
@@ -156,8 +156,15 @@ template <int Dim> void SeepageModel<Dim>::refresh_heads(std::span<double> head)
 
 template <int Dim> void SeepageModel<Dim>::distribute(Distribution &distribution) {
     distribution_ = &distribution;
-    // The stencil's runs and the particles off it: this rank's particles only.
-    stencil_.keep_part(distribution.plan().part, distribution.plan().rank);
+    const auto &plan = distribution.plan();
+    // The stencil's runs and the particles off it: this rank's particles only; and the same
+    // split into the particles that read no halo value (a mirror ghost counts as its source)
+    // and the rest.
+    stencil_.keep_part(plan.part, plan.rank);
+    interior_stencil_ = stencil_;
+    interior_stencil_.keep_only(plan.interior);
+    border_stencil_ = stencil_;
+    border_stencil_.keep_only(plan.border);
 }
 
 template <int Dim>
@@ -174,11 +181,10 @@ double SeepageModel<Dim>::brookshaw_rate(std::span<const double> head, Index i) 
 }
 
 template <int Dim>
-void SeepageModel<Dim>::divergence_pass(std::span<const Vec<Dim>> darcy,
-                                        std::span<double> rate) const {
+void SeepageModel<Dim>::divergence_pass(std::span<const Vec<Dim>> darcy, std::span<double> rate,
+                                        const LinkStencil<Dim> &st) const {
     const auto &L = links_;
     const auto &V = particles_.volume;
-    const auto &st = stencil_;
     const Index owned = particles_.owned;
     const double *soa = darcy_soa_.data();
     const auto one = [&](Index i) {
@@ -213,25 +219,60 @@ void SeepageModel<Dim>::divergence_pass(std::span<const Vec<Dim>> darcy,
 template <int Dim>
 void SeepageModel<Dim>::head_rate(std::span<double> head, std::span<Vec<Dim>> darcy,
                                   std::span<double> rate, bool homogeneous) const {
-    if (distribution_)
-        distribution_->exchange(head.first(particles_.owned), 1);
-    refresh_ghost_heads(head, homogeneous);
-    if (scheme_ == SeepageScheme::Paper) {
-        darcy_pass(head, darcy);
-        divergence_pass(darcy, rate);
+    if (distribution_) {
+        distributed_head_rate(head, darcy, rate, homogeneous);
         return;
     }
-    if (distribution_) {
-        const auto mine = distribution_->plan().mine();
-        const auto n = static_cast<std::ptrdiff_t>(mine.size());
-#pragma omp parallel for schedule(static)
-        for (std::ptrdiff_t t = 0; t < n; ++t)
-            rate[mine[t]] = brookshaw_rate(head, mine[t]);
+    refresh_ghost_heads(head, homogeneous);
+    if (scheme_ == SeepageScheme::Paper) {
+        darcy_pass(head, darcy, stencil_);
+        update_ghost_vectors(particles_, darcy);
+        divergence_pass(darcy, rate, stencil_);
         return;
     }
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < particles_.owned; ++i)
         rate[i] = brookshaw_rate(head, i);
+}
+
+template <int Dim>
+void SeepageModel<Dim>::distributed_head_rate(std::span<double> head, std::span<Vec<Dim>> darcy,
+                                              std::span<double> rate, bool homogeneous) const {
+    // Each pass in two halves: the particles that read no halo value while the halo's values
+    // are in flight, the rest after they arrived. The mirror ghosts are refreshed before the
+    // first half (those of this rank's sources are right then, the only ones it reads) and
+    // again after the halo arrived. Every rate is the arithmetic of one rank's run.
+    auto &d = *distribution_;
+    const auto &plan = d.plan();
+    const std::span<double> own_heads = head.first(particles_.owned);
+    d.begin_exchange(own_heads, 1);
+    refresh_ghost_heads(head, homogeneous);
+    if (scheme_ == SeepageScheme::Paper) {
+        darcy_pass(head, darcy, interior_stencil_);
+        d.end_exchange(own_heads, 1);
+        refresh_ghost_heads(head, homogeneous);
+        darcy_pass(head, darcy, border_stencil_);
+        // The divergence reads the halo's velocities, as arrays and as runs.
+        const std::span<double> own_darcy(darcy.data()->data(), Dim * particles_.owned);
+        d.begin_exchange(own_darcy, Dim);
+        update_ghost_vectors(particles_, darcy);
+        divergence_pass(darcy, rate, interior_stencil_);
+        d.end_exchange(own_darcy, Dim);
+        halo_velocities_as_runs(darcy);
+        update_ghost_vectors(particles_, darcy);
+        divergence_pass(darcy, rate, border_stencil_);
+        return;
+    }
+    const auto sweep = [&](std::span<const Index> list) {
+        const auto n = static_cast<std::ptrdiff_t>(list.size());
+#pragma omp parallel for schedule(static)
+        for (std::ptrdiff_t t = 0; t < n; ++t)
+            rate[list[t]] = brookshaw_rate(head, list[t]);
+    };
+    sweep(plan.interior);
+    d.end_exchange(own_heads, 1);
+    refresh_ghost_heads(head, homogeneous);
+    sweep(plan.border);
 }
 
 template class SeepageModel<2>;

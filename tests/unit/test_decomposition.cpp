@@ -1,5 +1,6 @@
 #include "ehm/geom/lattice.hpp"
 #include "ehm/links/link_list.hpp"
+#include "ehm/links/link_stencil.hpp"
 #include "ehm/parallel/decomposition.hpp"
 #include "ehm/parallel/halo.hpp"
 
@@ -160,6 +161,44 @@ TEST(Decomposition, HaloPlansReceiveExactlyThePartnersAndMatchEachOthersSends) {
             EXPECT_FALSE(plan.border.empty());
             if (ranks == 2) // halves of 29 x 17 are wider than two horizons
                 EXPECT_FALSE(plan.interior.empty());
+        }
+    }
+}
+
+// A rank's pass in two halves (the seepage's overlap): the stencil of its part split by
+// keep_only sweeps exactly the plan's interior in one half and its border in the other, each
+// particle once, and a run holds only particles on the pattern.
+TEST(Decomposition, StencilHalvesSweepTheInteriorAndTheBorderOnce) {
+    const auto p = lattice_of<2>(Vec<2>(41, 29));
+    auto links = build_links(p, 3.015, {}, Box<2>{});
+    correct_gradients(p, links);
+    const auto w = link_weights(links);
+    const auto whole = find_stencil(links, p.owned, std::span<const double>(p.volume));
+    ASSERT_FALSE(whole.runs.empty());
+    const auto swept = [](const LinkStencil<2> &st) {
+        std::vector<Index> v(st.others.begin(), st.others.end());
+        for (const auto &r : st.runs)
+            for (Index i = r.first; i < r.last; ++i)
+                v.push_back(i);
+        std::sort(v.begin(), v.end());
+        return v;
+    };
+    for (int ranks = 2; ranks <= 4; ++ranks) {
+        const auto part = bisect<2>(owned(p), std::span<const double>(w), ranks);
+        for (int r = 0; r < ranks; ++r) {
+            const auto plan = make_halo_plan(p, links, part, r, ranks);
+            auto mine = whole;
+            mine.keep_part(plan.part, r);
+            auto interior = mine, border = mine;
+            interior.keep_only(plan.interior);
+            border.keep_only(plan.border);
+            EXPECT_EQ(swept(interior), plan.interior) << ranks << " ranks, rank " << r;
+            EXPECT_EQ(swept(border), plan.border) << ranks << " ranks, rank " << r;
+            EXPECT_GT(interior.on_stencil(), 0) << ranks << " ranks, rank " << r;
+            for (const auto *st : {&interior, &border})
+                for (const auto &run : st->runs)
+                    for (Index i = run.first; i < run.last; ++i)
+                        EXPECT_TRUE(whole.member[i]) << "particle " << i;
         }
     }
 }

@@ -38,6 +38,9 @@ template <int Dim> struct LinkStencil {
     void make_runs();
     // From now on only the particles with part[i] == rank are swept (the runs made again).
     void keep_part(std::span<const int> part, int rank);
+    // From now on only the particles of `kept` (ascending, among those swept now) are swept:
+    // a part of a rank's particles, for a pass in two halves (the runs made again).
+    void keep_only(std::span<const Index> kept);
 };
 
 // The most common (row, partner offsets) pattern among the owned particles whose partners

@@ -80,10 +80,18 @@ public:
 
 private:
     void refresh_ghost_heads(std::span<double> head, bool homogeneous) const;
-    void darcy_pass(std::span<const double> head, std::span<Vec<Dim>> darcy) const;
+    // The passes over the particles that `st` sweeps (stencil_ or one of its halves).
+    void darcy_pass(std::span<const double> head, std::span<Vec<Dim>> darcy,
+                    const LinkStencil<Dim> &st) const;
+    void divergence_pass(std::span<const Vec<Dim>> darcy, std::span<double> rate,
+                         const LinkStencil<Dim> &st) const;
     // The Brookshaw pass for particle i.
     [[nodiscard]] double brookshaw_rate(std::span<const double> head, Index i) const;
-    void divergence_pass(std::span<const Vec<Dim>> darcy, std::span<double> rate) const;
+    // head_rate of a distributed run, its exchanges overlapped with the passes.
+    void distributed_head_rate(std::span<double> head, std::span<Vec<Dim>> darcy,
+                               std::span<double> rate, bool homogeneous) const;
+    // The halo's Darcy velocities copied into darcy_soa_, once they arrived.
+    void halo_velocities_as_runs(std::span<const Vec<Dim>> darcy) const;
 
     const Particles<Dim> &particles_;
     const LinkList<Dim> &links_;
@@ -94,6 +102,9 @@ private:
     std::vector<double> fixed_head_;       // owned
     std::vector<double> laplacian_weight_; // per link, Brookshaw scheme only
     LinkStencil<Dim> stencil_;             // the Darcy passes' regular runs
+    // A distributed run's stencil_ split: this rank's particles that read no halo value (the
+    // plan's interior) and the rest (its border).
+    LinkStencil<Dim> interior_stencil_, border_stencil_;
     // The Darcy velocity of the owned particles component by component (x of all, then y ...),
     // for the divergence pass's sweeps along the runs; scratch, rewritten by every Darcy pass.
     mutable std::vector<double> darcy_soa_;
