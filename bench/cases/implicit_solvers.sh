@@ -4,7 +4,9 @@
 # both schemes: the built-in solvers (conjugate gradients with block MIC(0) for Brookshaw's
 # scheme, BiCGSTAB with Jacobi for the paper's) on 1 and 2 threads, and PETSc's
 # (seepage.linear_solver = "petsc") on 1 rank and on 2 ranks of one thread each, with the
-# automatic preconditioner (BoomerAMG for Brookshaw, Jacobi for the paper) and the other one.
+# automatic preconditioner (BoomerAMG for Brookshaw; for the paper, GMRES with each rank's
+# ILU(0) of the thinned operator) and another (Jacobi for Brookshaw; BiCGSTAB with Jacobi,
+# the earlier automatic choice, for the paper).
 # Prints the solver as the summary names it, the linear iterations, the time loop's and the
 # whole run's seconds. Usage: bench/cases/implicit_solvers.sh [BUILD_DIR] [CASE]
 set -euo pipefail
@@ -37,7 +39,6 @@ PY
 }
 for scheme in brookshaw paper; do
     other=jacobi
-    [[ $scheme == paper ]] && other=boomeramg
     one "$scheme" 1 1
     one "$scheme" 1 2
     one "$scheme" 1 1 --set seepage.linear_solver=petsc

@@ -178,6 +178,7 @@ void read_seepage(Scenario &sc, const toml::table &doc) {
         const auto &pc = text_of(sp, "seepage.preconditioner");
         sc.seepage.preconditioner = pc == "boomeramg" ? PetscPreconditioner::BoomerAmg
                                     : pc == "jacobi"  ? PetscPreconditioner::Jacobi
+                                    : pc == "ilu"     ? PetscPreconditioner::Ilu
                                                       : PetscPreconditioner::Auto;
         if (sc.seepage.linear_solver == LinearSolver::Builtin && sp.get("preconditioner"))
             throw InputError(place_of(*sp.get("preconditioner")),

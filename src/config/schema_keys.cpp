@@ -255,15 +255,19 @@ constexpr KeySpec keys[] = {
     {"seepage.linear_solver", K::String, "", "\"auto\"",
      "Implicit and steady: builtin = conjugate gradients with block incomplete Cholesky "
      "(brookshaw) or BiCGSTAB with Jacobi (paper), one rank only; petsc = PETSc's conjugate "
-     "gradients or BiCGSTAB with algebraic multigrid (seepage.preconditioner), on one rank or "
-     "more; auto = petsc on more than one rank, builtin on one. PETSC_OPTIONS in the "
+     "gradients (brookshaw) or BiCGSTAB (paper) with the preconditioner of "
+     "seepage.preconditioner, on one rank or more; auto = petsc on more than one rank, builtin on "
+     "one. PETSC_OPTIONS in the "
      "environment reaches PETSc with the prefix seepage_ (-seepage_ksp_monitor).",
      false, R::Any, "auto|builtin|petsc"},
     {"seepage.preconditioner", K::String, "", "\"auto\"",
-     "With PETSc: boomeramg (hypre's algebraic multigrid), jacobi, or auto = boomeramg for "
-     "the symmetric form of scheme brookshaw, jacobi for scheme paper (multigrid fails on the "
-     "paper's two-pass operator, bench/README.md).",
-     false, R::Any, "auto|boomeramg|jacobi"},
+     "With PETSc: boomeramg (hypre's algebraic multigrid), jacobi, ilu (incomplete "
+     "factorisation of each rank's block: ICC(0) under conjugate gradients for brookshaw, "
+     "ILU(0) with a positive-definite shift, of the entries of at least 5 % of their row's "
+     "largest, for paper), or auto = boomeramg for the symmetric form of scheme "
+     "brookshaw, ilu for scheme paper (multigrid fails on the paper's two-pass operator, "
+     "bench/README.md).",
+     false, R::Any, "auto|boomeramg|jacobi|ilu"},
 
     {"time", K::Table, "", "", "Simulated time: give end_time or steps."},
     {"time.end_time", K::Quantity, "s", "", "Simulated time to reach.", false, R::Positive},

@@ -379,7 +379,7 @@ void ImplicitSeepage<Dim>::use_petsc(PetscPreconditioner preconditioner,
     petsc_ = true;
     petsc_preconditioner_ = preconditioner != PetscPreconditioner::Auto ? preconditioner
                             : symmetric_ ? PetscPreconditioner::BoomerAmg
-                                         : PetscPreconditioner::Jacobi;
+                                         : PetscPreconditioner::Ilu;
     distribution_ = distribution;
     petsc_solver_.reset();
     factored_ = false;
@@ -389,9 +389,7 @@ template <int Dim> std::string ImplicitSeepage<Dim>::solver_name() const {
     if (petsc_solver_)
         return petsc_solver_->name();
     if (petsc_) // no solve yet (a run resumed at its end): the solver as it will be set up
-        return fmt::format("petsc {} + {}", symmetric_ ? "cg" : "bcgs",
-                           petsc_preconditioner_ == PetscPreconditioner::BoomerAmg ? "boomeramg"
-                                                                                   : "jacobi");
+        return planned_petsc_name(symmetric_, petsc_preconditioner_);
     return symmetric_ ? "builtin cg + block mic" : "builtin bicgstab + jacobi";
 }
 

@@ -2,6 +2,8 @@
 
 #include "ehm/core/error.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 #include <numeric>
 
@@ -39,16 +41,82 @@ void start_petsc() {
     check(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr), "PetscPushErrorHandler");
 }
 
+// Each block of a block Jacobi PC (unless PETSC_OPTIONS made it another PC): ICC(0) for the
+// symmetric form, else ILU(0) with a positive-definite shift (unshifted, ILU(0) of the paper's
+// operator meets a zero pivot on the five-spot); the blocks' own options after.
+void configure_blocks(KSP ksp, bool symmetric) {
+    PC pc = nullptr;
+    check(KSPGetPC(ksp, &pc), "KSPGetPC");
+    PetscBool block_jacobi = PETSC_FALSE;
+    check(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCBJACOBI, &block_jacobi),
+          "PetscObjectTypeCompare");
+    if (!block_jacobi)
+        return;
+    check(KSPSetUp(ksp), "KSPSetUp"); // makes the blocks
+    PetscInt blocks = 0;
+    KSP *sub = nullptr;
+    check(PCBJacobiGetSubKSP(pc, &blocks, nullptr, &sub), "PCBJacobiGetSubKSP");
+    for (PetscInt b = 0; b < blocks; ++b) {
+        PC sub_pc = nullptr;
+        check(KSPGetPC(sub[b], &sub_pc), "KSPGetPC");
+        check(PCSetType(sub_pc, symmetric ? PCICC : PCILU), "PCSetType(block)");
+        if (!symmetric)
+            check(PCFactorSetShiftType(sub_pc, MAT_SHIFT_POSITIVE_DEFINITE),
+                  "PCFactorSetShiftType");
+        check(KSPSetFromOptions(sub[b]), "KSPSetFromOptions(block)");
+    }
+}
+
+// The preconditioner matrix's entries for the ILU(0) of the paper's operator (places in the
+// CSR values of `rows`, with their COO rows and columns). The two passes' stencil has about
+// 100 entries per row, more than half of them under 5 % of the row's largest off the
+// diagonal (the kernel's tails reached twice): the ILU(0) of the rest (about 44 per row on
+// the five-spot) costs less than half as much to make and apply, and more than pays for the
+// iterations it adds (bench/README.md). The pattern is chosen once, from the first values
+// (off the diagonal they are the operator's times dt, so the choice does not depend on dt);
+// dropped values are left out, not added to the diagonal (that was no faster).
+std::vector<std::int64_t> thinned_entries(const SparseMatrix &system, std::span<const Index> rows,
+                                          std::span<const PetscInt> number,
+                                          std::vector<PetscInt> &coo_i,
+                                          std::vector<PetscInt> &coo_j) {
+    constexpr double drop = 0.05;
+    const auto *start = system.outerIndexPtr();
+    const auto *column = system.innerIndexPtr();
+    const double *v = system.valuePtr();
+    std::vector<std::int64_t> kept;
+    coo_i.clear(), coo_j.clear();
+    for (const Index i : rows) {
+        double largest = 0.0;
+        for (auto e = start[i]; e < start[i + 1]; ++e)
+            if (column[e] != i)
+                largest = std::max(largest, std::abs(v[e]));
+        for (auto e = start[i]; e < start[i + 1]; ++e)
+            if (column[e] == i || std::abs(v[e]) >= drop * largest) {
+                kept.push_back(e);
+                coo_i.push_back(number[i]);
+                coo_j.push_back(number[column[e]]);
+            }
+    }
+    return kept;
+}
+
 } // namespace
 
 struct PetscLinearSolver::State {
     MPI_Comm comm = MPI_COMM_SELF;
     std::vector<Index> rows;         // this rank's particles, ascending
     std::vector<std::int64_t> entry; // per COO entry: its place in the CSR values
+    // The preconditioner matrix's entries, where its pattern is the operator's thinned (the
+    // paper's operator under ILU(0)): per entry its place in the CSR values.
+    std::vector<std::int64_t> kept;
     ::Mat operator_matrix = nullptr, preconditioner_matrix = nullptr;
     ::Vec b = nullptr, x = nullptr;
     KSP ksp = nullptr;
     bool rebuild = true; // the preconditioner's values changed since it was set up
+    bool symmetric = false;
+    // Block Jacobi's blocks get their factorisation's type and shift once it made them (at
+    // the first set-up), with their own options ("-seepage_sub_...") applied after.
+    bool configure_blocks = false;
     std::vector<PetscScalar> values;
 
     ~State() {
@@ -65,6 +133,18 @@ struct PetscLinearSolver::State {
         for (std::size_t k = 0; k < entry.size(); ++k)
             values[k] = v[entry[k]];
         check(MatSetValuesCOO(target, values.data(), INSERT_VALUES), "MatSetValuesCOO");
+    }
+
+    void load_preconditioner(const SparseMatrix &system) {
+        if (kept.empty()) {
+            load(preconditioner_matrix, system);
+            return;
+        }
+        const double *v = system.valuePtr();
+        for (std::size_t k = 0; k < kept.size(); ++k)
+            values[k] = v[kept[k]];
+        check(MatSetValuesCOO(preconditioner_matrix, values.data(), INSERT_VALUES),
+              "MatSetValuesCOO");
     }
 };
 
@@ -101,6 +181,9 @@ PetscLinearSolver::PetscLinearSolver(const SparseMatrix &system, const Distribut
             s.entry.push_back(e);
         }
     s.values.resize(s.entry.size());
+    std::vector<PetscInt> pc_i = coo_i, pc_j = coo_j;
+    if (!symmetric && preconditioner == PetscPreconditioner::Ilu)
+        s.kept = thinned_entries(system, s.rows, number, pc_i, pc_j);
 
     const auto local = static_cast<PetscInt>(s.rows.size());
     for (::Mat *m : {&s.operator_matrix, &s.preconditioner_matrix}) {
@@ -108,7 +191,8 @@ PetscLinearSolver::PetscLinearSolver(const SparseMatrix &system, const Distribut
         check(MatSetSizes(*m, local, local, PETSC_DETERMINE, PETSC_DETERMINE), "MatSetSizes");
         check(MatSetType(*m, MATAIJ), "MatSetType");
         // The arrays may be changed by the call: copies.
-        std::vector<PetscInt> ci = coo_i, cj = coo_j;
+        const bool thinned = m == &s.preconditioner_matrix;
+        std::vector<PetscInt> ci = thinned ? pc_i : coo_i, cj = thinned ? pc_j : coo_j;
         check(MatSetPreallocationCOO(*m, static_cast<PetscCount>(ci.size()), ci.data(), cj.data()),
               "MatSetPreallocationCOO");
         // The symmetric form is an M-matrix, so SPD for every value it will take.
@@ -121,6 +205,8 @@ PetscLinearSolver::PetscLinearSolver(const SparseMatrix &system, const Distribut
     check(KSPCreate(s.comm, &s.ksp), "KSPCreate");
     // PETSC_OPTIONS reaches this solver with the prefix "seepage_" (-seepage_ksp_monitor).
     check(KSPSetOptionsPrefix(s.ksp, "seepage_"), "KSPSetOptionsPrefix");
+    const bool ilu = preconditioner == PetscPreconditioner::Ilu;
+    s.symmetric = symmetric;
     check(KSPSetType(s.ksp, symmetric ? KSPCG : KSPBCGS), "KSPSetType");
     if (!symmetric)
         check(KSPSetPCSide(s.ksp, PC_RIGHT), "KSPSetPCSide");
@@ -134,6 +220,9 @@ PetscLinearSolver::PetscLinearSolver(const SparseMatrix &system, const Distribut
     if (preconditioner == PetscPreconditioner::BoomerAmg) {
         check(PCSetType(pc, PCHYPRE), "PCSetType(hypre)");
         check(PCHYPRESetType(pc, "boomeramg"), "PCHYPRESetType");
+    } else if (ilu) {
+        check(PCSetType(pc, PCBJACOBI), "PCSetType(bjacobi)");
+        s.configure_blocks = true;
     } else {
         check(PCSetType(pc, PCJACOBI), "PCSetType(jacobi)");
     }
@@ -145,7 +234,7 @@ PetscLinearSolver::PetscLinearSolver(const SparseMatrix &system, const Distribut
 PetscLinearSolver::~PetscLinearSolver() = default;
 
 void PetscLinearSolver::set_preconditioner_values(const SparseMatrix &system) {
-    state_->load(state_->preconditioner_matrix, system);
+    state_->load_preconditioner(system);
     state_->rebuild = true;
 }
 
@@ -157,6 +246,10 @@ CgReport PetscLinearSolver::solve(const SparseMatrix &system, std::span<const do
     check(KSPSetReusePreconditioner(s.ksp, s.rebuild ? PETSC_FALSE : PETSC_TRUE),
           "KSPSetReusePreconditioner");
     s.rebuild = false;
+    if (s.configure_blocks) {
+        s.configure_blocks = false;
+        configure_blocks(s.ksp, s.symmetric);
+    }
     PetscScalar *bv = nullptr, *xv = nullptr;
     check(VecGetArray(s.b, &bv), "VecGetArray");
     check(VecGetArray(s.x, &xv), "VecGetArray");
@@ -190,6 +283,15 @@ std::string PetscLinearSolver::name() const {
     check(KSPGetPC(state_->ksp, &pc), "KSPGetPC");
     check(PCGetType(pc, &pc_type), "PCGetType");
     std::string pc_name = pc_type ? pc_type : "none";
+    PetscInt blocks = 0;
+    KSP *sub = nullptr;
+    if (pc_name == PCBJACOBI && PCBJacobiGetSubKSP(pc, &blocks, nullptr, &sub) == 0 && blocks > 0) {
+        PC sub_pc = nullptr;
+        PCType sub_type = nullptr;
+        check(KSPGetPC(sub[0], &sub_pc), "KSPGetPC");
+        check(PCGetType(sub_pc, &sub_type), "PCGetType");
+        pc_name += fmt::format("/{}", sub_type ? sub_type : "none");
+    }
     if (pc_name == PCHYPRE) {
         const char *hypre = nullptr;
         check(PCHYPREGetType(pc, &hypre), "PCHYPREGetType");
@@ -201,6 +303,19 @@ std::string PetscLinearSolver::name() const {
 bool built_with_petsc() {
     return true;
 }
+
+#endif
+
+std::string planned_petsc_name(bool symmetric, PetscPreconditioner preconditioner) {
+    using P = PetscPreconditioner;
+    const bool ilu = preconditioner == P::Ilu;
+    return fmt::format("petsc {} + {}", symmetric ? "cg" : "bcgs",
+                       preconditioner == P::BoomerAmg ? "boomeramg"
+                       : ilu                          ? (symmetric ? "bjacobi/icc" : "bjacobi/ilu")
+                                                      : "jacobi");
+}
+
+#ifdef EHM_HAVE_PETSC
 
 PetscSession::~PetscSession() {
     PetscBool started = PETSC_FALSE, finished = PETSC_FALSE;

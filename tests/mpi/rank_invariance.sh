@@ -20,7 +20,8 @@
 #     every rank (fracture, the full scope only);
 #   - the fracture and coupled cases on 2 ranks x 2 threads, and the fracture case stopped
 #     by SIGINT to mpiexec and resumed (the full scope only);
-#   - in a build with PETSc, implicit seepage (np 2, 3; growing steps), a steady solve (np 3)
+#   - in a build with PETSc, implicit seepage (np 2, 3; growing steps; both schemes in the
+#     full scope), a steady solve (np 3)
 #     and an implicit coupled run without breaks but with Eqs 20-22 (np 2), at a linear
 #     tolerance of 1e-12, within 1e-9 of the one-rank run of the built-in solvers
 #     (close_files), and so an implicit run killed on 2 ranks and resumed on 1, 2 and 3; the
@@ -440,15 +441,18 @@ CASE=$SRC/tests/mpi/explicit_seepage.toml
 # of the built-in solvers (an independent solver) within 1e-9 of each array's or column's
 # largest magnitude, at a linear tolerance of 1e-12. Without PETSc they are refused.
 if "$EHMSPH" --version | grep -q PETSc; then
-    for kind in implicit steady coupled; do
-        quick && [[ $kind == steady ]] && continue
+    for kind in implicit implicit-paper steady coupled; do
+        quick && [[ $kind == steady || $kind == implicit-paper ]] && continue
         case $kind in
-        implicit)
+        implicit | implicit-paper)
             CASE=$SRC/tests/mpi/explicit_seepage.toml
             # Steps growing through six powers of two: the multigrid is set up six times.
+            # The paper's scheme: BiCGSTAB with each rank's ILU(0) against the built-in
+            # BiCGSTAB with Jacobi.
             args=(--set seepage.integration=implicit --set seepage.dt="1e-5 s"
                 --set seepage.dt_growth=1.25 --set seepage.dt_max="5e-4 s"
                 --set seepage.tolerance=1e-12)
+            [[ $kind == implicit-paper ]] && args+=(--set seepage.scheme=paper)
             nps=(2 3)
             ;;
         steady)

@@ -171,8 +171,9 @@ const PetscSession petsc_session;
 } // namespace
 
 // The same steps through PETSc (one rank), against the direct solve, as the built-in solvers
-// above: conjugate gradients (Brookshaw) with BoomerAMG or Jacobi, BiCGSTAB (paper) with
-// Jacobi, and the automatic choice (BoomerAMG for Brookshaw, Jacobi for the paper's operator).
+// above: conjugate gradients (Brookshaw) with BoomerAMG, Jacobi or ICC(0), BiCGSTAB (paper)
+// with Jacobi or with the shifted ILU(0) of the thinned operator, and the automatic choice
+// (BoomerAMG for Brookshaw, ILU(0) for the paper's operator).
 TEST(ImplicitSolve, PetscStepsAgreeWithADirectSolveOfTheUnscaledSystem) {
     if (!built_with_petsc())
         GTEST_SKIP() << "built without PETSc";
@@ -181,13 +182,16 @@ TEST(ImplicitSolve, PetscStepsAgreeWithADirectSolveOfTheUnscaledSystem) {
         {"brookshaw", P::BoomerAmg, "petsc cg + boomeramg"},
         {"brookshaw", P::Jacobi, "petsc cg + jacobi"},
         {"brookshaw", P::Auto, "petsc cg + boomeramg"},
+        {"brookshaw", P::Ilu, "petsc cg + bjacobi/icc"},
         {"paper", P::Jacobi, "petsc bcgs + jacobi"},
-        {"paper", P::Auto, "petsc bcgs + jacobi"}};
+        {"paper", P::Ilu, "petsc bcgs + bjacobi/ilu"},
+        {"paper", P::Auto, "petsc bcgs + bjacobi/ilu"}};
     for (const auto &[scheme, preconditioner, name] : cases) {
         auto m = mixed_sample(scheme, 2);
         const Index n = m->particles.owned;
         ImplicitSeepage<2> solver(*m->seepage, 1e-13);
         solver.use_petsc(preconditioner, nullptr);
+        EXPECT_EQ(solver.solver_name(), name); // as planned, before the first solve
         SCOPED_TRACE(solver.solver_name());
         std::mt19937 rng(5);
         std::uniform_real_distribution<double> u(-50, 50);
