@@ -8,7 +8,7 @@
 // positive-definite shift, on the operator's pattern thinned to the entries of at least 5 %
 // of their row's largest, under BiCGSTAB: on the five-spot (examples/five_spot.toml with
 // scheme = "paper") BiCGSTAB with BoomerAMG took 339 s, ILU(0) without a shift broke down
-// (a zero pivot), and this choice took 0.45-0.6 of the time of BiCGSTAB with Jacobi
+// (a zero pivot), and this choice took 0.45-0.65 of the time of BiCGSTAB with Jacobi
 // (bench/README.md). Ilu with the symmetric form is ICC(0) of each block under CG. PETSc's own
 // multigrid, GAMG, is not offered: with PETSc 3.18.5 its default smoother made CG stop on an
 // indefinite preconditioner, and on two ranks its coarsening did not finish on the five-spot.
