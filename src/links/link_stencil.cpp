@@ -31,14 +31,6 @@ template <int Dim> void LinkStencil<Dim>::make_runs() {
     }
 }
 
-template <int Dim> void LinkStencil<Dim>::keep_part(std::span<const int> part, int rank) {
-    foreign.assign(member.size(), 0);
-    for (std::size_t i = 0; i < member.size(); ++i)
-        if (part[i] != rank)
-            foreign[i] = 1, member[i] = 0;
-    make_runs();
-}
-
 template <int Dim> void LinkStencil<Dim>::keep_only(std::span<const Index> kept) {
     std::vector<std::uint8_t> keep(member.size(), 0);
     for (const Index i : kept)

@@ -53,7 +53,7 @@ template <int Dim> void SolidModel<Dim>::links_restored() {
 
 template <int Dim> void SolidModel<Dim>::keep_own_runs() {
     if (distribution_ && !runs_.empty())
-        runs_.stencil.keep_part(distribution_->plan().part, distribution_->plan().rank);
+        runs_.stencil.keep_only(distribution_->plan().mine());
 }
 
 template <int Dim> void SolidModel<Dim>::distribute(Distribution &distribution) {

@@ -71,10 +71,10 @@ void configure_blocks(KSP ksp, bool symmetric) {
 // CSR values of `rows`, with their COO rows and columns). The two passes' stencil has about
 // 100 entries per row, more than half of them under 5 % of the row's largest off the
 // diagonal (the kernel's tails reached twice): the ILU(0) of the rest (about 44 per row on
-// the five-spot) costs less than half as much to make and apply, and more than pays for the
-// iterations it adds (bench/README.md). The pattern is chosen once, from the first values
-// (off the diagonal they are the operator's times dt, so the choice does not depend on dt);
-// dropped values are left out, not added to the diagonal (that was no faster).
+// the five-spot) takes about half as long to apply and a third as long to make, and more
+// than pays for the iterations it adds (bench/README.md). The pattern is chosen once, from the
+// first values (off the diagonal they are the operator's times dt, so the choice does not depend on
+// dt); dropped values are left out, not added to the diagonal (that was no faster).
 std::vector<std::int64_t> thinned_entries(const SparseMatrix &system, std::span<const Index> rows,
                                           std::span<const PetscInt> number,
                                           std::vector<PetscInt> &coo_i,

@@ -160,7 +160,7 @@ template <int Dim> void SeepageModel<Dim>::distribute(Distribution &distribution
     // The stencil's runs and the particles off it: this rank's particles only; and the same
     // split into the particles that read no halo value (a mirror ghost counts as its source)
     // and the rest.
-    stencil_.keep_part(plan.part, plan.rank);
+    stencil_.keep_only(plan.mine());
     interior_stencil_ = stencil_;
     interior_stencil_.keep_only(plan.interior);
     border_stencil_ = stencil_;

@@ -188,7 +188,7 @@ TEST(Decomposition, StencilHalvesSweepTheInteriorAndTheBorderOnce) {
         for (int r = 0; r < ranks; ++r) {
             const auto plan = make_halo_plan(p, links, part, r, ranks);
             auto mine = whole;
-            mine.keep_part(plan.part, r);
+            mine.keep_only(plan.mine());
             auto interior = mine, border = mine;
             interior.keep_only(plan.interior);
             border.keep_only(plan.border);

@@ -36,10 +36,9 @@ template <int Dim> struct LinkStencil {
     [[nodiscard]] Index on_stencil() const;
     // runs and others from member: runs of at least min_run consecutive members.
     void make_runs();
-    // From now on only the particles with part[i] == rank are swept (the runs made again).
-    void keep_part(std::span<const int> part, int rank);
-    // From now on only the particles of `kept` (ascending, among those swept now) are swept:
-    // a part of a rank's particles, for a pass in two halves (the runs made again).
+    // From now on only the particles of `kept` (among those swept now) are swept, the others
+    // marked foreign: a rank's particles (HaloPlan::mine), or a part of them for a pass in two
+    // halves (the runs made again).
     void keep_only(std::span<const Index> kept);
 };
 
